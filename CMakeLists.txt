@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.25)
+project(pendular VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the solver and the DEM are useless at -O0.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# The service layer (gRPC, SQLite) can be switched off to build and test core/ alone.
+option(PENDULAR_BUILD_SERVICE "Build proto/, server/, client/ (needs gRPC)" ON)
+option(PENDULAR_BUILD_TESTS "Build the test suite" ON)
+option(PENDULAR_BUILD_BENCH "Build benchmark programs in bench/" ON)
+# Which core parts to build (and test and bench); a developer working on one part can narrow it.
+set(PENDULAR_CORE_PARTS "bridge;tables;dem;experiments" CACHE STRING "core/ parts to build")
+
+set(PENDULAR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(Threads REQUIRED)
+
+# Git revision, baked into the daemon's ServerInfo.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE PENDULAR_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT PENDULAR_GIT_REVISION)
+  set(PENDULAR_GIT_REVISION "unknown")
+endif()
+
+add_subdirectory(core)
+# pendular-run is the in-process batch runner: it needs core/ only, never gRPC.
+if(EXISTS ${CMAKE_SOURCE_DIR}/client/run/CMakeLists.txt AND "experiments" IN_LIST PENDULAR_CORE_PARTS)
+  add_subdirectory(client/run)
+endif()
+if(PENDULAR_BUILD_SERVICE)
+  # Imported targets are directory-scoped: find the service libraries here so
+  # proto/, server/, client/ and tests/ all see them.
+  find_package(Protobuf REQUIRED)
+  find_package(gRPC CONFIG REQUIRED)
+  find_package(SQLite3 REQUIRED)
+  find_package(spdlog REQUIRED)
+  find_package(CLI11 CONFIG REQUIRED)
+  add_subdirectory(proto)
+  add_subdirectory(server)
+  add_subdirectory(client)
+endif()
+if(PENDULAR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PENDULAR_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,68 @@
+#include "cli.h"
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+#include "commands_info.h"
+#include "context.h"
+
+namespace pendular::client {
+
+int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  Context ctx;
+  ctx.out = &out;
+  ctx.err = &err;
+  std::function<int()> action;
+
+  CLI::App app{"pendular: the Pendular command line. Talks to a pendulard daemon over gRPC."};
+  app.require_subcommand(1);
+  app.add_option("--server", ctx.server, "Daemon address host:port")
+      ->envname("PENDULAR_SERVER")
+      ->default_val("127.0.0.1:50051");
+  app.add_option("-o,--output", ctx.format_name, "Output format")
+      ->check(CLI::IsMember({"table", "json", "csv"}))
+      ->capture_default_str();
+  app.add_option("--timeout", ctx.timeout_s, "Seconds to wait for the daemon's answer")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  add_info_commands(app, ctx, action);
+
+  // CLI11 parses argv-style arrays; it wants them reversed.
+  std::vector<std::string> rev(args.rbegin(), args.rend());
+  try {
+    app.parse(rev);
+  } catch (const CLI::CallForHelp& e) {
+    out << app.help();
+    return kOk;
+  } catch (const CLI::CallForAllHelp& e) {
+    out << app.help("", CLI::AppFormatMode::All);
+    return kOk;
+  } catch (const CLI::ParseError& e) {
+    // A subcommand's --help lands here as CallForHelp raised inside it.
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) {
+      for (const auto* sub : app.get_subcommands()) out << sub->help();
+      if (app.get_subcommands().empty()) out << app.help();
+      return kOk;
+    }
+    err << "pendular: " << e.what() << " (see pendular --help)\n";
+    return kUsage;
+  }
+  if (!action) {
+    err << "pendular: no command given (see pendular --help)\n";
+    return kUsage;
+  }
+  try {
+    return action();
+  } catch (const CliError& e) {
+    err << "pendular: " << e.what() << "\n";
+    return e.code();
+  } catch (const std::invalid_argument& e) {
+    err << "pendular: " << e.what() << "\n";
+    return kUsage;
+  } catch (const std::exception& e) {
+    err << "pendular: " << e.what() << "\n";
+    return kFailure;
+  }
+}
+
+}  // namespace pendular::client

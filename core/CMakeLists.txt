@@ -1,0 +1,6 @@
+# core/ is plain C++: no gRPC, no SQLite. Each sub-library owns its own CMakeLists.txt.
+foreach(part IN LISTS PENDULAR_CORE_PARTS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages Pendular builds and runs with. Idempotent:
+# when everything is present it only checks, and it never runs apt-get.
+#   deploy/install-deps.sh           build, run and test
+#   deploy/install-deps.sh --peers   also LAMMPS and LIGGGHTS, for bench/dem peer comparison
+set -euo pipefail
+
+packages=(
+  build-essential cmake g++ git pkg-config
+  libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
+  libeigen3-dev libspdlog-dev libcli11-dev libboost-dev libsqlite3-dev
+  libgtest-dev
+  gnuplot-nox
+  python3 python3-grpcio python3-protobuf
+)
+if [[ "${1:-}" == "--peers" ]]; then
+  packages+=(lammps liggghts openmpi-bin)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "deploy: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then
+  command -v sudo >/dev/null || { echo "deploy: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+  SUDO="sudo"
+fi
+echo "deploy: installing ${missing[*]}"
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

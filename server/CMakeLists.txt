@@ -1,0 +1,19 @@
+# server/: pendulard. It adapts RPCs to core/ and to the store; store.cpp
+# owns every SQL statement.
+
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/gen/version.h @ONLY)
+
+add_library(pendular_store STATIC store.cpp)
+target_include_directories(pendular_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pendular_store PRIVATE SQLite::SQLite3)
+target_compile_options(pendular_store PRIVATE ${PENDULAR_WARNINGS})
+
+add_library(pendular_services STATIC server_service.cpp logging.cpp daemon_lock.cpp)
+target_include_directories(pendular_services PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gen)
+target_link_libraries(pendular_services PUBLIC pendular_proto pendular_store spdlog::spdlog)
+target_compile_options(pendular_services PRIVATE ${PENDULAR_WARNINGS})
+
+add_executable(pendulard main.cpp)
+target_link_libraries(pendulard PRIVATE pendular_services gRPC::grpc++_reflection CLI11::CLI11 Threads::Threads)
+target_compile_options(pendulard PRIVATE ${PENDULAR_WARNINGS})
+set_target_properties(pendulard PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

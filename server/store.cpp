@@ -1,0 +1,166 @@
+#include "store.h"
+
+#include <sqlite3.h>
+
+#include <array>
+#include <string_view>
+
+namespace pendular::server {
+namespace {
+
+// Numbered migrations. Entry i takes the schema from version i to i + 1.
+// Append only: a released migration is never edited, because databases in
+// the field have already run it.
+constexpr std::array<std::string_view, 2> kMigrations = {
+    // 0 -> 1: key/value facts about the store itself.
+    R"sql(
+      CREATE TABLE meta (
+        key   TEXT PRIMARY KEY,
+        value TEXT NOT NULL
+      );
+      INSERT INTO meta(key, value) VALUES ('created_at', strftime('%Y-%m-%dT%H:%M:%fZ','now'));
+    )sql",
+    // 1 -> 2: one row per daemon run, so an unclean stop is visible later.
+    R"sql(
+      CREATE TABLE daemon_runs (
+        id         INTEGER PRIMARY KEY AUTOINCREMENT,
+        version    TEXT NOT NULL,
+        listen     TEXT NOT NULL,
+        started_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')),
+        stopped_at TEXT,
+        outcome    TEXT CHECK (outcome IN ('clean', 'crashed'))  -- NULL while running
+      );
+    )sql",
+};
+
+constexpr int kBusyTimeoutMs = 5000;
+
+}  // namespace
+
+int Store::latest_schema_version() { return static_cast<int>(kMigrations.size()); }
+
+std::unique_ptr<Store> Store::open(const std::string& path, std::optional<int> target_version) {
+  sqlite3* db = nullptr;
+  int rc = sqlite3_open_v2(path.c_str(), &db,
+                           SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
+                           nullptr);
+  if (rc != SQLITE_OK) {
+    std::string msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
+    sqlite3_close(db);
+    throw StoreError("cannot open store " + path + ": " + msg);
+  }
+  std::unique_ptr<Store> store(new Store(db));
+  sqlite3_busy_timeout(db, kBusyTimeoutMs);
+  // WAL lets readers run while a worker writes results; it must be set
+  // outside a transaction, before any migration.
+  if (store->query_text("PRAGMA journal_mode=WAL") != "wal")
+    throw StoreError("cannot switch store " + path + " to WAL mode");
+  store->exec("PRAGMA foreign_keys=ON");
+  store->exec("PRAGMA synchronous=NORMAL");
+  store->migrate(target_version);
+  return store;
+}
+
+Store::Store(sqlite3* db) : db_(db) {}
+
+Store::~Store() {
+  // Checkpoint so that a clean stop leaves no -wal file to replay.
+  sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr);
+  sqlite3_close(db_);
+}
+
+void Store::exec(const std::string& sql) {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+    std::string msg = err ? err : "unknown error";
+    sqlite3_free(err);
+    throw StoreError("SQL failed: " + msg);
+  }
+}
+
+namespace {
+struct Stmt {
+  sqlite3_stmt* s = nullptr;
+  ~Stmt() { sqlite3_finalize(s); }
+};
+}  // namespace
+
+std::int64_t Store::query_int(const std::string& sql) const {
+  Stmt st;
+  if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st.s, nullptr) != SQLITE_OK)
+    throw StoreError(std::string("SQL prepare failed: ") + sqlite3_errmsg(db_));
+  if (sqlite3_step(st.s) != SQLITE_ROW) return 0;
+  return sqlite3_column_int64(st.s, 0);
+}
+
+std::string Store::query_text(const std::string& sql) const {
+  Stmt st;
+  if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st.s, nullptr) != SQLITE_OK)
+    throw StoreError(std::string("SQL prepare failed: ") + sqlite3_errmsg(db_));
+  if (sqlite3_step(st.s) != SQLITE_ROW) return {};
+  const unsigned char* t = sqlite3_column_text(st.s, 0);
+  return t ? reinterpret_cast<const char*>(t) : "";
+}
+
+void Store::migrate(std::optional<int> target_version) {
+  const int target = target_version.value_or(latest_schema_version());
+  if (target < 0 || target > latest_schema_version())
+    throw StoreError("schema version " + std::to_string(target) + " is outside [0, " +
+                     std::to_string(latest_schema_version()) + "]");
+  exec("CREATE TABLE IF NOT EXISTS schema_version (version INTEGER NOT NULL)");
+  if (query_int("SELECT COUNT(*) FROM schema_version") == 0)
+    exec("INSERT INTO schema_version(version) VALUES (0)");
+  const int current = schema_version();
+  if (current > latest_schema_version())
+    throw StoreError("store schema version " + std::to_string(current) +
+                     " is newer than this pendulard understands (" +
+                     std::to_string(latest_schema_version()) + "); upgrade pendulard");
+  // One transaction per step: a crash mid-migration leaves the previous
+  // version intact, and the next start resumes from there.
+  for (int v = current; v < target; ++v) {
+    exec("BEGIN IMMEDIATE");
+    try {
+      exec(std::string(kMigrations[static_cast<std::size_t>(v)]));
+      exec("UPDATE schema_version SET version = " + std::to_string(v + 1));
+      exec("COMMIT");
+    } catch (...) {
+      exec("ROLLBACK");
+      throw;
+    }
+  }
+}
+
+int Store::schema_version() const {
+  return static_cast<int>(query_int("SELECT version FROM schema_version"));
+}
+std::string Store::journal_mode() const { return query_text("PRAGMA journal_mode"); }
+bool Store::foreign_keys() const { return query_int("PRAGMA foreign_keys") == 1; }
+int Store::busy_timeout_ms() const { return static_cast<int>(query_int("PRAGMA busy_timeout")); }
+
+std::int64_t Store::begin_run(const std::string& version, const std::string& listen) {
+  Stmt st;
+  if (sqlite3_prepare_v2(db_, "INSERT INTO daemon_runs(version, listen) VALUES (?, ?)", -1, &st.s,
+                         nullptr) != SQLITE_OK)
+    throw StoreError(std::string("SQL prepare failed: ") + sqlite3_errmsg(db_));
+  sqlite3_bind_text(st.s, 1, version.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(st.s, 2, listen.c_str(), -1, SQLITE_TRANSIENT);
+  if (sqlite3_step(st.s) != SQLITE_DONE)
+    throw StoreError(std::string("cannot record daemon run: ") + sqlite3_errmsg(db_));
+  return sqlite3_last_insert_rowid(db_);
+}
+
+void Store::end_run(std::int64_t run_id) {
+  exec("UPDATE daemon_runs SET stopped_at = strftime('%Y-%m-%dT%H:%M:%fZ','now'), outcome = 'clean' "
+       "WHERE id = " + std::to_string(run_id));
+}
+
+int Store::reap_crashed_runs() {
+  exec("UPDATE daemon_runs SET outcome = 'crashed' WHERE outcome IS NULL");
+  return sqlite3_changes(db_);
+}
+
+int Store::crashed_runs() const {
+  return static_cast<int>(query_int("SELECT COUNT(*) FROM daemon_runs WHERE outcome = 'crashed'"));
+}
+
+}  // namespace pendular::server

@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests per core module; each folder owns its CMakeLists.txt.
+foreach(part IN LISTS PENDULAR_CORE_PARTS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core/${part}/CMakeLists.txt)
+    add_subdirectory(core/${part})
+  endif()
+endforeach()
+if(PENDULAR_BUILD_SERVICE)
+  add_subdirectory(support)
+  add_subdirectory(server)
+  add_subdirectory(client)
+  add_subdirectory(integration)
+endif()

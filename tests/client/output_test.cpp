@@ -1,0 +1,61 @@
+// The three output formats print the same fields.
+#include <gtest/gtest.h>
+#include <google/protobuf/util/json_util.h>
+
+#include <sstream>
+
+#include "output.h"
+#include "pendular/v1/server.pb.h"
+
+namespace {
+
+using pendular::client::Format;
+
+pendular::v1::ServerInfoResponse sample() {
+  pendular::v1::ServerInfoResponse r;
+  r.set_version("1.2.3");
+  r.set_uptime_s(12.5);
+  r.set_data_dir("/tmp/a,b");
+  r.set_workers(2);
+  return r;
+}
+
+TEST(Output, JsonRoundTripsThroughProtobuf) {
+  std::ostringstream s;
+  print_message(sample(), Format::json, s);
+  pendular::v1::ServerInfoResponse back;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(s.str(), &back).ok()) << s.str();
+  EXPECT_EQ(back.version(), "1.2.3");
+  EXPECT_DOUBLE_EQ(back.uptime_s(), 12.5);
+  EXPECT_NE(s.str().find("\"uptime_s\""), std::string::npos) << "proto field names are kept";
+  EXPECT_NE(s.str().find("\"git_revision\""), std::string::npos) << "defaults are printed";
+}
+
+TEST(Output, CsvHasHeaderAndQuotedRow) {
+  std::ostringstream s;
+  print_message(sample(), Format::csv, s);
+  const std::string text = s.str();
+  EXPECT_EQ(text.substr(0, text.find('\n')), "version,git_revision,uptime_s,data_dir,workers,listen,schema_version,pid");
+  EXPECT_NE(text.find("\"/tmp/a,b\""), std::string::npos) << text;
+}
+
+TEST(Output, TableListsEveryField) {
+  std::ostringstream s;
+  print_message(sample(), Format::table, s);
+  for (const char* f : {"version", "uptime_s", "data_dir", "workers"})
+    EXPECT_NE(s.str().find(f), std::string::npos) << f;
+  EXPECT_NE(s.str().find("12.5"), std::string::npos);
+}
+
+TEST(Output, RowsAsJsonArray) {
+  auto a = sample(), b = sample();
+  b.set_version("9");
+  std::ostringstream s;
+  print_rows({&a, &b}, Format::json, s);
+  EXPECT_EQ(s.str().front(), '[');
+  EXPECT_NE(s.str().find("\"9\""), std::string::npos);
+}
+
+TEST(Output, UnknownFormatIsRejected) { EXPECT_THROW(pendular::client::parse_format("xml"), std::invalid_argument); }
+
+}  // namespace

@@ -1,0 +1,4 @@
+add_executable(store_tests store_test.cpp)
+target_link_libraries(store_tests PRIVATE pendular_store SQLite::SQLite3 GTest::gtest_main)
+target_compile_options(store_tests PRIVATE ${PENDULAR_WARNINGS})
+gtest_discover_tests(store_tests)
