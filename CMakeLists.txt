@@ -33,6 +33,7 @@ if(NOT PENDULAR_GIT_REVISION)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(client/units)
 # pendular-run is the in-process batch runner: it needs core/ only, never gRPC.
 if(EXISTS ${CMAKE_SOURCE_DIR}/client/run/CMakeLists.txt AND "experiments" IN_LIST PENDULAR_CORE_PARTS)
   add_subdirectory(client/run)

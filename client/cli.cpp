@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 
+#include "commands_bridge.h"
 #include "commands_info.h"
 #include "context.h"
 
@@ -26,24 +27,20 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   add_info_commands(app, ctx, action);
+  add_bridge_commands(app, ctx, action);
 
   // CLI11 parses argv-style arrays; it wants them reversed.
   std::vector<std::string> rev(args.rbegin(), args.rend());
   try {
     app.parse(rev);
-  } catch (const CLI::CallForHelp& e) {
+  } catch (const CLI::CallForHelp&) {
+    // help() delegates to the deepest subcommand given, so `bridge solve --help` shows solve's.
     out << app.help();
     return kOk;
-  } catch (const CLI::CallForAllHelp& e) {
+  } catch (const CLI::CallForAllHelp&) {
     out << app.help("", CLI::AppFormatMode::All);
     return kOk;
   } catch (const CLI::ParseError& e) {
-    // A subcommand's --help lands here as CallForHelp raised inside it.
-    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) {
-      for (const auto* sub : app.get_subcommands()) out << sub->help();
-      if (app.get_subcommands().empty()) out << app.help();
-      return kOk;
-    }
     err << "pendular: " << e.what() << " (see pendular --help)\n";
     return kUsage;
   }

@@ -70,14 +70,19 @@ std::string scalar_text(const pb::Message& msg, const pb::FieldDescriptor* f, in
 }
 
 // Scalar fields flatten to one cell each; repeated fields to a ';'-joined cell.
-std::vector<std::pair<std::string, std::string>> cells(const pb::Message& msg) {
+// `keep_unset`: rows of a table need every column, so an unset optional
+// field gives an empty cell instead of no cell.
+std::vector<std::pair<std::string, std::string>> cells(const pb::Message& msg, bool keep_unset = false) {
   std::vector<std::pair<std::string, std::string>> out;
   const pb::Descriptor* d = msg.GetDescriptor();
   const pb::Reflection* r = msg.GetReflection();
   for (int i = 0; i < d->field_count(); ++i) {
     const pb::FieldDescriptor* f = d->field(i);
     // An unset optional (proto3 `optional`) field means "not known": leave it out.
-    if (f->has_presence() && !f->is_repeated() && !r->HasField(msg, f)) continue;
+    if (f->has_presence() && !f->is_repeated() && !r->HasField(msg, f)) {
+      if (keep_unset) out.emplace_back(f->name(), "");
+      continue;
+    }
     std::string text;
     if (f->is_repeated()) {
       for (int k = 0; k < r->FieldSize(msg, f); ++k) text += (k ? ";" : "") + scalar_text(msg, f, k);
@@ -124,7 +129,7 @@ void print_rows(const std::vector<const pb::Message*>& rows, Format fmt, std::os
     return;
   }
   std::vector<std::vector<std::pair<std::string, std::string>>> table;
-  for (const auto* m : rows) table.push_back(cells(*m));
+  for (const auto* m : rows) table.push_back(cells(*m, true));
   if (table.empty()) {
     if (fmt == Format::table) out << "(none)\n";
     return;

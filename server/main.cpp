@@ -14,6 +14,7 @@
 #include <iostream>
 #include <thread>
 
+#include "bridge_service.h"
 #include "daemon_lock.h"
 #include "logging.h"
 #include "server_service.h"
@@ -103,6 +104,7 @@ int main(int argc, char** argv) {
     pendular::server::DaemonInfo info{pendular::kVersion, pendular::kGitRevision, data_dir, listen,
                                       workers, store->schema_version(), std::chrono::steady_clock::now()};
     pendular::server::ServerServiceImpl server_service(info);
+    pendular::server::BridgeServiceImpl bridge_service;
 
     grpc::EnableDefaultHealthCheckService(true);
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -113,6 +115,7 @@ int main(int argc, char** argv) {
     builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
     builder.AddListeningPort(listen, grpc::InsecureServerCredentials(), &bound_port);
     builder.RegisterService(&server_service);
+    builder.RegisterService(&bridge_service);
     std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
     if (!server || bound_port == 0) {
       spdlog::error("cannot listen on {}: address in use or not valid; pass another --listen", listen);

@@ -5,7 +5,10 @@
 #include <sstream>
 
 #include "output.h"
+#include "pendular/v1/bridge.pb.h"
 #include "pendular/v1/server.pb.h"
+
+#include <algorithm>
 
 namespace {
 
@@ -57,5 +60,27 @@ TEST(Output, RowsAsJsonArray) {
 }
 
 TEST(Output, UnknownFormatIsRejected) { EXPECT_THROW(pendular::client::parse_format("xml"), std::invalid_argument); }
+
+}  // namespace
+
+namespace {
+
+TEST(Output, RowsKeepColumnsAlignedWhenOptionalFieldsAreUnset) {
+  pendular::v1::Bridge a, b;
+  a.set_stable(true);
+  a.set_label("stable");
+  b.set_label("non-physical");  // stable unknown: its cell must stay empty, not shift the label left
+  std::ostringstream s;
+  print_rows({&a, &b}, Format::csv, s);
+  std::istringstream in(s.str());
+  std::string header, row_a, row_b;
+  std::getline(in, header);
+  std::getline(in, row_a);
+  std::getline(in, row_b);
+  auto count = [](const std::string& t) { return std::count(t.begin(), t.end(), ','); };
+  EXPECT_EQ(count(row_a), count(header));
+  EXPECT_EQ(count(row_b), count(header));
+  EXPECT_NE(row_b.find(",,non-physical"), std::string::npos) << row_b;
+}
 
 }  // namespace

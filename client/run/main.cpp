@@ -1,0 +1,188 @@
+// pendular-run: runs one experiment in-process and prints a JSON summary on stdout.
+//   pendular-run triaxial --particles N --confining 20kPa --max-strain 0.2 --seed S [--threads T] [--out DIR]
+//   pendular-run isotropic --particles N --pressure 10kPa --seed S [--save FILE]
+//   pendular-run bench --packing FILE --steps K [--threads T] [--law peer|paper]
+// Bad input: exit code 2 and one line on stderr naming the field and its allowed range.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "dem/packing_io.h"
+#include "experiments/bench_run.h"
+#include "experiments/csv.h"
+#include "experiments/isotropic.h"
+#include "experiments/triaxial.h"
+#include "experiments/units.h"
+
+namespace ex = pendular::experiments;
+
+namespace {
+
+// Progress to stderr at most every two seconds.
+class StderrProgress final : public ex::Observer {
+ public:
+  void on_progress(const ex::Progress& p) override {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::seconds(2)) return;
+    last_ = now;
+    std::fprintf(stderr, "[%.*s] step %lld  strain %.4f  p %.1f Pa  q %.1f Pa", static_cast<int>(p.phase.size()),
+                 p.phase.data(), static_cast<long long>(p.step), p.strain, p.p_pa, p.q_pa);
+    if (p.eta_s >= 0) std::fprintf(stderr, "  eta %.0f s", p.eta_s);
+    std::fprintf(stderr, "\n");
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+struct Common {
+  std::size_t particles = 2000;
+  std::uint64_t seed = 1;
+  int threads = 1;
+  double compaction_friction_deg = 30.0;
+  double friction_deg = 30.0;
+};
+
+void add_common(CLI::App* c, Common& o) {
+  c->add_option("--particles", o.particles, "number of spheres")->check(CLI::Range(50, 2000000));
+  c->add_option("--seed", o.seed, "RNG seed of the loose cloud (same seed, same sample)");
+  c->add_option("--threads", o.threads, "OpenMP threads")->check(CLI::Range(1, 256));
+  c->add_option("--compaction-friction", o.compaction_friction_deg, "contact friction angle during compaction, deg")
+      ->check(CLI::Range(0.0, 89.0));
+  c->add_option("--friction", o.friction_deg, "contact friction angle during loading, deg")
+      ->check(CLI::Range(0.0, 89.0));
+}
+
+ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
+  ex::IsotropicSpec s;
+  s.sample.particles = o.particles;
+  s.sample.seed = o.seed;
+  s.material.friction_deg = o.friction_deg;
+  s.compaction_friction_deg = o.compaction_friction_deg;
+  s.pressure_pa = pressure_pa;
+  s.threads = o.threads;
+  return s;
+}
+
+int run_isotropic_cmd(const Common& o, const std::string& pressure, const std::string& save) {
+  const double p = ex::parse_pressure_pa(pressure, "--pressure", 100.0, 10e6);
+  StderrProgress obs;
+  ex::IsotropicResult r = ex::run_isotropic(isotropic_spec(o, p), obs);
+  if (!save.empty()) pendular::dem::save_packing(save, r.scene->cell(), r.scene->particles());
+  std::printf(
+      "{\"particles\": %zu, \"porosity\": %.5f, \"p_pa\": %.2f, \"coordination\": %.4f, \"unbalanced\": %.5f, "
+      "\"converged\": %s, \"timestep_s\": %.4e, \"steps\": %lld, \"wall_s\": %.3f}\n",
+      o.particles, r.porosity, r.p_pa, r.coordination, r.unbalanced, r.converged ? "true" : "false", r.timestep_s,
+      static_cast<long long>(r.steps), r.wall_s);
+  return r.converged ? 0 : 1;
+}
+
+int run_triaxial_cmd(const Common& o, const std::string& confining, double max_strain, double inertial,
+                     const std::string& out_dir) {
+  ex::TriaxialSpec spec;
+  spec.confining_pa = ex::parse_pressure_pa(confining, "--confining", 100.0, 10e6);
+  spec.preparation = isotropic_spec(o, spec.confining_pa);
+  spec.max_axial_strain = max_strain;
+  spec.inertial_number = inertial;
+  spec.threads = o.threads;
+  ex::validate(spec);
+  if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
+  StderrProgress obs;
+  const ex::TriaxialResult r = ex::run_triaxial(spec, obs);
+  std::string csv;
+  if (!out_dir.empty()) {
+    csv = (std::filesystem::path(out_dir) / "triaxial.csv").string();
+    ex::write_triaxial_csv(csv, r.records);
+  }
+  const auto& s = r.summary;
+  std::printf(
+      "{\"particles\": %zu, \"porosity_initial\": %.5f, \"peak_q_pa\": %.2f, \"peak_p_pa\": %.2f, "
+      "\"phi_peak_deg\": %.3f, \"strain_at_peak\": %.4f, \"residual_q_pa\": %.2f, \"residual_p_pa\": %.2f, "
+      "\"phi_residual_deg\": %.3f, \"max_lateral_error\": %.5f, \"axial_strain_rate_per_s\": %.4g, "
+      "\"inertial_number\": %.3g, \"timestep_s\": %.4e, \"preparation_steps\": %lld, \"loading_steps\": %lld, "
+      "\"steps\": %lld, \"wall_s\": %.3f, \"particle_steps_per_s\": %.4g, \"contacts_per_particle\": %.4f, "
+      "\"completed\": %s, \"csv\": \"%s\"}\n",
+      o.particles, r.porosity_initial, s.peak_q_pa, s.peak_p_pa, s.phi_peak_deg, s.strain_at_peak, s.residual_q_pa,
+      s.residual_p_pa, s.phi_residual_deg, s.max_lateral_error, r.axial_strain_rate_per_s, r.inertial_number,
+      r.timestep_s, static_cast<long long>(r.preparation.steps + r.stabilisation_steps),
+      static_cast<long long>(r.loading_steps), static_cast<long long>(r.steps), r.wall_s, r.particle_steps_per_s,
+      r.contacts_per_particle, r.completed ? "true" : "false", csv.c_str());
+  return r.completed ? 0 : 1;
+}
+
+int run_bench_cmd(ex::BenchSpec spec, const std::string& law) {
+  spec.law = law == "paper" ? pendular::dem::LawKind::kPaper : pendular::dem::LawKind::kPeer;
+  StderrProgress obs;
+  const ex::BenchResult r = ex::run_bench(spec, obs);
+  std::printf(
+      "{\"particles\": %zu, \"steps\": %lld, \"threads\": %d, \"law\": \"%s\", \"wall_s\": %.4f, "
+      "\"particle_steps_per_s\": %.4g, \"contacts_per_particle\": %.4f, \"pairs_per_particle\": %.3f, "
+      "\"rebuilds\": %lld, \"timestep_s\": %.3e}\n",
+      r.particles, static_cast<long long>(r.steps), spec.threads, law.c_str(), r.wall_s, r.particle_steps_per_s,
+      r.contacts_per_particle, r.pairs_per_particle, static_cast<long long>(r.rebuilds), r.timestep_s);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"pendular-run: one dry DEM experiment in-process (periodic cell, paper contact law)"};
+  app.require_subcommand(1);
+
+  Common tri_o;
+  std::string confining = "20kPa", out_dir;
+  double max_strain = 0.2, inertial = 1e-3;
+  CLI::App* tri = app.add_subcommand("triaxial", "prepare at sigma3 then drained triaxial compression");
+  add_common(tri, tri_o);
+  tri->add_option("--confining", confining, "sigma3 with unit, e.g. 20kPa (100 Pa to 10 MPa)");
+  tri->add_option("--max-strain", max_strain, "final axial strain")->check(CLI::Range(0.001, 0.5));
+  tri->add_option("--inertial-number", inertial, "sets the axial strain rate")->check(CLI::Range(1e-6, 0.1));
+  tri->add_option("--out", out_dir, "directory for triaxial.csv");
+
+  Common iso_o;
+  std::string pressure = "10kPa", save;
+  CLI::App* iso = app.add_subcommand("isotropic", "loose cloud then isotropic compaction");
+  add_common(iso, iso_o);
+  iso->add_option("--pressure", pressure, "target mean stress with unit, e.g. 10kPa (100 Pa to 10 MPa)");
+  iso->add_option("--save", save, "write the packing (# cell Lx Ly Lz, then x y z r)");
+
+  ex::BenchSpec bs;
+  std::string law = "peer";
+  CLI::App* bench = app.add_subcommand("bench", "time steps on a packing file");
+  bench->add_option("--packing", bs.packing_path, "xyzr packing file")->required()->check(CLI::ExistingFile);
+  bench->add_option("--steps", bs.steps, "timed steps")->check(CLI::Range(1, 100000000));
+  bench->add_option("--warmup", bs.warmup_steps, "untimed steps first")->check(CLI::Range(0, 100000000));
+  bench->add_option("--threads", bs.threads, "OpenMP threads")->check(CLI::Range(1, 256));
+  bench->add_option("--law", law, "peer: kn=1450 N/m, viscous damping; paper: kn=2YR1R2/(R1+R2), local damping")
+      ->check(CLI::IsMember({"peer", "paper"}));
+  bench->add_option("--dt", bs.timestep_s, "time step, s")->check(CLI::Range(1e-12, 1e-3));
+  bench->add_option("--skin", bs.skin_m, "Verlet skin, m")->check(CLI::Range(1e-9, 1e-2));
+  bool no_sort = false;
+  bench->add_flag("--no-sort", no_sort, "keep the file's particle order (no spatial sorting)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  try {
+    if (*tri) return run_triaxial_cmd(tri_o, confining, max_strain, inertial, out_dir);
+    if (*iso) return run_isotropic_cmd(iso_o, pressure, save);
+    bs.sort_particles = !no_sort;
+    return run_bench_cmd(bs, law);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}

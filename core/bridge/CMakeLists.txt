@@ -1,0 +1,19 @@
+# Laplace-Young capillary bridge solver: plain C++20, Boost headers only (Math quadrature rules,
+# Odeint for the independent arc-length check).
+find_package(Boost 1.74 REQUIRED)
+
+add_library(pendular_bridge STATIC
+  state.cpp
+  validate.cpp
+  delta2.cpp
+  fast.cpp
+  reference.cpp
+  arclength.cpp
+  solve.cpp
+  branch.cpp
+  closed_forms.cpp
+)
+target_include_directories(pendular_bridge PUBLIC ${CMAKE_SOURCE_DIR}/core)
+target_link_libraries(pendular_bridge PUBLIC Boost::headers)
+target_compile_options(pendular_bridge PRIVATE ${PENDULAR_WARNINGS})
+target_compile_features(pendular_bridge PUBLIC cxx_std_20)

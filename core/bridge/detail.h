@@ -1,0 +1,62 @@
+// Internal helpers shared by the solvers (not part of the public API).
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+#include "bridge/state.h"
+
+namespace pendular::bridge::detail {
+
+// 1 - cos(x) without cancellation for small x.
+template <class T>
+T one_minus_cos(T x) {
+  const T s = std::sin(x / 2);
+  return 2 * s * s;
+}
+
+// Volume of a spherical cap of unit radius and half-angle x: pi/3 (1-cos x)^2 (2 + cos x).
+template <class T>
+T cap_volume(T x) {
+  const T omc = one_minus_cos(x);
+  return std::numbers::pi_v<T> / 3 * omc * omc * (3 - omc);
+}
+
+// Fills the derived outputs from the profile integrals (Eqs. 7, 8, 11, 12, 21, 23).
+// zf: axial length; vp = pi int zeta^2 dz; s = 2 pi int zeta sqrt(1+zeta'^2) dz; prr, pzz of Eq. 21.
+template <class T>
+void fill_state(BridgeState& b, T r, T theta, T ustar, T d1, T d2, T c, T zf, T vp, T s, T prr,
+                T pzz, T neck) {
+  const T pi = std::numbers::pi_v<T>;
+  const T omc1 = one_minus_cos(d1), omc2 = one_minus_cos(d2);
+  const T vstar = vp - cap_volume(d1) / (r * r * r) - cap_volume(d2);
+  const T dstar = zf - omc1 / r - omc2;
+  b.r = static_cast<double>(r);
+  b.theta_rad = static_cast<double>(theta);
+  b.ustar = static_cast<double>(ustar);
+  b.delta1_rad = static_cast<double>(d1);
+  b.delta2_rad = static_cast<double>(d2);
+  b.fstar = static_cast<double>(c);
+  b.zf = static_cast<double>(zf);
+  b.vstar = static_cast<double>(vstar);
+  b.dstar = static_cast<double>(dstar);
+  b.sstar = static_cast<double>(s);
+  b.pi_rr = static_cast<double>(prr);
+  b.pi_zz = static_cast<double>(pzz);
+  b.estar = static_cast<double>(ustar * vstar + s - 2 * pi * std::cos(theta) * (omc1 / (r * r) + omc2));
+  b.neck_radius = static_cast<double>(neck);
+  b.contact_radius1 = static_cast<double>(std::sin(d1) / r);
+  b.contact_radius2 = static_cast<double>(std::sin(d2));
+  b.cap_area1 = static_cast<double>(2 * pi * omc1 / (r * r));
+  b.cap_area2 = static_cast<double>(2 * pi * omc2);
+  b.physical = vstar > 0 && dstar >= 0;
+  b.status = Status::ok;
+}
+
+// Neck radius from Eq. (6) with zeta' = 0: zeta_n + (u*/2) zeta_n^2 = C (stable root form).
+template <class T>
+T neck_radius(T ustar, T c) {
+  return 2 * c / (1 + std::sqrt(1 + 2 * ustar * c));
+}
+
+}  // namespace pendular::bridge::detail
