@@ -29,3 +29,9 @@ run() { echo; echo "\$ pendular $*"; "$bin/pendular" "$@"; }
 run info
 run health
 run -o json info
+
+# Laplace–Young bridges (paper Section 2): r = 2, θ = 20°, u* = 100.
+run bridge solve --r 2 --theta 20 --ustar 100 --delta1 10
+run bridge rupture --r 2 --theta 20 --ustar 100
+run -o json bridge at --r1 0.0145mm --r2 0.029mm --suction 20kPa --theta 20 --distance 1um
+run bridge compare --r 1 --theta 10 --volume 1e-3 --distance 0.01

@@ -4,3 +4,10 @@ add_executable(daemon_tests daemon_test.cpp bridge_rpc_test.cpp)
 target_link_libraries(daemon_tests PRIVATE pendular_test_support pendular_proto GTest::gtest_main)
 target_compile_options(daemon_tests PRIVATE ${PENDULAR_WARNINGS})
 gtest_discover_tests(daemon_tests PROPERTIES TIMEOUT 120)
+
+# A client in another language: Python grpcio against the standard health service.
+# Debian's interpreter, which is the one that sees Debian's python3-grpcio.
+find_program(DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME python_health_check
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/health_check.py $<TARGET_FILE:pendulard>)
+set_tests_properties(python_health_check PROPERTIES TIMEOUT 60)
