@@ -5,6 +5,8 @@
 
 #include "commands_bridge.h"
 #include "commands_info.h"
+#include "commands_jobs.h"
+#include "commands_table.h"
 #include "context.h"
 
 namespace pendular::client {
@@ -28,6 +30,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       ->capture_default_str();
   add_info_commands(app, ctx, action);
   add_bridge_commands(app, ctx, action);
+  add_table_commands(app, ctx, action);
+  add_job_commands(app, ctx, action);
 
   // CLI11 parses argv-style arrays; it wants them reversed.
   std::vector<std::string> rev(args.rbegin(), args.rend());

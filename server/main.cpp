@@ -16,9 +16,13 @@
 
 #include "bridge_service.h"
 #include "daemon_lock.h"
+#include "experiment_service.h"
+#include "job_queue.h"
 #include "logging.h"
 #include "server_service.h"
 #include "store.h"
+#include "table_cache.h"
+#include "table_service.h"
 #include "version.h"
 
 namespace {
@@ -49,11 +53,25 @@ int main(int argc, char** argv) {
   std::string data_dir = default_data_dir();
   int workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::string log_level = "info";
+  int table_cache_mb = 1024;
+  pendular::server::ExperimentLimits limits;
   app.add_option("--listen", listen, "Address to serve on, host:port (port 0 picks a free one)")
       ->capture_default_str();
   app.add_option("--data-dir", data_dir, "Directory for the SQLite store, logs and lock")->capture_default_str();
   app.add_option("--workers", workers, "Experiment worker threads, 1 to 256")
       ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  app.add_option("--table-cache-mb", table_cache_mb, "Memory for built bridge tables, MiB (least recently used go first)")
+      ->check(CLI::Range(1, 1 << 20))
+      ->capture_default_str();
+  app.add_option("--max-particles", limits.max_particles, "Largest sample a job may ask for")
+      ->check(CLI::Range(50, 10000000))
+      ->capture_default_str();
+  app.add_option("--max-queued-jobs", limits.max_queued_jobs, "Most jobs waiting in the queue")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--max-series-rows", limits.max_series_rows, "Most time-series rows a job may record")
+      ->check(CLI::Range(10, 100000000))
       ->capture_default_str();
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")
       ->capture_default_str();
@@ -105,6 +123,11 @@ int main(int argc, char** argv) {
                                       workers, store->schema_version(), std::chrono::steady_clock::now()};
     pendular::server::ServerServiceImpl server_service(info);
     pendular::server::BridgeServiceImpl bridge_service;
+    const int build_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    pendular::server::TableCache table_cache(*store, static_cast<std::size_t>(table_cache_mb) << 20, build_threads);
+    pendular::server::TableServiceImpl table_service(table_cache, *store, data_dir);
+    pendular::server::JobQueue job_queue(*store, workers);
+    pendular::server::ExperimentServiceImpl experiment_service(*store, job_queue, limits);
 
     grpc::EnableDefaultHealthCheckService(true);
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -116,6 +139,8 @@ int main(int argc, char** argv) {
     builder.AddListeningPort(listen, grpc::InsecureServerCredentials(), &bound_port);
     builder.RegisterService(&server_service);
     builder.RegisterService(&bridge_service);
+    builder.RegisterService(&table_service);
+    builder.RegisterService(&experiment_service);
     std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
     if (!server || bound_port == 0) {
       spdlog::error("cannot listen on {}: address in use or not valid; pass another --listen", listen);
@@ -124,6 +149,7 @@ int main(int argc, char** argv) {
     const std::string bound = listen.substr(0, listen.rfind(':') + 1) + std::to_string(bound_port);
     server_service.set_listen(bound);
     const std::int64_t run_id = store->begin_run(pendular::kVersion, bound);
+    job_queue.start();
     server->GetHealthCheckService()->SetServingStatus(true);
     spdlog::info("pendulard {} ({}) serving on {} with {} worker(s), data in {}", pendular::kVersion,
                  pendular::kGitRevision, bound, workers, data_dir);
@@ -136,10 +162,13 @@ int main(int argc, char** argv) {
       spdlog::info("received {}, shutting down (in-flight calls get {} s)", sig == SIGTERM ? "SIGTERM" : "SIGINT",
                    kShutdownGrace.count());
       server->GetHealthCheckService()->SetServingStatus(false);
+      job_queue.request_stop();
       server->Shutdown(std::chrono::system_clock::now() + kShutdownGrace);
     });
     server->Wait();
     waiter.join();
+    // Running jobs are interrupted and queued again; the next start runs them.
+    job_queue.stop();
     store->end_run(run_id);
     store.reset();
     spdlog::info("pendulard stopped cleanly; store closed");

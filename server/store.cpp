@@ -11,7 +11,7 @@ namespace {
 // Numbered migrations. Entry i takes the schema from version i to i + 1.
 // Append only: a released migration is never edited, because databases in
 // the field have already run it.
-constexpr std::array<std::string_view, 2> kMigrations = {
+constexpr std::array<std::string_view, 4> kMigrations = {
     // 0 -> 1: key/value facts about the store itself.
     R"sql(
       CREATE TABLE meta (
@@ -29,6 +29,62 @@ constexpr std::array<std::string_view, 2> kMigrations = {
         started_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')),
         stopped_at TEXT,
         outcome    TEXT CHECK (outcome IN ('clean', 'crashed'))  -- NULL while running
+      );
+    )sql",
+    // 2 -> 3: built bridge tables, so a restart serves them without rebuilding.
+    R"sql(
+      CREATE TABLE bridge_tables (
+        id             TEXT PRIMARY KEY,      -- content hash of spec + solver + format version
+        spec           TEXT NOT NULL,         -- canonical spec text, for listing
+        format_version INTEGER NOT NULL,
+        solver_version TEXT NOT NULL,
+        nodes          INTEGER NOT NULL,
+        build_s        REAL NOT NULL,
+        max_rel_err    REAL NOT NULL,
+        created_at     TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')),
+        blob           BLOB NOT NULL
+      );
+    )sql",
+    // 3 -> 4: the durable experiment queue, campaigns and results.
+    R"sql(
+      CREATE TABLE campaigns (
+        id              TEXT PRIMARY KEY,
+        spec            BLOB NOT NULL,          -- serialised CampaignSpec
+        idempotency_key TEXT UNIQUE,
+        created_at      TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now'))
+      );
+      CREATE TABLE jobs (
+        seq             INTEGER PRIMARY KEY AUTOINCREMENT,  -- FIFO order
+        id              TEXT NOT NULL UNIQUE,
+        campaign_id     TEXT REFERENCES campaigns(id),
+        kind            TEXT NOT NULL,
+        spec            BLOB NOT NULL,          -- serialised ExperimentSpec
+        state           TEXT NOT NULL DEFAULT 'queued'
+                        CHECK (state IN ('queued', 'running', 'succeeded', 'failed', 'cancelled')),
+        priority        INTEGER NOT NULL DEFAULT 0,
+        attempts        INTEGER NOT NULL DEFAULT 0,
+        progress        REAL NOT NULL DEFAULT 0,
+        error           TEXT NOT NULL DEFAULT '',
+        idempotency_key TEXT UNIQUE,
+        theta_deg       REAL,                   -- campaign grid coordinates
+        suction_pa      REAL,
+        confining_pa    REAL,
+        seed            INTEGER,
+        created_at      TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')),
+        started_at      TEXT,
+        finished_at     TEXT
+      );
+      CREATE INDEX jobs_queue ON jobs(state, priority DESC, seq);
+      CREATE INDEX jobs_campaign ON jobs(campaign_id);
+      CREATE TABLE job_results (
+        job_id  TEXT PRIMARY KEY REFERENCES jobs(id) ON DELETE CASCADE,
+        summary BLOB NOT NULL                   -- serialised ResultSummary
+      );
+      CREATE TABLE job_series (
+        job_id TEXT NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
+        seq    INTEGER NOT NULL,
+        row    BLOB NOT NULL,                   -- serialised SeriesRow
+        PRIMARY KEY (job_id, seq)
       );
     )sql",
 };
@@ -161,6 +217,78 @@ int Store::reap_crashed_runs() {
 
 int Store::crashed_runs() const {
   return static_cast<int>(query_int("SELECT COUNT(*) FROM daemon_runs WHERE outcome = 'crashed'"));
+}
+
+void Store::put_table(const TableRow& row) {
+  Stmt st;
+  if (sqlite3_prepare_v2(db_,
+                         "INSERT OR REPLACE INTO bridge_tables(id, spec, format_version, solver_version, nodes, "
+                         "build_s, max_rel_err, blob) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                         -1, &st.s, nullptr) != SQLITE_OK)
+    throw StoreError(std::string("SQL prepare failed: ") + sqlite3_errmsg(db_));
+  sqlite3_bind_text(st.s, 1, row.id.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(st.s, 2, row.spec.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_int64(st.s, 3, row.format_version);
+  sqlite3_bind_text(st.s, 4, row.solver_version.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_int64(st.s, 5, row.nodes);
+  sqlite3_bind_double(st.s, 6, row.build_s);
+  sqlite3_bind_double(st.s, 7, row.max_rel_err);
+  sqlite3_bind_blob64(st.s, 8, row.blob.data(), row.blob.size(), SQLITE_TRANSIENT);
+  if (sqlite3_step(st.s) != SQLITE_DONE)
+    throw StoreError(std::string("cannot store bridge table: ") + sqlite3_errmsg(db_));
+}
+
+namespace {
+TableRow read_table_row(sqlite3_stmt* s, bool with_blob) {
+  auto text = [&](int i) {
+    const unsigned char* t = sqlite3_column_text(s, i);
+    return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
+  };
+  TableRow row;
+  row.id = text(0);
+  row.spec = text(1);
+  row.format_version = sqlite3_column_int64(s, 2);
+  row.solver_version = text(3);
+  row.nodes = sqlite3_column_int64(s, 4);
+  row.build_s = sqlite3_column_double(s, 5);
+  row.max_rel_err = sqlite3_column_double(s, 6);
+  row.created_at = text(7);
+  row.blob_bytes = sqlite3_column_int64(s, 8);
+  if (with_blob) {
+    const auto* b = static_cast<const std::uint8_t*>(sqlite3_column_blob(s, 9));
+    row.blob.assign(b, b + sqlite3_column_bytes(s, 9));
+  }
+  return row;
+}
+}  // namespace
+
+std::optional<TableRow> Store::get_table(const std::string& id) const {
+  Stmt st;
+  if (sqlite3_prepare_v2(db_,
+                         "SELECT id, spec, format_version, solver_version, nodes, build_s, max_rel_err, created_at, "
+                         "length(blob), blob FROM bridge_tables WHERE id = ?",
+                         -1, &st.s, nullptr) != SQLITE_OK)
+    throw StoreError(std::string("SQL prepare failed: ") + sqlite3_errmsg(db_));
+  sqlite3_bind_text(st.s, 1, id.c_str(), -1, SQLITE_TRANSIENT);
+  if (sqlite3_step(st.s) != SQLITE_ROW) return std::nullopt;
+  return read_table_row(st.s, true);
+}
+
+std::vector<TableRow> Store::list_tables() const {
+  Stmt st;
+  if (sqlite3_prepare_v2(db_,
+                         "SELECT id, spec, format_version, solver_version, nodes, build_s, max_rel_err, created_at, "
+                         "length(blob) FROM bridge_tables ORDER BY created_at, id",
+                         -1, &st.s, nullptr) != SQLITE_OK)
+    throw StoreError(std::string("SQL prepare failed: ") + sqlite3_errmsg(db_));
+  std::vector<TableRow> out;
+  while (sqlite3_step(st.s) == SQLITE_ROW) out.push_back(read_table_row(st.s, false));
+  return out;
+}
+
+void Store::corrupt_table_for_test(const std::string& id) {
+  exec("UPDATE bridge_tables SET blob = substr(blob, 1, length(blob) / 2) || x'00' || "
+       "substr(blob, length(blob) / 2 + 2) WHERE id = '" + id + "'");
 }
 
 }  // namespace pendular::server

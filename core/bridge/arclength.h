@@ -12,8 +12,9 @@
 
 namespace pendular::bridge {
 
-// Domain: validated inputs (radians), rel_tol in [1e-18, 1e-3]. Error ~ 10 rel_tol relative.
-// Cost: ~0.1-2 ms at rel_tol = 1e-13. Bounded at max_steps (0 = 200000) accepted steps.
+// Domain: validated inputs (radians), rel_tol in [1e-18, 1e-3]. Error: up to ~100 rel_tol relative
+// (bench: 6e-7 at 1e-8, 8e-11 at 1e-12); at 1e-15 it agrees with `fast` to ~1e-15 on typical
+// bridges. Cost: 0.2-0.5 ms. Bounded at max_steps (0 = 200000) accepted steps.
 BridgeState solve_arclength(double r, double theta_rad, double ustar, double delta1_rad,
                             double rel_tol, long long max_steps = 0);
 

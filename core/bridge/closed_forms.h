@@ -12,6 +12,7 @@ namespace pendular::bridge {
 // Pitois et al. (paper Eq. 13): F* = cos(theta) (1 - 1/sqrt(1 + 2V*/(pi d*^2))), cylindrical
 // (flat) profile, monosized spheres. Validity: r = 1, small volumes (V* <~ 1e-2), verified at
 // theta = 10deg. Domain: theta_deg in [0, 90), vstar > 0, dstar >= 0 (d* = 0 gives cos(theta)).
+// Error (of the evaluation, not of the model): a few ulp. Same for the other two models.
 double pitois_fstar(double theta_deg, double vstar, double dstar) noexcept;
 
 // Richefeu et al. (paper Eq. 14): F* = cos(theta)/sqrt(r) exp(-r d* / (0.9 sqrt(V*(1+r)/2))).

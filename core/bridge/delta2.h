@@ -37,9 +37,10 @@ struct Delta2Roots {
 // Error: roots to ~1 ulp of the residual / |G'| (ill-conditioned only where G' -> 0).
 Delta2Roots delta2_roots(double theta_rad, double ustar, double c) noexcept;
 
-// The physical delta2 (in (0, pi/2 - theta]) by safeguarded Newton on the monotone branch.
+// The physical delta2 (in (0, pi/2 - theta]): closed form from the quadratic in sin^2(delta2)
+// (see delta2.cpp), polished by safeguarded Newton on the monotone branch (<= 100 steps, bracket kept).
 // Returns a negative value if C > G(pi/2 - theta) beyond rounding (no physical root).
-// Domain as delta2_roots. Error: relative ~4 ulp except near delta2 = pi/2 with theta = 0,
+// Domain as delta2_roots. Error: relative ~10 ulp except near delta2 = pi/2 with theta = 0,
 // where G'(delta2) -> 0 and the error is ~sqrt(ulp(C)) (inherent conditioning).
 double delta2_physical(double theta_rad, double ustar, double c) noexcept;
 

@@ -15,7 +15,7 @@
 namespace pendular::bridge {
 
 // Domain: validated inputs (radians), dz > 0, stop_factor >= 1, max_steps (0 = 20/dz + 10).
-// Cost: z_f / dz steps (~3 ns each). Status step_limit / diverged instead of hanging or NaN.
+// Cost: z_f / dz steps (a few ns each). Status step_limit / diverged instead of hanging or NaN.
 BridgeState solve_reference(double r, double theta_rad, double ustar, double delta1_rad, double dz,
                             double stop_factor, long long max_steps);
 

@@ -53,13 +53,9 @@ std::vector<ProfilePoint> profile(double r, double theta_deg, double ustar, doub
   const double theta = b.theta_rad, d1 = b.delta1_rad, d2 = b.delta2_rad, c = b.fstar;
   const double a0 = d1 + theta - std::numbers::pi / 2, af = std::numbers::pi / 2 - d2 - theta;
   pts.reserve(static_cast<std::size_t>(n));
-  double z = 0, a_prev = a0;
   for (int i = 0; i < n; ++i) {
     const double a = (i == n - 1) ? af : a0 + (af - a0) * i / (n - 1);
-    // z accumulated piecewise: z(a) = z(a_prev) + int_{a_prev}^{a} dz/dalpha.
-    if (i > 0)
-      z = fast_axial_position(r, theta, ustar, d1, d2, a, rel_tol);
-    a_prev = a;
+    const double z = (i == 0) ? 0.0 : fast_axial_position(r, theta, ustar, d1, d2, a, rel_tol);
     const double w = std::cos(a);
     ProfilePoint p;
     p.alpha_rad = a;
@@ -68,7 +64,6 @@ std::vector<ProfilePoint> profile(double r, double theta_deg, double ustar, doub
     p.z = z;
     pts.push_back(p);
   }
-  (void)a_prev;
   return pts;
 }
 

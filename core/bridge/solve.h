@@ -11,10 +11,11 @@ namespace pendular::bridge {
 // invalid input returns status invalid_input with `field`/`message` set (never throws, never NaN).
 // Method::fast (default): relative error <= 1e-10 on every output over r in [1, 20],
 //   u* in [0, 2e4], theta in [0, 89] (absolute 1e-14 on d* and V* near zero), measured against
-//   Method::arclength in tests and bridge_bench.
+//   Method::arclength in tests and bridge_bench (observed <= 5e-13; ~1.6e-9 at the far corners of
+//   the validated domain, r = 1000 with u* = 1e5). ~0.4 us median.
 // Method::reference: the paper's scheme, first order in dz; faithful including its failure modes
 //   (e.g. stopping after one step on very steep profiles, which yields V* < 0).
-// Method::arclength: independent check, ~1e-13 relative at rel_tol = 1e-13, ~ms per bridge.
+// Method::arclength: independent check; max error ~100 rel_tol (8e-11 at rel_tol 1e-12), ~0.3 ms.
 BridgeState solve(double r, double theta_deg, double ustar, double delta1_deg,
                   const SolveOptions& opts = {});
 

@@ -59,7 +59,7 @@ std::optional<InputError> validate_n(long long n) {
 std::optional<InputError> validate_options(const SolveOptions& o) {
   if (o.method != Method::fast && o.method != Method::reference && o.method != Method::arclength)
     return InputError{"method", "method must be one of fast, reference, arclength"};
-  if (!std::isfinite(o.dz) || o.dz < 1e-9 || o.dz > 1e-1) return err("dz", "[1e-9, 0.1]", o.dz);
+  if (!std::isfinite(o.dz) || o.dz < 1e-8 || o.dz > 1e-1) return err("dz", "[1e-8, 0.1]", o.dz);
   if (!std::isfinite(o.stop_factor) || o.stop_factor < 1.0 || o.stop_factor > 1.1)
     return err("stop_factor", "[1, 1.1]", o.stop_factor);
   if (!std::isfinite(o.rel_tol) || o.rel_tol < 1e-18 || o.rel_tol > 1e-3)

@@ -24,7 +24,7 @@ std::optional<InputError> validate_dstar(double dstar);
 std::optional<InputError> validate_vstar(double vstar);
 // Sweep size n in [2, 100000].
 std::optional<InputError> validate_n(long long n);
-// Options: dz in [1e-9, 1e-1], stop_factor in [1, 1.1], rel_tol in [1e-18, 1e-3], max_steps >= 0.
+// Options: dz in [1e-8, 1e-1] (reference cost ~ z_f / dz steps, <= 2e9), stop_factor in [1, 1.1], rel_tol in [1e-18, 1e-3], max_steps >= 0.
 std::optional<InputError> validate_options(const SolveOptions& opts);
 
 // Combined checks in the order the fields appear in the call.

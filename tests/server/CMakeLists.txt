@@ -2,3 +2,8 @@ add_executable(store_tests store_test.cpp)
 target_link_libraries(store_tests PRIVATE pendular_store SQLite::SQLite3 GTest::gtest_main)
 target_compile_options(store_tests PRIVATE ${PENDULAR_WARNINGS})
 gtest_discover_tests(store_tests)
+
+add_executable(table_cache_tests table_cache_test.cpp)
+target_link_libraries(table_cache_tests PRIVATE pendular_services GTest::gtest_main)
+target_compile_options(table_cache_tests PRIVATE ${PENDULAR_WARNINGS})
+gtest_discover_tests(table_cache_tests PROPERTIES TIMEOUT 300)

@@ -69,6 +69,7 @@ TEST_F(StoreTest, MigratesFromEachOlderVersion) {
     auto store = Store::open(path_);
     EXPECT_EQ(store->schema_version(), Store::latest_schema_version()) << "from version " << from;
     EXPECT_TRUE(table_exists("daemon_runs")) << "from version " << from;
+    EXPECT_TRUE(table_exists("bridge_tables")) << "from version " << from;
     // Rows written by the older schema survive the upgrade.
     if (from >= 1) {
       EXPECT_EQ(raw_int("SELECT COUNT(*) FROM meta WHERE key='created_at'"), 1);
@@ -119,6 +120,36 @@ TEST_F(StoreTest, CleanCloseLeavesNoWalToReplay) {
   std::error_code ec;
   auto size = std::filesystem::file_size(path_ + "-wal", ec);
   EXPECT_TRUE(ec || size == 0) << "WAL holds " << size << " bytes after a clean close";
+}
+
+TEST_F(StoreTest, BridgeTableRowsRoundTripAndReplace) {
+  auto s = Store::open(path_);
+  pendular::server::TableRow row;
+  row.id = "00ff00ff00ff00ff";
+  row.spec = "theta_deg=20";
+  row.format_version = 1;
+  row.solver_version = "v";
+  row.nodes = 42;
+  row.build_s = 1.5;
+  row.max_rel_err = 3e-5;
+  row.blob = {0, 1, 2, 255, 0, 7};
+  s->put_table(row);
+  auto got = s->get_table(row.id);
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->blob, row.blob);
+  EXPECT_EQ(got->nodes, 42);
+  EXPECT_DOUBLE_EQ(got->max_rel_err, 3e-5);
+  EXPECT_EQ(got->blob_bytes, 6);
+  row.nodes = 43;
+  s->put_table(row);
+  auto list = s->list_tables();
+  ASSERT_EQ(list.size(), 1u);
+  EXPECT_EQ(list[0].nodes, 43);
+  EXPECT_TRUE(list[0].blob.empty()) << "listing does not load blobs";
+  EXPECT_FALSE(s->get_table("missing"));
+  s->corrupt_table_for_test(row.id);
+  EXPECT_NE(s->get_table(row.id)->blob, row.blob);
+  EXPECT_EQ(s->get_table(row.id)->blob.size(), row.blob.size());
 }
 
 }  // namespace

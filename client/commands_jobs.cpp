@@ -1,0 +1,444 @@
+#include "commands_jobs.h"
+
+#include <google/protobuf/util/json_util.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "pendular/v1/experiments.grpc.pb.h"
+#include "plot.h"
+#include "units.h"
+
+namespace pendular::client {
+
+namespace v1 = pendular::v1;
+
+namespace {
+
+std::unique_ptr<v1::ExperimentService::Stub> stub(const Connection& conn) {
+  return v1::ExperimentService::NewStub(conn.channel);
+}
+
+v1::JobStatus status_of(const v1::Job& j) {
+  v1::JobStatus s;
+  s.set_id(j.id());
+  s.set_state(j.state());
+  s.set_attempts(j.attempts());
+  s.set_progress(j.progress());
+  s.set_error(j.error());
+  return s;
+}
+
+// A fresh key per CLI invocation: the CLI's own retries reuse it, so a submit
+// that reached the daemon but lost its answer never makes a second job.
+std::string new_idempotency_key() {
+  std::random_device rd;
+  std::ostringstream s;
+  s << std::hex << rd() << rd() << rd() << rd();
+  return s.str();
+}
+
+// Calls `f` until it is not UNAVAILABLE, at most three times.
+template <typename F>
+grpc::Status with_retries(const Connection& conn, F f) {
+  grpc::Status st;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    auto c = conn.context();
+    st = f(c.get());
+    if (st.error_code() != grpc::StatusCode::UNAVAILABLE) return st;
+    std::this_thread::sleep_for(std::chrono::milliseconds(300 * (attempt + 1)));
+  }
+  return st;
+}
+
+// Flags common to submit commands; unset ones leave the spec (or its defaults) alone.
+struct SpecFlags {
+  std::string file;
+  std::optional<int> particles, threads;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::string> pressure, confining, suction;
+  std::optional<double> max_strain, inertial_number, theta, friction, compaction_friction, record_interval;
+  std::optional<std::string> menisci;
+  std::string key;
+  int priority = 0;
+
+  void add(CLI::App* c, bool triaxial, bool isotropic) {
+    c->add_option("-f,--file", file, "Spec as JSON (protobuf JSON mapping of pendular.v1.ExperimentSpec); flags override it");
+    c->add_option("--particles", particles, "Number of spheres (default 2000)");
+    c->add_option("--seed", seed, "RNG seed of the sample (default 1)");
+    c->add_option("--threads", threads, "OpenMP threads for this job (default 1)");
+    c->add_option("--friction", friction, "Contact friction angle φ in degrees (default 30)");
+    c->add_option("--compaction-friction", compaction_friction, "Contact friction during compaction, degrees (default 30)");
+    c->add_option("--theta", theta, "Contact angle θ in degrees");
+    c->add_option("--menisci", menisci, "dry (default), contacts_only, contacts_then_stretched or all_admissible");
+    if (triaxial) {
+      c->add_option("--confining", confining, "Confining stress σ3 with unit, e.g. 20kPa (default 20kPa)");
+      c->add_option("--max-strain", max_strain, "Largest axial strain (default 0.2)");
+      c->add_option("--inertial-number", inertial_number, "Target inertial number, sets the loading rate (default 1e-3)");
+      c->add_option("--record-interval", record_interval, "Axial strain between records (default 0.001)");
+      c->add_option("--suction", suction, "Suction u_c with unit, e.g. 20kPa");
+    }
+    if (isotropic) c->add_option("--pressure", pressure, "Mean stress p with unit, e.g. 10kPa (default 10kPa)");
+    c->add_option("--key", key, "Idempotency key: a resubmit with the same key returns the same job");
+    c->add_option("--priority", priority, "Higher runs first; FIFO within a priority")->capture_default_str();
+  }
+
+  v1::ExperimentSpec spec() const {
+    v1::ExperimentSpec s;
+    if (!file.empty()) {
+      std::ifstream in(file);
+      if (!in) throw units::UnitError("-f " + file + " cannot be read");
+      std::stringstream text;
+      text << in.rdbuf();
+      auto st = google::protobuf::util::JsonStringToMessage(text.str(), &s);
+      if (!st.ok()) throw units::UnitError("-f " + file + " is not a valid spec: " + std::string(st.message()));
+    }
+    if (particles) s.mutable_scene()->set_particles(*particles);
+    if (seed) s.mutable_scene()->set_seed(*seed);
+    if (threads) s.set_threads(*threads);
+    if (friction) s.mutable_scene()->mutable_material()->set_friction_deg(*friction);
+    if (compaction_friction) s.mutable_preparation()->set_compaction_friction_deg(*compaction_friction);
+    if (theta) s.mutable_fluid()->set_theta_deg(*theta);
+    if (menisci) s.mutable_fluid()->set_menisci(*menisci);
+    if (suction) s.mutable_fluid()->set_suction_pa(units::parse_pressure_pa(*suction, "--suction"));
+    return s;
+  }
+  void triaxial_into(v1::ExperimentSpec& s) const {
+    auto* t = s.mutable_triaxial();
+    if (confining) t->set_confining_pa(units::parse_pressure_pa(*confining, "--confining"));
+    if (max_strain) t->set_max_axial_strain(*max_strain);
+    if (inertial_number) t->set_inertial_number(*inertial_number);
+    if (record_interval) s.mutable_outputs()->set_record_strain_interval(*record_interval);
+  }
+};
+
+int submit(Context& ctx, const v1::ExperimentSpec& spec, const SpecFlags& f) {
+  v1::SubmitExperimentRequest req;
+  *req.mutable_spec() = spec;
+  req.set_idempotency_key(f.key.empty() ? new_idempotency_key() : f.key);
+  req.set_priority(f.priority);
+  auto conn = ctx.connection();
+  v1::SubmitExperimentResponse resp;
+  check(with_retries(conn, [&](grpc::ClientContext* c) { return stub(conn)->SubmitExperiment(c, req, &resp); }), conn);
+  print_message(resp, ctx.format(), *ctx.out);
+  return kOk;
+}
+
+std::vector<v1::SeriesRow> fetch_series(const Connection& conn, const std::string& id, v1::ResultSummary* summary) {
+  std::vector<v1::SeriesRow> rows;
+  std::string token;
+  do {
+    v1::GetResultsRequest req;
+    req.set_id(id);
+    req.set_page_token(token);
+    v1::GetResultsResponse resp;
+    auto c = conn.context();
+    check(stub(conn)->GetResults(c.get(), req, &resp), conn);
+    if (summary) *summary = resp.summary();
+    rows.insert(rows.end(), resp.series().begin(), resp.series().end());
+    token = resp.next_page_token();
+  } while (!token.empty());
+  return rows;
+}
+
+std::string bar(double f, int width) {
+  const int n = static_cast<int>(std::round(std::clamp(f, 0.0, 1.0) * width));
+  return "[" + std::string(static_cast<std::size_t>(n), '#') + std::string(static_cast<std::size_t>(width - n), '.') + "]";
+}
+
+std::string duration(double s) {
+  if (s < 0) return "?";
+  char buf[32];
+  if (s < 90) std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else std::snprintf(buf, sizeof buf, "%.0f min %02.0f s", std::floor(s / 60), std::fmod(s, 60));
+  return buf;
+}
+
+}  // namespace
+
+void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action) {
+  auto* submit_cmd = app.add_subcommand("submit", "Queue an experiment or a campaign on the daemon");
+  submit_cmd->require_subcommand(1);
+
+  {
+    auto* c = submit_cmd->add_subcommand("triaxial", "Triaxial compression at constant σ3 (and suction)");
+    auto f = std::make_shared<SpecFlags>();
+    f->add(c, true, false);
+    c->callback([&ctx, &action, f] {
+      action = [&ctx, f] {
+        auto s = f->spec();
+        f->triaxial_into(s);
+        return submit(ctx, s, *f);
+      };
+    });
+  }
+  {
+    auto* c = submit_cmd->add_subcommand("isotropic", "Isotropic compaction to a mean stress");
+    auto f = std::make_shared<SpecFlags>();
+    f->add(c, false, true);
+    c->callback([&ctx, &action, f] {
+      action = [&ctx, f] {
+        auto s = f->spec();
+        auto* iso = s.mutable_isotropic();
+        if (f->pressure) iso->set_pressure_pa(units::parse_pressure_pa(*f->pressure, "--pressure"));
+        return submit(ctx, s, *f);
+      };
+    });
+  }
+  {
+    auto* c = submit_cmd->add_subcommand("swcc", "Suction path at fixed p: the soil–water characteristic curve");
+    auto f = std::make_shared<SpecFlags>();
+    auto suctions = std::make_shared<std::string>();
+    f->add(c, false, true);
+    c->add_option("--suctions", *suctions, "Suctions with unit, e.g. 1kPa,2kPa,5kPa");
+    c->callback([&ctx, &action, f, suctions] {
+      action = [&ctx, f, suctions] {
+        auto s = f->spec();
+        auto* w = s.mutable_swcc();
+        if (f->pressure) w->set_pressure_pa(units::parse_pressure_pa(*f->pressure, "--pressure"));
+        if (!suctions->empty())
+          for (double p : units::parse_pressure_list_pa(*suctions, "--suctions")) w->add_suctions_pa(p);
+        return submit(ctx, s, *f);
+      };
+    });
+  }
+  {
+    auto* c = submit_cmd->add_subcommand("campaign", "A θ × suction × σ3 × seed grid of triaxial compressions");
+    auto f = std::make_shared<SpecFlags>();
+    auto thetas = std::make_shared<std::string>(), suctions = std::make_shared<std::string>(),
+         confinings = std::make_shared<std::string>("10kPa,20kPa"), seeds = std::make_shared<std::string>();
+    f->add(c, true, false);
+    c->remove_option(c->get_option("--theta"));
+    c->remove_option(c->get_option("--suction"));
+    c->remove_option(c->get_option("--confining"));
+    c->remove_option(c->get_option("--seed"));
+    c->add_option("--theta", *thetas, "Contact angles in degrees, e.g. 0,20,40,60");
+    c->add_option("--suction", *suctions, "Suctions with unit, e.g. 20kPa,300kPa");
+    c->add_option("--confining", *confinings, "Confining stresses σ3 with unit")->capture_default_str();
+    c->add_option("--seeds", *seeds, "Sample seeds, e.g. 1,2 (default 1)");
+    c->callback([&ctx, &action, f, thetas, suctions, confinings, seeds] {
+      action = [&ctx, f, thetas, suctions, confinings, seeds] {
+        v1::SubmitCampaignRequest req;
+        auto* camp = req.mutable_campaign();
+        auto base = f->spec();
+        f->triaxial_into(base);
+        *camp->mutable_base() = base;
+        if (!thetas->empty())
+          for (double t : units::parse_number_list(*thetas, "--theta")) camp->add_theta_deg(t);
+        if (!suctions->empty())
+          for (double p : units::parse_pressure_list_pa(*suctions, "--suction")) camp->add_suctions_pa(p);
+        for (double p : units::parse_pressure_list_pa(*confinings, "--confining")) camp->add_confining_pa(p);
+        if (!seeds->empty())
+          for (double s : units::parse_number_list(*seeds, "--seeds")) {
+            if (s < 1 || s != std::floor(s)) throw units::UnitError("--seeds must be positive integers");
+            camp->add_seeds(static_cast<std::uint64_t>(s));
+          }
+        req.set_idempotency_key(f->key.empty() ? new_idempotency_key() : f->key);
+        req.set_priority(f->priority);
+        auto conn = ctx.connection();
+        v1::SubmitCampaignResponse resp;
+        check(with_retries(conn, [&](grpc::ClientContext* cc) { return stub(conn)->SubmitCampaign(cc, req, &resp); }),
+              conn);
+        print_message(resp, ctx.format(), *ctx.out);
+        return int{kOk};
+      };
+    });
+  }
+
+  // jobs
+  {
+    auto* c = app.add_subcommand("jobs", "List jobs: id, state, attempts, progress, error");
+    auto state = std::make_shared<std::string>(), campaign = std::make_shared<std::string>();
+    auto limit = std::make_shared<int>(1000);
+    c->add_option("--state", *state, "Only jobs in this state")
+        ->check(CLI::IsMember({"queued", "running", "succeeded", "failed", "cancelled"}));
+    c->add_option("--campaign", *campaign, "Only jobs of this campaign");
+    c->add_option("--limit", *limit, "Most jobs to list")->capture_default_str()->check(CLI::PositiveNumber);
+    c->callback([&ctx, &action, state, campaign, limit] {
+      action = [&ctx, state, campaign, limit] {
+        auto conn = ctx.connection();
+        std::vector<v1::JobStatus> all;
+        std::string token;
+        do {
+          v1::ListJobsRequest req;
+          req.set_state(*state);
+          req.set_campaign_id(*campaign);
+          req.set_page_size(std::min(*limit - static_cast<int>(all.size()), 1000));
+          req.set_page_token(token);
+          v1::ListJobsResponse resp;
+          auto cc = conn.context();
+          check(stub(conn)->ListJobs(cc.get(), req, &resp), conn);
+          for (const auto& j : resp.jobs()) all.push_back(status_of(j));
+          token = resp.next_page_token();
+        } while (!token.empty() && static_cast<int>(all.size()) < *limit);
+        std::vector<const google::protobuf::Message*> rows;
+        for (const auto& s : all) rows.push_back(&s);
+        print_rows(rows, ctx.format(), *ctx.out);
+        return int{kOk};
+      };
+    });
+  }
+
+  // status
+  {
+    auto* c = app.add_subcommand("status", "One job: id, state, attempts, progress, error");
+    auto id = std::make_shared<std::string>();
+    c->add_option("ID", *id, "Job id")->required();
+    c->callback([&ctx, &action, id] {
+      action = [&ctx, id] {
+        auto conn = ctx.connection();
+        v1::GetJobRequest req;
+        req.set_id(*id);
+        v1::Job job;
+        auto cc = conn.context();
+        check(stub(conn)->GetJob(cc.get(), req, &job), conn);
+        print_message(status_of(job), ctx.format(), *ctx.out);
+        return int{kOk};
+      };
+    });
+  }
+
+  // watch
+  {
+    auto* c = app.add_subcommand("watch", "Follow a job live: a progress bar with phase, strain, stresses and ETA");
+    auto id = std::make_shared<std::string>();
+    c->add_option("ID", *id, "Job id")->required();
+    c->callback([&ctx, &action, id] {
+      action = [&ctx, id] {
+        auto conn = ctx.connection();
+        grpc::ClientContext cc;  // no deadline: a watch lasts as long as the job
+        v1::WatchJobRequest req;
+        req.set_id(*id);
+        auto reader = stub(conn)->WatchJob(&cc, req);
+        v1::JobProgress p;
+        std::string state;
+        const bool tty = ::isatty(1);
+        const bool json = ctx.format() == Format::json;
+        while (reader->Read(&p)) {
+          state = p.state();
+          if (json) {
+            *ctx.out << to_json(p) << "\n" << std::flush;
+            continue;
+          }
+          char line[256];
+          std::snprintf(line, sizeof line, "%s %5.1f %%  %-9s %-13s εa %.4f  p %.2f kPa  q %.2f kPa  ETA %s",
+                        bar(p.fraction(), 30).c_str(), p.fraction() * 100, p.state().c_str(), p.phase().c_str(),
+                        p.strain(), p.p_pa() / 1e3, p.q_pa() / 1e3, duration(p.eta_s()).c_str());
+          *ctx.out << (tty ? "\r" : "") << line << (tty ? "\033[K" : "\n") << std::flush;
+        }
+        if (tty && !json) *ctx.out << "\n";
+        check(reader->Finish(), conn);
+        if (state != "succeeded") throw CliError(kFailure, "job " + *id + " ended " + state);
+        return int{kOk};
+      };
+    });
+  }
+
+  // cancel
+  {
+    auto* c = app.add_subcommand("cancel", "Cancel a queued or running job");
+    auto id = std::make_shared<std::string>();
+    c->add_option("ID", *id, "Job id")->required();
+    c->callback([&ctx, &action, id] {
+      action = [&ctx, id] {
+        auto conn = ctx.connection();
+        v1::CancelJobRequest req;
+        req.set_id(*id);
+        v1::Job job;
+        auto cc = conn.context();
+        check(stub(conn)->CancelJob(cc.get(), req, &job), conn);
+        print_message(status_of(job), ctx.format(), *ctx.out);
+        return int{kOk};
+      };
+    });
+  }
+
+  // results
+  {
+    auto* c = app.add_subcommand("results", "A finished job's summary and time series (-o json: both; -o csv: the series)");
+    auto id = std::make_shared<std::string>();
+    c->add_option("ID", *id, "Job id")->required();
+    c->callback([&ctx, &action, id] {
+      action = [&ctx, id] {
+        auto conn = ctx.connection();
+        v1::ResultSummary summary;
+        auto series = fetch_series(conn, *id, &summary);
+        if (ctx.format() == Format::json) {
+          *ctx.out << "{\"summary\": " << to_json(summary) << ", \"series\": [";
+          for (std::size_t i = 0; i < series.size(); ++i) *ctx.out << (i ? "," : "") << to_json(series[i]);
+          *ctx.out << "]}\n";
+        } else if (ctx.format() == Format::csv) {
+          std::vector<const google::protobuf::Message*> rows;
+          for (const auto& r : series) rows.push_back(&r);
+          print_rows(rows, Format::csv, *ctx.out);
+        } else {
+          print_message(summary, Format::table, *ctx.out);
+          *ctx.out << "(" << series.size() << " time-series rows: -o csv or -o json prints them)\n";
+        }
+        return int{kOk};
+      };
+    });
+  }
+
+  // summary
+  {
+    auto* c = app.add_subcommand("summary", "A campaign's Mohr–Coulomb cohesion c, friction angle φ and Sr by θ and suction");
+    auto id = std::make_shared<std::string>();
+    c->add_option("CAMPAIGN", *id, "Campaign id")->required();
+    c->callback([&ctx, &action, id] {
+      action = [&ctx, id] {
+        auto conn = ctx.connection();
+        v1::GetCampaignSummaryRequest req;
+        req.set_campaign_id(*id);
+        v1::CampaignSummary s;
+        auto cc = conn.context();
+        check(stub(conn)->GetCampaignSummary(cc.get(), req, &s), conn);
+        if (ctx.format() == Format::json) {
+          print_message(s, ctx.format(), *ctx.out);
+        } else {
+          std::vector<const google::protobuf::Message*> rows;
+          for (const auto& r : s.rows()) rows.push_back(&r);
+          print_rows(rows, ctx.format(), *ctx.out);
+          if (ctx.format() == Format::table)
+            *ctx.out << s.jobs_succeeded() << " of " << s.jobs_total() << " jobs succeeded\n";
+        }
+        return int{kOk};
+      };
+    });
+  }
+
+  // plot
+  {
+    auto* c = app.add_subcommand("plot", "Plot a job (q–εa, εv–εa) or a campaign (c and φ against θ) with gnuplot");
+    auto id = std::make_shared<std::string>(), out = std::make_shared<std::string>();
+    c->add_option("ID", *id, "Job id (j-…) or campaign id (c-…)")->required();
+    c->add_option("--out", *out, "Output file, .png or .svg")->required();
+    c->callback([&ctx, &action, id, out] {
+      action = [&ctx, id, out] {
+        auto conn = ctx.connection();
+        if (id->rfind("c-", 0) == 0) {
+          v1::GetCampaignSummaryRequest req;
+          req.set_campaign_id(*id);
+          v1::CampaignSummary s;
+          auto cc = conn.context();
+          check(stub(conn)->GetCampaignSummary(cc.get(), req, &s), conn);
+          plot_campaign(s, *out);
+        } else {
+          auto series = fetch_series(conn, *id, nullptr);
+          plot_job(*id, series, *out);
+        }
+        *ctx.out << *out << "\n";
+        return int{kOk};
+      };
+    });
+  }
+}
+
+}  // namespace pendular::client

@@ -1,0 +1,260 @@
+#include "job_queue.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+
+#include "experiments/isotropic.h"
+#include "experiments/observer.h"
+#include "experiments/triaxial.h"
+
+namespace pendular::server {
+
+namespace v1 = pendular::v1;
+namespace ex = pendular::experiments;
+
+namespace {
+
+// Share of a triaxial job's wall time spent preparing the sample: a rough
+// split, used only to turn phase fractions into one job fraction for ETAs.
+constexpr double kPreparationShare = 0.3;
+// The store hears about progress at most this often; watchers hear every update.
+constexpr auto kPersistInterval = std::chrono::seconds(2);
+
+}  // namespace
+
+// Bridges core's observer to the queue: progress out, cancellation in.
+class JobObserver final : public ex::Observer {
+ public:
+  JobObserver(Store& store, std::string id, bool triaxial, std::function<bool()> should_stop,
+              std::function<void(const v1::JobProgress&)> publish)
+      : store_(store), id_(std::move(id)), triaxial_(triaxial), should_stop_(std::move(should_stop)),
+        publish_(std::move(publish)) {}
+
+  void on_progress(const ex::Progress& p) override {
+    double f = p.fraction;
+    if (triaxial_) f = p.phase == "loading" ? kPreparationShare + (1 - kPreparationShare) * p.fraction
+                                             : kPreparationShare * p.fraction;
+    f = std::clamp(f, last_fraction_, 1.0);  // never runs backwards
+    last_fraction_ = f;
+    v1::JobProgress out;
+    out.set_id(id_);
+    out.set_state("running");
+    out.set_phase(std::string(p.phase));
+    out.set_step(p.step);
+    out.set_fraction(f);
+    out.set_strain(p.strain);
+    out.set_p_pa(p.p_pa);
+    out.set_q_pa(p.q_pa);
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    out.set_eta_s(f > 0.01 ? elapsed * (1 - f) / f : -1);
+    publish_(out);
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_persist_ >= kPersistInterval) {
+      last_persist_ = now;
+      store_.set_progress(id_, f);
+    }
+  }
+  bool cancel_requested() override { return should_stop_(); }
+
+ private:
+  Store& store_;
+  std::string id_;
+  bool triaxial_;
+  std::function<bool()> should_stop_;
+  std::function<void(const v1::JobProgress&)> publish_;
+  double last_fraction_ = 0;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_persist_ = t0_;
+};
+
+JobQueue::JobQueue(Store& store, int workers) : store_(store), workers_(workers) {}
+
+JobQueue::~JobQueue() { stop(); }
+
+void JobQueue::start() {
+  if (int n = store_.requeue_running_jobs(); n > 0)
+    spdlog::warn("{} job(s) were running when the previous daemon stopped; they are queued again", n);
+  for (int i = 0; i < workers_; ++i) threads_.emplace_back([this] { worker_loop(); });
+}
+
+void JobQueue::stop() {
+  request_stop();
+  for (auto& t : threads_) t.join();
+  threads_.clear();
+}
+
+void JobQueue::request_stop() {
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  progress_cv_.notify_all();
+}
+
+void JobQueue::notify() { wake_.notify_one(); }
+
+bool JobQueue::cancel_running(const std::string& id) {
+  std::lock_guard<std::mutex> g(mu_);
+  if (!running_.count(id)) return false;
+  cancel_.insert(id);
+  return true;
+}
+
+void JobQueue::publish(const v1::JobProgress& p) {
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    auto& l = live_[p.id()];
+    l.progress = p;
+    ++l.version;
+  }
+  progress_cv_.notify_all();
+}
+
+void JobQueue::publish_end(const std::string& id, const std::string& state) {
+  v1::JobProgress p;
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    auto it = live_.find(id);
+    if (it != live_.end()) p = it->second.progress;
+  }
+  p.set_id(id);
+  p.set_state(state);
+  if (state == "succeeded") p.set_fraction(1);
+  p.set_eta_s(0);
+  publish(p);
+}
+
+bool JobQueue::wait_progress(const std::string& id, std::uint64_t seen, int timeout_ms, v1::JobProgress* out,
+                             std::uint64_t* version) {
+  std::unique_lock<std::mutex> lock(mu_);
+  const bool got = progress_cv_.wait_for(lock, std::chrono::milliseconds(timeout_ms), [&] {
+    auto it = live_.find(id);
+    return stopping_ || (it != live_.end() && it->second.version > seen);
+  });
+  auto it = live_.find(id);
+  if (!got || it == live_.end() || it->second.version <= seen) return false;
+  *out = it->second.progress;
+  *version = it->second.version;
+  return true;
+}
+
+void JobQueue::worker_loop() {
+  for (;;) {
+    std::optional<JobRow> job;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      for (;;) {
+        if (stopping_) return;
+        lock.unlock();
+        job = store_.claim_next_job();
+        lock.lock();
+        if (job) {
+          running_.insert(job->id);
+          break;
+        }
+        // Nothing queued: sleep until a submit, with a periodic look in case
+        // another process queued work in the same store.
+        wake_.wait_for(lock, std::chrono::seconds(5));
+      }
+    }
+    run_job(*job);
+    std::lock_guard<std::mutex> g(mu_);
+    running_.erase(job->id);
+    cancel_.erase(job->id);
+  }
+}
+
+void JobQueue::run_job(const JobRow& job) {
+  spdlog::info("job {} ({}) started, attempt {}", job.id, job.kind, job.attempts);
+  v1::ExperimentSpec spec;
+  if (!spec.ParseFromString(job.spec)) {
+    store_.end_job(job.id, JobState::failed, "stored spec cannot be read");
+    publish_end(job.id, "failed");
+    return;
+  }
+  bool shutdown_hit = false;
+  auto should_stop = [&] {
+    std::lock_guard<std::mutex> g(mu_);
+    shutdown_hit = stopping_;
+    return stopping_ || cancel_.count(job.id) > 0;
+  };
+  JobObserver obs(store_, job.id, job.kind == "triaxial", should_stop,
+                  [this](const v1::JobProgress& p) { publish(p); });
+  v1::ResultSummary summary;
+  std::vector<std::string> series;
+  bool cancelled = false;
+  try {
+    if (job.kind == "triaxial") {
+      auto r = ex::run_triaxial(to_triaxial(spec), obs);
+      cancelled = r.cancelled;
+      summary.set_particles(spec.scene().particles());
+      summary.set_porosity_initial(r.porosity_initial);
+      summary.set_peak_q_pa(r.summary.peak_q_pa);
+      summary.set_peak_p_pa(r.summary.peak_p_pa);
+      summary.set_phi_peak_deg(r.summary.phi_peak_deg);
+      summary.set_residual_q_pa(r.summary.residual_q_pa);
+      summary.set_steps(r.steps);
+      summary.set_wall_s(r.wall_s);
+      summary.set_particle_steps_per_s(r.particle_steps_per_s);
+      summary.set_contacts_per_particle(r.contacts_per_particle);
+      summary.set_porosity(r.preparation.porosity);
+      summary.set_p_pa(r.preparation.p_pa);
+      summary.set_coordination(r.contacts_per_particle);
+      for (const auto& rec : r.records) {
+        v1::SeriesRow row;
+        row.set_step(rec.step);
+        row.set_axial_strain(rec.axial_strain);
+        row.set_volumetric_strain(rec.volumetric_strain);
+        row.set_p_pa(rec.p_pa);
+        row.set_q_pa(rec.q_pa);
+        row.set_porosity(rec.porosity);
+        row.set_coordination(rec.coordination);
+        row.set_sigma_axial_pa(rec.sigma_axial_pa);
+        row.set_sigma_lateral_pa(0.5 * (rec.sigma_lateral_x_pa + rec.sigma_lateral_y_pa));
+        series.push_back(row.SerializeAsString());
+      }
+    } else if (job.kind == "isotropic") {
+      auto r = ex::run_isotropic(to_isotropic(spec), obs);
+      cancelled = r.cancelled;
+      summary.set_particles(spec.scene().particles());
+      summary.set_porosity(r.porosity);
+      summary.set_porosity_initial(r.porosity);
+      summary.set_p_pa(r.p_pa);
+      summary.set_coordination(r.coordination);
+      summary.set_contacts_per_particle(r.coordination);
+      summary.set_steps(r.steps);
+      summary.set_wall_s(r.wall_s);
+      if (r.wall_s > 0) summary.set_particle_steps_per_s(static_cast<double>(r.steps) * spec.scene().particles() / r.wall_s);
+      if (!r.converged && !r.cancelled) throw std::runtime_error("isotropic compaction did not converge");
+    } else {
+      throw std::runtime_error("unknown job kind '" + job.kind + "'");
+    }
+  } catch (const std::exception& e) {
+    spdlog::warn("job {} failed: {}", job.id, e.what());
+    store_.end_job(job.id, JobState::failed, e.what());
+    publish_end(job.id, "failed");
+    return;
+  }
+  if (cancelled) {
+    if (shutdown_hit) {
+      // Interrupted by a daemon stop, not by a user: run it again next start.
+      store_.end_job(job.id, JobState::queued, "");
+      spdlog::info("job {} interrupted by shutdown; queued again", job.id);
+    } else {
+      store_.end_job(job.id, JobState::cancelled, "cancelled by request");
+      publish_end(job.id, "cancelled");
+      spdlog::info("job {} cancelled", job.id);
+    }
+    return;
+  }
+  if (store_.complete_job(job.id, summary.SerializeAsString(), series)) {
+    spdlog::info("job {} succeeded: {} rows, {:.1f} s", job.id, series.size(), summary.wall_s());
+    publish_end(job.id, "succeeded");
+  }
+}
+
+}  // namespace pendular::server

@@ -1,0 +1,71 @@
+// The worker pool behind ExperimentService. Jobs live in the store; workers
+// claim them one at a time (highest priority, then oldest), run them through
+// core/experiments exactly as pendular-run does, and write results in one
+// transaction. Live progress is kept in memory for WatchJob.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "experiment_spec.h"
+#include "pendular/v1/experiments.pb.h"
+#include "store.h"
+
+namespace pendular::server {
+
+class JobQueue {
+ public:
+  JobQueue(Store& store, int workers);
+  ~JobQueue();
+  JobQueue(const JobQueue&) = delete;
+  JobQueue& operator=(const JobQueue&) = delete;
+
+  // Puts jobs a dead daemon left running back in the queue, then starts the workers.
+  void start();
+  // Stops the workers: running jobs are interrupted and go back to the queue,
+  // so the next start runs them again from the beginning.
+  void stop();
+  // Tells running jobs to stop, without waiting (stop() then joins quickly).
+  void request_stop();
+  // Wakes a worker: new jobs were queued.
+  void notify();
+  // Asks the worker running `id` to stop it; false when no worker runs it.
+  bool cancel_running(const std::string& id);
+
+  // Latest progress of a job and a version counter that grows with each
+  // update. Blocks until the version exceeds `seen` or `timeout_ms` passes;
+  // returns false on time-out.
+  bool wait_progress(const std::string& id, std::uint64_t seen, int timeout_ms, pendular::v1::JobProgress* out,
+                     std::uint64_t* version);
+  // Marks a job's live state ended (for watchers of jobs that end without running).
+  void publish_end(const std::string& id, const std::string& state);
+
+ private:
+  struct Live {
+    pendular::v1::JobProgress progress;
+    std::uint64_t version = 0;
+  };
+  void worker_loop();
+  void run_job(const JobRow& job);
+  void publish(const pendular::v1::JobProgress& p);
+
+  Store& store_;
+  const int workers_;
+  std::vector<std::thread> threads_;
+  std::mutex mu_;
+  std::condition_variable wake_;
+  std::condition_variable progress_cv_;
+  bool stopping_ = false;
+  std::set<std::string> cancel_;   // running jobs asked to stop
+  std::set<std::string> running_;
+  std::map<std::string, Live> live_;
+};
+
+}  // namespace pendular::server
