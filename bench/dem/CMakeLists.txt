@@ -1,0 +1,5 @@
+# DEM throughput benchmark (not a test): particle-steps per second on the peer-bench packings.
+add_executable(dem_bench dem_bench.cpp)
+target_link_libraries(dem_bench PRIVATE pendular_experiments)
+target_compile_options(dem_bench PRIVATE ${PENDULAR_WARNINGS})
+set_target_properties(dem_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

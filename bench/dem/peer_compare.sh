@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# Runs LAMMPS, LIGGGHTS and Pendular on the same peer-bench packings, same steps, in one run, and
+# prints a Markdown table of particle-steps per second (best and median of REPEATS) with ratios.
+#
+#   bench/dem/peer_compare.sh [-n "1000 5000 20000"] [-s STEPS] [-r REPEATS] [-b BUILD_DIR] [-p PEER_DIR]
+#
+# Needs: lmp and liggghts (Debian packages lammps, liggghts), mpirun for the 2-process peer runs,
+# and a build of pendular-run (default: <repo>/build-dem/bin/pendular-run).
+# Particle-steps/s = N * steps / (second "Loop time" of the deck; the first run of 200 is warm-up);
+# ours: pendular-run bench, also after 200 warm-up steps.
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+repo="$(cd "$here/../.." && pwd)"
+sizes="1000 5000 20000"
+steps=2000
+repeats=3
+build="$repo/build-dem"
+peer="$repo/../shared/peer-bench"
+while getopts "n:s:r:b:p:h" opt; do
+  case $opt in
+    n) sizes="$OPTARG" ;;
+    s) steps="$OPTARG" ;;
+    r) repeats="$OPTARG" ;;
+    b) build="$OPTARG" ;;
+    p) peer="$OPTARG" ;;
+    *) sed -n '2,12p' "$0"; exit 2 ;;
+  esac
+done
+run="$build/bin/pendular-run"
+[[ -x "$run" ]] || { echo "error: $run not built" >&2; exit 2; }
+[[ -d "$peer/packings" ]] || { echo "error: no peer-bench packings under $peer" >&2; exit 2; }
+have_lmp=$(command -v lmp >/dev/null && echo 1 || echo 0)
+have_lig=$(command -v liggghts >/dev/null && echo 1 || echo 0)
+have_mpi=$(command -v mpirun >/dev/null && echo 1 || echo 0)
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+mkdir -p "$work/lammps" "$work/liggghts"
+ln -s "$(cd "$peer/packings" && pwd)" "$work/packings"
+cp "$peer/lammps/bench_gran_hooke_history.lmp" "$work/lammps/"
+cp "$peer/liggghts/bench_hooke_stiffness.lig" "$work/liggghts/"
+
+# best and median of a list of numbers (one per line)
+stats() { sort -g | awk '{a[NR]=$1} END {printf "%.2f %.2f", a[NR], a[int((NR+1)/2)]}'; }
+
+# peer_rate CODE N PROCS -> M particle-steps/s of one run
+peer_rate() {
+  local code=$1 n=$2 np=$3 exe deck dir
+  if [[ $code == lammps ]]; then exe=lmp; deck=bench_gran_hooke_history.lmp; dir="$work/lammps"
+  else exe=liggghts; deck=bench_hooke_stiffness.lig; dir="$work/liggghts"; fi
+  local launch=("$exe")
+  [[ $np -gt 1 ]] && launch=(mpirun -np "$np" "$exe")
+  (cd "$dir" && "${launch[@]}" -in "$deck" -var N "$n" -var nsteps "$steps" -log none -screen out.txt >/dev/null 2>&1)
+  awk -v n="$n" '/^Loop time of/ {c++; if (c == 2) printf "%.4f\n", n * $9 / $4 / 1e6}' "$dir/out.txt"
+}
+
+ours_json() {  # N THREADS LAW -> JSON line
+  "$run" bench --packing "$peer/packings/dense_$1.xyzr" --steps "$steps" --threads "$2" --law "$3" 2>/dev/null
+}
+field() { sed -E "s/.*\"$1\": ([0-9.e+-]+).*/\1/"; }
+
+echo "Steps per run: $steps (+200 warm-up), repeats: $repeats, host: $(nproc) cores, $(date -u +%Y-%m-%dT%H:%MZ)"
+echo
+echo "| N | code | law | procs/threads | best M p-steps/s | median | contacts/particle | ours(peer law)/this, best |"
+echo "|---:|---|---|---:|---:|---:|---:|---:|"
+for n in $sizes; do
+  for np in 1 2; do
+    declare -A best=()
+    r_ours=""; r_paper=""; cpp=""
+    for code in lammps liggghts; do
+      [[ $code == lammps && $have_lmp == 0 ]] && continue
+      [[ $code == liggghts && $have_lig == 0 ]] && continue
+      [[ $np -gt 1 && $have_mpi == 0 ]] && continue
+      vals=""
+      for r in $(seq "$repeats"); do vals+="$(peer_rate $code "$n" "$np")"$'\n'; done
+      best[$code]="$(printf '%s' "$vals" | grep -v '^$' | stats)"
+    done
+    for law in peer paper; do
+      vals=""
+      for r in $(seq "$repeats"); do
+        j="$(ours_json "$n" "$np" "$law")"
+        vals+="$(echo "$j" | field particle_steps_per_s | awk '{printf "%.4f", $1 / 1e6}')"$'\n'
+        cpp="$(echo "$j" | field contacts_per_particle)"
+      done
+      best["pendular-$law"]="$(printf '%s' "$vals" | grep -v '^$' | stats)"
+      eval "cpp_$law=\$cpp"
+    done
+    ours_best="$(echo "${best[pendular-peer]}" | cut -d' ' -f1)"
+    for code in lammps liggghts pendular-peer pendular-paper; do
+      [[ -z "${best[$code]:-}" ]] && continue
+      read -r b m <<<"${best[$code]}"
+      ratio="$(awk -v o="$ours_best" -v b="$b" 'BEGIN {printf "%.2f", o / b}')"
+      case $code in
+        pendular-peer) name=pendular; law="peer (kn=1450, viscous, dt=3e-8)"; c="$cpp_peer" ;;
+        pendular-paper) name=pendular; law="paper (kn=2YR1R2/(R1+R2), local damping, dt=3e-8)"; c="$cpp_paper" ;;
+        *) name=$code; law="deck (hooke, history)"; c="-" ;;
+      esac
+      echo "| $n | $name | $law | $np | $b | $m | $c | $ratio |"
+    done
+    unset best
+  done
+done

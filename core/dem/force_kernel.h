@@ -1,0 +1,45 @@
+// The pair loop over a range of CSR rows (internal to Scene). Kept apart so that it can be
+// compiled for several instruction sets with runtime dispatch (no -march: the binary stays
+// portable, a CPU with AVX2/FMA gets the fused multiply-adds).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "dem/contact_physics.h"
+#include "dem/pair_state.h"
+#include "dem/vec3.h"
+
+namespace pendular::dem::detail {
+
+struct ForceInputs {
+  const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *radius, *inv_mass;
+  const std::uint32_t* first;   // CSR row starts
+  const std::uint32_t* packed;  // j | image << 27
+  PairState* state;
+  V3 shift[27];                 // Cartesian image vectors of the current cell
+  double l[9];                  // velocity gradient, row-major
+  LawParams params;
+  double dt_s;
+};
+
+struct ForceOutputs {
+  double *fx, *fy, *fz, *tx, *ty, *tz;
+};
+
+// Measuring-step sums of one thread.
+struct RowSums {
+  double moment[9] = {};  // sum f2 (x) l, row-major
+  double stiffness[3] = {};
+  double force_sum = 0.0;
+  double energy = 0.0;
+  std::int64_t contacts = 0;
+};
+
+enum class KernelLaw { kPaper, kPeer };
+
+// Accumulates forces and torques of rows [ilo, ihi) into out (which must be zeroed by the caller).
+void accumulate_rows(KernelLaw law, bool measure, const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
+                     std::size_t ihi, RowSums& sums);
+
+}  // namespace pendular::dem::detail

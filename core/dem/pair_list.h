@@ -1,0 +1,69 @@
+// Verlet pair list over periodic images, built with linked cells (bins in reduced coordinates of
+// the possibly sheared cell). Half list: each pair once, with the image shift of its second
+// particle. Rebuilt when displacements (fluctuation plus cell deformation) may exceed the skin.
+// Per-pair state survives rebuilds, matched by (particle ids, image shift).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "dem/pair_state.h"
+#include "dem/particles.h"
+#include "dem/periodic_cell.h"
+
+namespace pendular::dem {
+
+struct Pair {
+  std::uint32_t i, j;   // particle indices, i < j or (i == j and a non-zero shift)
+  std::uint32_t image;  // shift code (sx+1)*9 + (sy+1)*3 + (sz+1), s in {-1,0,1}
+};
+
+inline std::array<int, 3> image_shift(std::uint32_t code) {
+  return {static_cast<int>(code / 9) - 1, static_cast<int>((code / 3) % 3) - 1, static_cast<int>(code % 3) - 1};
+}
+
+struct NeighborSettings {
+  double skin_m = 0.0;  // 0: chosen by the scene from the radii
+  // Interaction reach beyond contact, as a fraction of the larger radius of the pair (0 for the dry
+  // law; about 0.4 for capillary bridges). Per scene.
+  double range_factor = 0.0;
+  bool sort_particles = true;  // reorder particles in bin order at each rebuild (cache locality)
+};
+
+class PairList {
+ public:
+  std::vector<Pair> pairs;
+  std::vector<PairState> state;  // parallel to pairs
+  // CSR view: pairs of particle i (as first particle) are [first[i], first[i+1]), sorted by j.
+  std::vector<std::uint32_t> first;
+  // Hot-loop copy of pairs: j in the low 27 bits, image code in the high 5 (4 bytes per pair).
+  std::vector<std::uint32_t> packed;
+  static constexpr std::uint32_t kIndexBits = 27;
+  static constexpr std::uint32_t kIndexMask = (1u << kIndexBits) - 1;
+
+  // Wraps positions into the cell, optionally sorts particles, rebuilds pairs, carries state.
+  // Throws std::runtime_error if the cell is thinner than one list cutoff.
+  void rebuild(Particles& p, const PeriodicCell& cell, const NeighborSettings& s, int threads);
+
+  // The pair cutoff used at build: r1 + r2 + range + skin.
+  static double list_cutoff(double r1, double r2, const NeighborSettings& s) {
+    return r1 + r2 + s.range_factor * (r1 > r2 ? r1 : r2) + s.skin_m;
+  }
+  // Safe-displacement test: max fluctuation displacement (squared) since the build and the cell
+  // deformation since the build must together stay under the skin.
+  bool needs_rebuild(double max_fluct_disp2_m2, const PeriodicCell& cell, const NeighborSettings& s) const;
+  // M = h h_ref^-1: the affine map since the build (positions are compared with M x_ref).
+  Eigen::Matrix3d deformation_since_build(const PeriodicCell& cell) const { return cell.h() * h_ref_inv_; }
+
+  std::vector<double> ref_x, ref_y, ref_z;  // positions at the last build (after wrap and sort)
+  std::int64_t rebuild_count = 0;
+
+ private:
+  Eigen::Matrix3d h_ref_inv_ = Eigen::Matrix3d::Identity();
+  double max_cutoff_m_ = 0.0;
+};
+
+}  // namespace pendular::dem

@@ -1,0 +1,90 @@
+// A DEM scene: spheres in a periodic cell, a pairwise law, Cundall local damping and a leapfrog
+// integrator. The law is chosen once per step (switch), never per contact.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "dem/contact_physics.h"
+#include "dem/pair_list.h"
+#include "dem/particles.h"
+#include "dem/periodic_cell.h"
+#include "dem/stress.h"
+
+namespace pendular::dem {
+
+enum class LawKind {
+  kPaper,  // kn = 2Y R1R2/(R1+R2), ks = P kn, Coulomb slider; local damping
+  kPeer,   // constant kn, viscous damping (the LAMMPS/LIGGGHTS benchmark decks)
+};
+
+struct SceneSettings {
+  LawKind law = LawKind::kPaper;
+  LawParams params;
+  double local_damping = 0.2;   // Cundall non-viscous damping coefficient
+  double timestep_s = 0.0;      // 0: timestep_safety times the critical step
+  double timestep_safety = 0.5;
+  NeighborSettings neighbor;    // skin 0: 0.25 times the smallest radius... set in Scene
+  int threads = 1;
+};
+
+// Quantities gathered during a measuring step (configuration at the start of that step).
+struct StepMeasure {
+  StressAccumulator stress;                // per force type, N m
+  Eigen::Vector3d affine_stiffness_n_m = Eigen::Vector3d::Zero();  // sum kn n_k^2 l_k^2 (servo gain)
+  std::int64_t contacts = 0;               // pairs with overlap > 0
+  double contact_force_sum_n = 0.0;        // sum of |f| over contacts
+  double elastic_energy_j = 0.0;           // normal + tangential spring energy
+  double net_force_sum_n = 0.0;            // sum over particles of |F| (before damping)
+};
+
+class Scene {
+ public:
+  Scene(Particles particles, PeriodicCell cell, SceneSettings settings);
+
+  // One step; with measure = true, fills last_measure() for the configuration the forces saw.
+  void step(bool measure = false);
+  void run(std::int64_t steps);
+
+  Particles& particles() { return particles_; }
+  const Particles& particles() const { return particles_; }
+  PeriodicCell& cell() { return cell_; }
+  const PeriodicCell& cell() const { return cell_; }
+  const PairList& pair_list() const { return pairs_; }
+  SceneSettings& settings() { return settings_; }
+  const SceneSettings& settings() const { return settings_; }
+  const StepMeasure& last_measure() const { return measure_; }
+
+  double timestep_s() const { return dt_; }
+  // Leapfrog stability estimate: min over particles of sqrt(3 m / (4 pi k(r, r))), which is
+  // Yade's P-wave step r sqrt(rho / Y) for the paper's law.
+  double critical_timestep_s() const;
+  void set_timestep_s(double dt_s) { dt_ = dt_s; }
+  double time_s() const { return time_; }
+  std::int64_t steps_done() const { return steps_; }
+
+  // Forces an immediate neighbour rebuild (after external changes to positions or radii).
+  void rebuild_neighbors();
+  // Index of the particle with the given id (ids survive spatial sorting); linear search.
+  std::size_t index_of(std::uint32_t id) const;
+
+ private:
+  void compute_forces(bool measure);
+  void integrate(bool measure);
+
+  Particles particles_;
+  PeriodicCell cell_;
+  SceneSettings settings_;
+  PairList pairs_;
+  StepMeasure measure_;
+  double dt_ = 0.0;
+  double time_ = 0.0;
+  std::int64_t steps_ = 0;
+  // Per-thread force/torque buffers for threads 1..T-1 (thread 0 writes the particle arrays);
+  // reduced in fixed thread order so results are deterministic for a given thread count.
+  std::vector<std::vector<double>> thread_buffers_;
+};
+
+}  // namespace pendular::dem

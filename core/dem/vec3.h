@@ -1,0 +1,22 @@
+// Minimal 3-vector for the hot loops: plain aggregate, fully inlined, no aliasing surprises.
+// Eigen is used for the cell and tensors; this is only for per-pair scalar arithmetic.
+#pragma once
+
+#include <cmath>
+
+namespace pendular::dem {
+
+struct V3 {
+  double x, y, z;
+};
+
+inline V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline V3 operator-(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline V3 operator*(double s, V3 a) { return {s * a.x, s * a.y, s * a.z}; }
+inline double dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline V3 cross(V3 a, V3 b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline double norm2(V3 a) { return dot(a, a); }
+
+}  // namespace pendular::dem

@@ -1,0 +1,13 @@
+# Loading protocols over the DEM engine: the functions a daemon worker or pendular-run calls.
+add_library(pendular_experiments STATIC
+  material.cpp
+  stress_servo.cpp
+  isotropic.cpp
+  triaxial.cpp
+  bench_run.cpp
+  csv.cpp
+  units.cpp
+)
+target_include_directories(pendular_experiments PUBLIC ${CMAKE_SOURCE_DIR}/core)
+target_link_libraries(pendular_experiments PUBLIC pendular_dem)
+target_compile_options(pendular_experiments PRIVATE ${PENDULAR_WARNINGS} $<$<CONFIG:Release>:-O3>)

@@ -1,0 +1,111 @@
+#include "experiments/isotropic.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "dem/loose_cloud.h"
+#include "dem/measurements.h"
+#include "experiments/stress_servo.h"
+
+namespace pendular::experiments {
+
+void validate(const IsotropicSpec& spec) {
+  validate(spec.material);
+  validate(spec.sample);
+  validate(spec.fluid);
+  const auto require = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(what);
+  };
+  require(spec.pressure_pa >= 100 && spec.pressure_pa <= 10e6, "pressure must be in [100 Pa, 10 MPa]");
+  require(spec.compaction_friction_deg >= 0 && spec.compaction_friction_deg < 90,
+          "compaction_friction_deg must be in [0, 90)");
+  require(spec.stress_tolerance > 0 && spec.stress_tolerance < 0.5, "stress_tolerance must be in (0, 0.5)");
+  require(spec.unbalanced_threshold > 0 && spec.unbalanced_threshold < 1, "unbalanced_threshold must be in (0, 1)");
+  require(spec.max_inertial_number > 0 && spec.max_inertial_number <= 0.1, "max_inertial_number must be in (0, 0.1]");
+  require(spec.max_steps > 0, "max_steps must be > 0");
+  require(spec.check_interval > 0, "check_interval must be > 0");
+  require(spec.threads >= 1 && spec.threads <= 256, "threads must be in [1, 256]");
+}
+
+HoldResult hold_isotropic(dem::Scene& scene, double pressure_pa, double max_rate_per_s, double tolerance,
+                          double unbalanced_threshold, std::int64_t max_steps, std::int64_t check_interval,
+                          std::string_view phase, Observer& observer) {
+  ServoSettings ss;
+  ss.integral_gain = 0.0;  // static target: proportional only
+  ss.max_strain_rate_per_s = max_rate_per_s;
+  StressServo servo({true, true, true}, Eigen::Vector3d::Constant(pressure_pa), ss);
+  HoldResult r;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double v0 = scene.cell().volume_m3();
+  for (std::int64_t k = 1; k <= max_steps; ++k) {
+    scene.step(true);
+    servo.update(scene);
+    r.steps = k;
+    if (k % check_interval != 0) continue;
+    const Eigen::Matrix3d s = dem::total_stress_pa(scene);
+    const double p = dem::mean_stress_pa(s);
+    bool ok = std::abs(p - pressure_pa) <= tolerance * pressure_pa;
+    for (int a = 0; a < 3; ++a) ok = ok && std::abs(s(a, a) - pressure_pa) <= 2 * tolerance * pressure_pa;
+    ok = ok && dem::unbalanced_force_ratio(scene) <= unbalanced_threshold;
+    Progress pr;
+    pr.phase = phase;
+    pr.step = k;
+    pr.strain = 1.0 - scene.cell().volume_m3() / v0;
+    pr.p_pa = p;
+    pr.q_pa = s(2, 2) - 0.5 * (s(0, 0) + s(1, 1));
+    pr.fraction = std::min(1.0, p / pressure_pa);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    pr.eta_s = -1.0;
+    (void)wall;
+    observer.on_progress(pr);
+    if (ok) {
+      r.converged = true;
+      break;
+    }
+    if (observer.cancel_requested()) {
+      r.cancelled = true;
+      break;
+    }
+  }
+  scene.cell().set_velocity_gradient(Eigen::Matrix3d::Zero());
+  return r;
+}
+
+IsotropicResult run_isotropic(const IsotropicSpec& spec, Observer& observer) {
+  validate(spec);
+  const auto t0 = std::chrono::steady_clock::now();
+  dem::CloudSpec cloud;
+  cloud.particles = spec.sample.particles;
+  cloud.solid_fraction = spec.sample.cloud_solid_fraction;
+  cloud.density_kg_m3 = spec.material.density_kg_m3;
+  cloud.seed = spec.sample.seed;
+  dem::Packing pk = dem::make_loose_cloud(cloud, make_psd(spec.sample));
+  IsotropicResult res;
+  res.scene = std::make_unique<dem::Scene>(std::move(pk.particles), pk.cell,
+                                           paper_scene_settings(spec.material, spec.compaction_friction_deg,
+                                                                spec.threads));
+  dem::Scene& scene = *res.scene;
+  const double d50 = median_diameter_m(spec.sample);
+  const double max_rate =
+      spec.max_inertial_number / (d50 * std::sqrt(spec.material.density_kg_m3 / spec.pressure_pa));
+  const HoldResult h = hold_isotropic(scene, spec.pressure_pa, max_rate, spec.stress_tolerance,
+                                      spec.unbalanced_threshold, spec.max_steps, spec.check_interval,
+                                      "compaction", observer);
+  res.converged = h.converged;
+  res.cancelled = h.cancelled;
+  res.steps = h.steps;
+  scene.step(true);  // a measuring step at rest (cell velocity gradient is zero now)
+  res.steps += 1;
+  res.stress_pa = dem::total_stress_pa(scene);
+  res.p_pa = dem::mean_stress_pa(res.stress_pa);
+  res.porosity = dem::porosity(scene);
+  res.coordination = dem::coordination_number(scene);
+  res.unbalanced = dem::unbalanced_force_ratio(scene);
+  res.timestep_s = scene.timestep_s();
+  res.critical_timestep_s = scene.critical_timestep_s();
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace pendular::experiments

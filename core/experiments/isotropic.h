@@ -1,0 +1,59 @@
+// Sample preparation: a random loose cloud, then isotropic compaction by a stress servo to a
+// target mean stress. Friction during compaction is separate from the loading friction: low
+// friction gives dense samples, the loading value gives looser ones.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "dem/scene.h"
+#include "experiments/material.h"
+#include "experiments/observer.h"
+
+namespace pendular::experiments {
+
+struct IsotropicSpec {
+  SampleSpec sample;
+  MaterialSpec material;
+  FluidSpec fluid;                     // must stay disabled for now
+  double pressure_pa = 10e3;           // target mean total stress
+  double compaction_friction_deg = 30.0;
+  double stress_tolerance = 0.01;      // |p - target| / target, and each axis within 2x this
+  double unbalanced_threshold = 0.01;  // unbalanced-force ratio to accept equilibrium
+  // Compaction strain-rate cap from an inertial number I = rate d50 sqrt(rho / p).
+  double max_inertial_number = 2e-2;
+  std::int64_t max_steps = 2000000;
+  std::int64_t check_interval = 100;   // steps between convergence checks / progress reports
+  int threads = 1;
+};
+
+struct IsotropicResult {
+  std::unique_ptr<dem::Scene> scene;   // the prepared state, ready for loading
+  bool converged = false;
+  bool cancelled = false;
+  double porosity = 0.0;
+  double p_pa = 0.0;
+  Eigen::Matrix3d stress_pa = Eigen::Matrix3d::Zero();
+  double coordination = 0.0;
+  double unbalanced = 0.0;
+  double timestep_s = 0.0;
+  double critical_timestep_s = 0.0;
+  std::int64_t steps = 0;
+  double wall_s = 0.0;
+};
+
+// Throws std::invalid_argument (field and range in the message) on a bad spec.
+void validate(const IsotropicSpec& spec);
+IsotropicResult run_isotropic(const IsotropicSpec& spec, Observer& observer);
+
+// Servo an existing scene to an isotropic stress (used after a friction change); returns steps.
+struct HoldResult {
+  std::int64_t steps = 0;
+  bool converged = false;
+  bool cancelled = false;
+};
+HoldResult hold_isotropic(dem::Scene& scene, double pressure_pa, double max_rate_per_s, double tolerance,
+                          double unbalanced_threshold, std::int64_t max_steps, std::int64_t check_interval,
+                          std::string_view phase, Observer& observer);
+
+}  // namespace pendular::experiments

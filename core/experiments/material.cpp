@@ -1,0 +1,53 @@
+#include "experiments/material.h"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace pendular::experiments {
+
+dem::ParticleSizeDistribution make_psd(const SampleSpec& s) {
+  if (s.psd_curve.empty()) return dem::ParticleSizeDistribution::paper_default();
+  return dem::ParticleSizeDistribution(s.psd_curve);
+}
+
+double median_diameter_m(const SampleSpec& s) { return make_psd(s).diameter_at_mass_fraction(0.5); }
+
+dem::SceneSettings paper_scene_settings(const MaterialSpec& m, double friction_deg, int threads) {
+  dem::SceneSettings set;
+  set.law = dem::LawKind::kPaper;
+  set.params.young_pa = m.young_pa;
+  set.params.stiffness_ratio = m.stiffness_ratio;
+  set.params.friction_coefficient = std::tan(friction_deg * std::numbers::pi / 180.0);
+  set.local_damping = m.local_damping;
+  set.timestep_safety = m.timestep_safety;
+  set.threads = threads;
+  return set;
+}
+
+namespace {
+void require(bool ok, const char* what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+}  // namespace
+
+void validate(const MaterialSpec& m) {
+  require(m.young_pa > 0 && m.young_pa < 1e12, "young_pa must be in (0, 1e12) Pa");
+  require(m.stiffness_ratio >= 0 && m.stiffness_ratio <= 1, "stiffness_ratio must be in [0, 1]");
+  require(m.friction_deg >= 0 && m.friction_deg < 90, "friction_deg must be in [0, 90)");
+  require(m.density_kg_m3 > 0, "density_kg_m3 must be > 0");
+  require(m.local_damping >= 0 && m.local_damping < 1, "local_damping must be in [0, 1)");
+  require(m.timestep_safety > 0 && m.timestep_safety <= 1, "timestep_safety must be in (0, 1]");
+}
+
+void validate(const SampleSpec& s) {
+  require(s.particles >= 50 && s.particles <= 2000000, "particles must be in [50, 2000000]");
+  require(s.cloud_solid_fraction > 0.01 && s.cloud_solid_fraction < 0.4, "cloud_solid_fraction must be in (0.01, 0.4)");
+  if (!s.psd_curve.empty()) (void)make_psd(s);  // throws on a bad curve
+}
+
+void validate(const FluidSpec& f) {
+  require(!f.enabled, "fluid.enabled: the capillary law is not implemented yet (dry only)");
+}
+
+}  // namespace pendular::experiments

@@ -1,0 +1,201 @@
+#include "experiments/triaxial.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "dem/measurements.h"
+#include "experiments/stress_servo.h"
+
+namespace pendular::experiments {
+
+namespace {
+double phi_deg(double s1, double s3) {
+  if (s1 + s3 <= 0.0) return 0.0;
+  return std::asin(std::clamp((s1 - s3) / (s1 + s3), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+}
+}  // namespace
+
+void validate(const TriaxialSpec& spec) {
+  const auto require = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(what);
+  };
+  require(spec.confining_pa >= 100 && spec.confining_pa <= 10e6, "confining must be in [100 Pa, 10 MPa]");
+  require(spec.max_axial_strain > 0 && spec.max_axial_strain <= 0.5, "max-strain must be in (0, 0.5]");
+  require(spec.inertial_number > 0 && spec.inertial_number <= 0.1, "inertial_number must be in (0, 0.1]");
+  require(spec.record_strain_interval > 0 && spec.record_strain_interval <= spec.max_axial_strain,
+          "record_strain_interval must be in (0, max_axial_strain]");
+  require(spec.residual_window > 0 && spec.residual_window <= 1, "residual_window must be in (0, 1]");
+  require(spec.threads >= 1 && spec.threads <= 256, "threads must be in [1, 256]");
+  validate(spec.fluid);
+  IsotropicSpec prep = spec.preparation;
+  prep.pressure_pa = spec.confining_pa;
+  prep.threads = spec.threads;
+  validate(prep);
+}
+
+TriaxialSummary summarise(const std::vector<TriaxialRecord>& records, double confining_pa, double residual_window) {
+  TriaxialSummary s;
+  if (records.empty()) return s;
+  const TriaxialRecord* peak = &records.front();
+  for (const auto& r : records) {
+    if (r.q_pa > peak->q_pa) peak = &r;
+    const double lat = 0.5 * (r.sigma_lateral_x_pa + r.sigma_lateral_y_pa);
+    s.max_lateral_error = std::max({s.max_lateral_error, std::abs(r.sigma_lateral_x_pa - confining_pa) / confining_pa,
+                                    std::abs(r.sigma_lateral_y_pa - confining_pa) / confining_pa});
+    (void)lat;
+  }
+  s.peak_q_pa = peak->q_pa;
+  s.peak_p_pa = peak->p_pa;
+  s.strain_at_peak = peak->axial_strain;
+  s.phi_peak_deg = phi_deg(peak->sigma_axial_pa, 0.5 * (peak->sigma_lateral_x_pa + peak->sigma_lateral_y_pa));
+  const double end = records.back().axial_strain;
+  double q = 0, p = 0, s1 = 0, s3 = 0;
+  int n = 0;
+  for (const auto& r : records) {
+    if (r.axial_strain >= end * (1.0 - residual_window)) {
+      q += r.q_pa;
+      p += r.p_pa;
+      s1 += r.sigma_axial_pa;
+      s3 += 0.5 * (r.sigma_lateral_x_pa + r.sigma_lateral_y_pa);
+      ++n;
+    }
+  }
+  s.residual_q_pa = q / n;
+  s.residual_p_pa = p / n;
+  s.phi_residual_deg = phi_deg(s1 / n, s3 / n);
+  return s;
+}
+
+TriaxialResult load_triaxial(dem::Scene& scene, const TriaxialSpec& spec, Observer& observer) {
+  TriaxialResult res;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double rho = spec.preparation.material.density_kg_m3;
+  const double d50 = median_diameter_m(spec.preparation.sample);
+  const double rate = spec.inertial_number / (d50 * std::sqrt(rho / spec.confining_pa));
+  res.axial_strain_rate_per_s = rate;
+  res.inertial_number = spec.inertial_number;
+  res.timestep_s = scene.timestep_s();
+
+  // Lateral servo may need to expand about as fast as the axial compression (dilatancy); allow 3x.
+  ServoSettings ss;
+  ss.max_strain_rate_per_s = 3.0 * rate;
+  StressServo servo({true, true, false}, Eigen::Vector3d::Constant(spec.confining_pa), ss);
+  Eigen::Matrix3d l = Eigen::Matrix3d::Zero();
+  l(2, 2) = -rate;
+  scene.cell().set_velocity_gradient(l);
+
+  const double hzz0 = scene.cell().h()(2, 2), v0 = scene.cell().volume_m3();
+  res.porosity_initial = dem::porosity(scene);
+  scene.step(true);
+  res.contacts_per_particle = dem::coordination_number(scene);
+  std::int64_t steps = 1;
+  double next_record = 0.0;
+  Eigen::Matrix3d acc = Eigen::Matrix3d::Zero();
+  std::int64_t acc_n = 0;
+  double unb_acc = 0.0;
+  const double total_steps_est = spec.max_axial_strain / (rate * scene.timestep_s());
+  for (;;) {
+    servo.update(scene);
+    const double ea = 1.0 - scene.cell().h()(2, 2) / hzz0;
+    acc += dem::total_stress_pa(scene);
+    unb_acc += dem::unbalanced_force_ratio(scene);
+    ++acc_n;
+    const bool done = ea >= spec.max_axial_strain;
+    if (ea >= next_record || done) {
+      const Eigen::Matrix3d s = acc / static_cast<double>(acc_n);
+      TriaxialRecord r;
+      r.step = steps;
+      r.time_s = scene.time_s();
+      r.axial_strain = ea;
+      r.volumetric_strain = 1.0 - scene.cell().volume_m3() / v0;
+      r.sigma_axial_pa = s(2, 2);
+      r.sigma_lateral_x_pa = s(0, 0);
+      r.sigma_lateral_y_pa = s(1, 1);
+      r.p_pa = s.trace() / 3.0;
+      r.q_pa = s(2, 2) - 0.5 * (s(0, 0) + s(1, 1));
+      r.porosity = dem::porosity(scene);
+      r.coordination = dem::coordination_number(scene);
+      r.unbalanced = unb_acc / static_cast<double>(acc_n);
+      res.records.push_back(r);
+      acc.setZero();
+      acc_n = 0;
+      unb_acc = 0.0;
+      next_record += spec.record_strain_interval;
+
+      Progress pr;
+      pr.phase = "loading";
+      pr.step = steps;
+      pr.strain = ea;
+      pr.p_pa = r.p_pa;
+      pr.q_pa = r.q_pa;
+      pr.fraction = std::min(1.0, ea / spec.max_axial_strain);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      pr.eta_s = pr.fraction > 0 ? wall * (1.0 - pr.fraction) / pr.fraction : -1.0;
+      observer.on_progress(pr);
+      if (observer.cancel_requested()) {
+        res.cancelled = true;
+        break;
+      }
+    }
+    if (done) {
+      res.completed = true;
+      break;
+    }
+    if (static_cast<double>(steps) > 4.0 * total_steps_est + 1000.0) break;  // strain rate collapsed: should never happen
+    scene.step(true);
+    ++steps;
+  }
+  scene.cell().set_velocity_gradient(Eigen::Matrix3d::Zero());
+  res.loading_steps = steps;
+  res.steps = steps;
+  res.summary = summarise(res.records, spec.confining_pa, spec.residual_window);
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.particle_steps_per_s = static_cast<double>(scene.particles().size()) * static_cast<double>(steps) / res.wall_s;
+  return res;
+}
+
+TriaxialResult run_triaxial(const TriaxialSpec& spec, Observer& observer) {
+  validate(spec);
+  const auto t0 = std::chrono::steady_clock::now();
+  IsotropicSpec prep = spec.preparation;
+  prep.pressure_pa = spec.confining_pa;
+  prep.threads = spec.threads;
+  IsotropicResult pr = run_isotropic(prep, observer);
+  TriaxialResult res;
+  if (pr.cancelled) {
+    res.cancelled = true;
+    res.preparation = std::move(pr);
+    return res;
+  }
+  dem::Scene& scene = *pr.scene;
+  std::int64_t stab = 0;
+  const double loading_friction = spec.preparation.material.friction_deg;
+  if (loading_friction != prep.compaction_friction_deg) {
+    // New friction, same stress: let the servo re-balance before loading.
+    scene.settings().params.friction_coefficient = std::tan(loading_friction * std::numbers::pi / 180.0);
+    const double d50 = median_diameter_m(prep.sample);
+    const double max_rate = prep.max_inertial_number / (d50 * std::sqrt(prep.material.density_kg_m3 / prep.pressure_pa));
+    const HoldResult h = hold_isotropic(scene, spec.confining_pa, max_rate, prep.stress_tolerance,
+                                        prep.unbalanced_threshold, prep.max_steps, prep.check_interval,
+                                        "stabilisation", observer);
+    stab = h.steps;
+    if (h.cancelled) {
+      res.cancelled = true;
+      res.preparation = std::move(pr);
+      return res;
+    }
+  }
+  res = load_triaxial(scene, spec, observer);
+  res.stabilisation_steps = stab;
+  res.steps = pr.steps + stab + res.loading_steps;
+  res.preparation = std::move(pr);
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.particle_steps_per_s =
+      static_cast<double>(spec.preparation.sample.particles) * static_cast<double>(res.steps) / res.wall_s;
+  return res;
+}
+
+}  // namespace pendular::experiments

@@ -1,0 +1,77 @@
+// Drained triaxial compression in the periodic cell: axial (z) strain control at a rate chosen from
+// a target inertial number, lateral (x, y) total stresses servo-controlled at sigma3.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "experiments/isotropic.h"
+
+namespace pendular::experiments {
+
+struct TriaxialSpec {
+  // Sample preparation; its pressure_pa is overridden by confining_pa (compaction to sigma3).
+  IsotropicSpec preparation;
+  FluidSpec fluid;                   // unused slot for the wet law; must stay disabled
+  double confining_pa = 20e3;        // sigma3
+  double max_axial_strain = 0.20;    // engineering, compression positive
+  double inertial_number = 1e-3;     // I = rate d50 sqrt(rho / sigma3) picks the axial rate
+  double record_strain_interval = 0.001;
+  double residual_window = 0.1;      // residual state: last 10 % of the strain range
+  int threads = 1;                   // overrides preparation.threads
+};
+
+// One row of the time series. Stresses are averages over the steps since the previous record
+// (quasi-static path: the average is the meaningful value; instantaneous values carry
+// elastic-wave noise).
+struct TriaxialRecord {
+  std::int64_t step = 0;
+  double time_s = 0.0;
+  double axial_strain = 0.0;       // 1 - h_zz / h_zz0
+  double volumetric_strain = 0.0;  // 1 - V / V0 (contraction positive)
+  double sigma_axial_pa = 0.0;
+  double sigma_lateral_x_pa = 0.0;
+  double sigma_lateral_y_pa = 0.0;
+  double p_pa = 0.0;
+  double q_pa = 0.0;
+  double porosity = 0.0;
+  double coordination = 0.0;
+  double unbalanced = 0.0;
+};
+
+struct TriaxialSummary {
+  double peak_q_pa = 0.0;
+  double peak_p_pa = 0.0;
+  double strain_at_peak = 0.0;
+  double phi_peak_deg = 0.0;       // asin((s1 - s3) / (s1 + s3)) at the peak
+  double residual_q_pa = 0.0;      // mean over the residual window
+  double residual_p_pa = 0.0;
+  double phi_residual_deg = 0.0;
+  double max_lateral_error = 0.0;  // max |sigma_lat - sigma3| / sigma3 over records (averaged)
+};
+
+struct TriaxialResult {
+  IsotropicResult preparation;      // its scene holds the final (loaded) state
+  std::vector<TriaxialRecord> records;
+  TriaxialSummary summary;
+  double porosity_initial = 0.0;    // at the start of loading
+  double axial_strain_rate_per_s = 0.0;
+  double inertial_number = 0.0;
+  double timestep_s = 0.0;
+  std::int64_t stabilisation_steps = 0;
+  std::int64_t loading_steps = 0;
+  std::int64_t steps = 0;           // all steps, preparation included
+  double wall_s = 0.0;              // whole protocol
+  double particle_steps_per_s = 0.0;  // over the whole protocol
+  double contacts_per_particle = 0.0; // coordination number at the start of loading
+  bool cancelled = false;
+  bool completed = false;
+};
+
+void validate(const TriaxialSpec& spec);
+TriaxialResult run_triaxial(const TriaxialSpec& spec, Observer& observer);
+// Loading only, on an already prepared scene (at sigma3). Used by run_triaxial and by tests.
+TriaxialResult load_triaxial(dem::Scene& scene, const TriaxialSpec& spec, Observer& observer);
+TriaxialSummary summarise(const std::vector<TriaxialRecord>& records, double confining_pa, double residual_window);
+
+}  // namespace pendular::experiments

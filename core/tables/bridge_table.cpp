@@ -1,0 +1,106 @@
+// BridgeTable queries: the lookup hot path and the domain checks.
+#include "tables/bridge_table.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "tables/table_data.h"
+
+namespace pendular::tables {
+namespace {
+
+constexpr double kDomainTol = 1e-9;
+
+std::string show(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+const TableSpec& empty_spec() {
+  static const TableSpec s;
+  return s;
+}
+const BuildStats& empty_stats() {
+  static const BuildStats s;
+  return s;
+}
+
+}  // namespace
+
+const char* to_string(LookupStatus s) noexcept {
+  switch (s) {
+    case LookupStatus::bridge: return "bridge";
+    case LookupStatus::no_bridge: return "no_bridge";
+    case LookupStatus::out_of_domain: return "out_of_domain";
+  }
+  return "unknown";
+}
+
+BridgeTable::BridgeTable() = default;
+BridgeTable::BridgeTable(std::shared_ptr<const detail::TableData> d) : data_(std::move(d)) {}
+
+BridgeValues BridgeTable::lookup(double r, double ustar, double dstar) const noexcept {
+  BridgeValues v;
+  const detail::TableData* t = data_.get();
+  if (!t || !detail::domain_contains(*t, r, ustar, kDomainTol) || std::isnan(dstar)) return v;
+  detail::NodeValues o;
+  double dr = 0;
+  const int st = detail::eval_at_distance(*t, t->ax_r.map(r), t->ax_u.map(ustar), dstar, &dr, o);
+  if (st < 0) return v;
+  if (st == 0) {
+    v.status = LookupStatus::no_bridge;
+    v.dstar_rupture = dr;
+    v.error_bound = t->stats.max_rel_err;
+    return v;
+  }
+  return detail::to_values(o, dr, t->stats.max_rel_err);
+}
+
+bool BridgeTable::in_domain(double r, double ustar) const noexcept {
+  return data_ && detail::domain_contains(*data_, r, ustar, kDomainTol);
+}
+
+std::optional<std::string> BridgeTable::domain_error(double r, double ustar) const {
+  const detail::TableData* t = data_.get();
+  if (!t) return std::string("the table is empty");
+  if (in_domain(r, ustar)) return std::nullopt;
+  if (std::isnan(r)) return std::string("r is NaN");
+  if (std::isnan(ustar)) return std::string("ustar is NaN");
+  if (r < 1) return "r = " + show(r) + " is below 1 (r = R2/R1 with R2 the larger radius)";
+  if (t->spec.blanket) {
+    if (r > t->r_max) return "r = " + show(r) + " outside the covered range [1, " + show(t->r_max) + "]";
+    return "ustar = " + show(ustar) + " outside the covered range [0, " + show(t->ustar_max) + "]";
+  }
+  std::string ranges;
+  double rmax_here = 0;
+  for (double lo : t->ustar_lo) {
+    ranges += (ranges.empty() ? "" : " U ") + std::string("[") + show(lo) + ", " +
+              show(lo * t->ratio) + "]";
+    if (ustar >= lo * (1 - kDomainTol) && ustar <= lo * t->ratio * (1 + kDomainTol))
+      rmax_here = std::max(rmax_here, ustar / lo);
+  }
+  if (rmax_here == 0) return "ustar = " + show(ustar) + " outside the covered range " + ranges;
+  return "r = " + show(r) + " outside the covered range [1, " + show(rmax_here) +
+         "] at ustar = " + show(ustar) + " (a pair with R2 = ustar gamma / u_c reaches r <= R2 / rmin)";
+}
+
+double BridgeTable::rupture_distance(double r, double ustar) const noexcept {
+  const detail::TableData* t = data_.get();
+  if (!t || !detail::domain_contains(*t, r, ustar, kDomainTol)) return 0;
+  // Through the lookup's own path, so that the value is bit-identical to its rupture test.
+  detail::NodeValues o;
+  double dr = 0;
+  if (detail::eval_at_distance(*t, t->ax_r.map(r), t->ax_u.map(ustar), 0.0, &dr, o) < 0) return 0;
+  return dr;
+}
+
+const TableSpec& BridgeTable::spec() const { return data_ ? data_->spec : empty_spec(); }
+const BuildStats& BridgeTable::stats() const { return data_ ? data_->stats : empty_stats(); }
+std::size_t BridgeTable::nodes() const noexcept { return data_ ? data_->stats.nodes : 0; }
+double BridgeTable::ustar_min() const noexcept { return data_ ? data_->ustar_min : 0; }
+double BridgeTable::ustar_max() const noexcept { return data_ ? data_->ustar_max : 0; }
+double BridgeTable::r_max() const noexcept { return data_ ? data_->r_max : 1; }
+
+}  // namespace pendular::tables

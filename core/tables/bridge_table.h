@@ -1,0 +1,112 @@
+// A precomputed, immutable table of stable capillary bridges over the (r, u*) domain of a scene,
+// each (r, u*) node holding the whole stable branch from contact (d* = 0) to rupture.
+//
+// Interpolation: tensor-product cubic Hermite in (x, y, s) with node derivatives from not-a-knot
+// cubic splines (C1 everywhere, exact at the nodes, O(h^4) error), where x, y map r and u*
+// (log r, log u* in scene mode; r, u* in blanket mode) and s = sqrt(1 - d*/d*_rupt(r, u*)) is the
+// branch variable (s = 1 at contact, 0 at rupture): the branch has a square-root singularity in
+// d* at rupture but is analytic in s. d*_rupt(r, u*) is itself a bicubic Hermite interpolant of
+// log d*_rupt. F* and V* are interpolated as logarithms (relative accuracy where V* is tiny),
+// S* = 2 pi_rr + pi_zz (Eq. 11) exactly.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tables/spec.h"
+
+namespace pendular::tables {
+
+enum class LookupStatus : std::uint8_t {
+  bridge,         // a stable bridge exists: all values are set
+  no_bridge,      // (r, u*) covered, d* beyond the (interpolated) rupture distance
+  out_of_domain,  // (r, u*) not covered by the table, or a NaN input: see domain_error()
+};
+const char* to_string(LookupStatus s) noexcept;
+
+struct BridgeValues {
+  LookupStatus status = LookupStatus::out_of_domain;
+  bool exists = false;  // status == bridge
+  double fstar = 0, vstar = 0;            // F / (2 pi gamma R2), V / R2^3
+  double delta1_rad = 0, delta2_rad = 0;  // filling angles, small and large sphere
+  double sstar = 0, pi_rr = 0, pi_zz = 0; // meniscus area and orientation tensor (/ R2^2)
+  double dstar_rupture = 0;               // set for bridge and no_bridge
+  double error_bound = 0;                 // the table's validated max relative error of F*, V*
+};
+
+struct BuildStats {
+  double build_s = 0;        // wall time of build()
+  std::size_t nodes = 0;     // (r, u*, s) nodes holding data
+  std::size_t columns = 0;   // (r, u*) nodes (one stable branch each)
+  int nr = 0, nu = 0, ns = 0;  // grid sizes along r, u*, s (including unused nodes)
+  // Max relative error of F* and V* at cell centres (midpoints in all three variables) of a
+  // deterministic sample of cells, against direct solves: the table's error estimate.
+  double max_rel_err = 0;
+  int validation_points = 0;
+  int refinements = 0;       // grid refinement rounds after the pilot
+  int threads = 1;
+  long long solves = 0;      // bridge solves spent (nodes + validation)
+};
+
+namespace detail {
+struct TableData;
+}
+
+class BridgeTable {
+ public:
+  BridgeTable();  // empty table: nodes() == 0, every lookup is out_of_domain
+
+  // Builds the table for a validated spec with `threads` worker threads (<= 0: hardware count).
+  // The result is bit-identical for any thread count. `progress` (optional) receives fractions in
+  // [0, 1], non-decreasing, from one thread at a time. Returns nullopt and sets *error (field
+  // empty for a solver failure rather than an input error) if the spec is invalid or a node fails.
+  static std::optional<BridgeTable> build(const TableSpec& spec, int threads,
+                                          std::function<void(double fraction)> progress = {},
+                                          InputError* error = nullptr);
+
+  // Hot path (no allocation, no virtual call, O(1) cell index): the stable bridge at (r, u*, d*).
+  // d* < 0 (overlap) is treated as contact, d* = 0. NaN or uncovered (r, u*) -> out_of_domain.
+  BridgeValues lookup(double r, double ustar, double dstar) const noexcept;
+
+  // True if (r, u*) is covered (r, u* as in lookup; relative tolerance 1e-9 on the boundaries).
+  bool in_domain(double r, double ustar) const noexcept;
+  // nullopt if covered; otherwise a message naming the variable and the covered range.
+  std::optional<std::string> domain_error(double r, double ustar) const;
+  // Interpolated d*_rupt at (r, u*); 0 if out of domain.
+  double rupture_distance(double r, double ustar) const noexcept;
+
+  const TableSpec& spec() const;
+  const BuildStats& stats() const;
+  std::size_t nodes() const noexcept;
+  bool empty() const noexcept { return nodes() == 0; }
+
+  // Covered ranges (blanket: u* from 0; scene: u_c rmin/gamma .. u_c rmax/gamma over suctions).
+  double ustar_min() const noexcept;
+  double ustar_max() const noexcept;
+  double r_max() const noexcept;  // r ranges over [1, r_max()]
+
+  // Versioned little-endian binary: magic "PNDLRTBL", format version, solver version, spec,
+  // stats, grid, node values, FNV-1a 64 checksum of everything before it. Node derivatives are
+  // recomputed on load (deterministically), so serialize(deserialize(b)) == b.
+  std::vector<std::uint8_t> serialize() const;
+  // Never throws or crashes on arbitrary bytes: truncation, bad magic, version mismatch, checksum
+  // mismatch or inconsistent sizes return nullopt with *error set.
+  static std::optional<BridgeTable> deserialize(const std::uint8_t* data, std::size_t size,
+                                                std::string* error = nullptr);
+  static std::optional<BridgeTable> deserialize(const std::vector<std::uint8_t>& blob,
+                                                std::string* error = nullptr);
+
+  // Internal representation (for accuracy/export code in core/tables).
+  const detail::TableData* data() const noexcept { return data_.get(); }
+
+ private:
+  explicit BridgeTable(std::shared_ptr<const detail::TableData> d);
+  std::shared_ptr<const detail::TableData> data_;  // immutable, shared by copies (thread-safe reads)
+};
+
+}  // namespace pendular::tables

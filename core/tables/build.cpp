@@ -1,0 +1,240 @@
+// BridgeTable::build: grid layout over the scene domain, node columns by direct solves, and
+// refinement until a cross-validation at cell midpoints meets the accuracy target.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <numbers>
+
+#include "tables/bridge_table.h"
+#include "tables/column.h"
+#include "tables/parallel.h"
+#include "tables/table_data.h"
+#include "tables/validation.h"
+
+namespace pendular::tables {
+namespace detail {
+namespace {
+
+constexpr double kCellTol = 1e-9;
+constexpr int kBlanketNr = 8, kBlanketNu = 351;  // the paper's data set (Section 3.1)
+constexpr int kMaxIntervalsRU = 400, kMaxIntervalsS = 256, kMaxRounds = 6;
+
+struct Plan {
+  int nr, nu, ns;
+};
+
+// Serialises progress reports from worker threads and keeps them non-decreasing.
+struct Progress {
+  std::function<void(double)> fn;
+  std::mutex m;
+  double last = 0;
+  void report(double f) {
+    if (!fn) return;
+    std::lock_guard<std::mutex> lock(m);
+    if (f < last) return;
+    last = f;
+    fn(f);
+  }
+};
+
+}  // namespace
+
+TableData layout(const TableSpec& spec, double blanket_ustar_max, int nr, int nu, int ns) {
+  TableData t;
+  t.spec = spec;
+  t.theta_rad = spec.theta_deg * std::numbers::pi / 180.0;
+  t.ratio = spec.rmax_m / spec.rmin_m;
+  t.r_max = t.ratio;
+  t.ns = ns;
+  // A degenerate range (monodisperse scene, single suction) gets a sliver of width 1e-6 so that
+  // every axis has two nodes; the domain check itself stays exact.
+  constexpr double kSliver = 1e-6;
+  if (spec.blanket) {
+    t.ustar_min = 0;
+    t.ustar_max = blanket_ustar_max;
+    t.ax_r = Axis{false, 1.0, std::max(t.ratio, 1.0 + kSliver), nr};
+    t.ax_u = Axis{false, 0.0, blanket_ustar_max, nu};
+  } else {
+    for (double u : spec.suctions_pa) t.ustar_lo.push_back(u * spec.rmin_m / spec.gamma_n_per_m);
+    std::sort(t.ustar_lo.begin(), t.ustar_lo.end());
+    t.ustar_lo.erase(std::unique(t.ustar_lo.begin(), t.ustar_lo.end()), t.ustar_lo.end());
+    t.ustar_min = t.ustar_lo.front();
+    t.ustar_max = t.ustar_lo.back() * t.ratio;
+    t.ax_r = Axis{true, 0.0, std::max(std::log(t.ratio), kSliver), nr};
+    const double ylo = std::log(t.ustar_min);
+    t.ax_u = Axis{true, ylo, std::max(std::log(t.ustar_max), ylo + kSliver), nu};
+  }
+  const std::size_t ncol = static_cast<std::size_t>(nr) * nu;
+  t.column_built.assign(ncol, 0);
+  for (int i = 0; i + 1 < nr; ++i)
+    for (int j = 0; j + 1 < nu; ++j)
+      if (cell_intersects_domain(t, i, j, kCellTol))
+        for (int a = 0; a < 2; ++a)
+          for (int b = 0; b < 2; ++b) t.column_built[t.col(i + a, j + b)] = 1;
+  // Margin: extend every row (fixed u*) by two columns beyond its last one in r, and every
+  // column (fixed r) by two below its first one in u*, so that the splines of cells at the
+  // domain's slanted edge have interior-type slopes instead of the low-order ones of short runs.
+  std::vector<std::uint8_t> grown = t.column_built;
+  for (int j = 0; j < nu; ++j) {
+    int last = -1;
+    for (int i = 0; i < nr; ++i)
+      if (t.column_built[t.col(i, j)]) last = i;
+    if (last >= 0)
+      for (int i = last + 1; i <= std::min(nr - 1, last + 2); ++i) grown[t.col(i, j)] = 1;
+  }
+  for (int i = 0; i < nr; ++i) {
+    int first = -1;
+    for (int j = nu - 1; j >= 0; --j)
+      if (t.column_built[t.col(i, j)]) first = j;
+    if (first >= 0)
+      for (int j = std::max(0, first - 2); j < first; ++j) grown[t.col(i, j)] = 1;
+  }
+  t.column_built = std::move(grown);
+  t.log_rupture.assign(ncol, 0.0);
+  t.values.assign(ncol * static_cast<std::size_t>(ns), NodeValues{});
+  return t;
+}
+
+std::vector<double> s_nodes(int ns) {
+  std::vector<double> s(static_cast<std::size_t>(ns));
+  for (int k = 0; k < ns; ++k) s[k] = (k == ns - 1) ? 1.0 : static_cast<double>(k) / (ns - 1);
+  return s;
+}
+
+// Fills every built column. Returns an error message for the first (lowest index) failing
+// column, empty on success.
+std::string compute_columns(TableData& t, int threads, Progress& prog, double f0, double f1) {
+  std::vector<std::size_t> todo;
+  for (std::size_t c = 0; c < t.column_built.size(); ++c)
+    if (t.column_built[c]) todo.push_back(c);
+  const std::vector<double> s = s_nodes(t.ns);
+  std::vector<std::string> errors(todo.size());
+  std::vector<long long> solves(todo.size(), 0);
+  std::atomic<std::size_t> done{0};
+  parallel_for(todo.size(), threads, [&](std::size_t n) {
+    const std::size_t c = todo[n];
+    const int i = static_cast<int>(c / t.ax_u.n), j = static_cast<int>(c % t.ax_u.n);
+    const Column col = compute_column(t.ax_r.value(i), t.theta_rad, t.ax_u.value(j), s);
+    solves[n] = col.solves;
+    if (!col.ok) {
+      errors[n] = col.error;
+    } else {
+      t.log_rupture[c] = std::log(col.dstar_rupture);
+      for (int k = 0; k < t.ns; ++k) t.values[c * t.ns + k] = col.values[k];
+    }
+    prog.report(f0 + (f1 - f0) * static_cast<double>(++done) / static_cast<double>(todo.size()));
+  });
+  for (long long v : solves) t.stats.solves += v;
+  std::size_t nodes = 0;
+  for (const auto& e : errors)
+    if (!e.empty()) return e;
+  nodes = todo.size() * static_cast<std::size_t>(t.ns);
+  t.stats.columns = todo.size();
+  t.stats.nodes = nodes;
+  return {};
+}
+
+double blanket_ustar_max(const TableSpec& spec, int threads) {
+  // Largest u* over the 8 r values at which the contact bridge's mean filling angle reaches 1
+  // degree (it decreases with u*); bisection in log u* on [1, 2e4], capped at 2e4.
+  const double theta = spec.theta_deg * std::numbers::pi / 180.0, one_deg = std::numbers::pi / 180.0;
+  const double q = spec.rmax_m / spec.rmin_m;
+  std::vector<double> found(kBlanketNr, 0.0);
+  parallel_for(kBlanketNr, threads, [&](std::size_t i) {
+    const double r = 1 + (q - 1) * static_cast<double>(i) / (kBlanketNr - 1);
+    double lo = 0, hi = std::log(2e4);
+    if (contact_mean_filling_angle(r, theta, 2e4) > one_deg) {
+      found[i] = 2e4;
+      return;
+    }
+    for (int it = 0; it < 40; ++it) {
+      const double m = 0.5 * (lo + hi);
+      const double a = contact_mean_filling_angle(r, theta, std::exp(m));
+      if (a > one_deg) lo = m; else hi = m;  // a failed solve (a < 0) counts as "below"
+    }
+    found[i] = std::exp(hi);
+  });
+  return *std::max_element(found.begin(), found.end());
+}
+
+}  // namespace detail
+
+std::optional<BridgeTable> BridgeTable::build(const TableSpec& spec, int threads,
+                                              std::function<void(double)> progress,
+                                              InputError* error) {
+  using namespace detail;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (auto e = validate(spec)) {
+    if (error) *error = *e;
+    return std::nullopt;
+  }
+  const int nt = resolve_threads(threads);
+  Progress prog;
+  prog.fn = std::move(progress);
+  const double tau = spec.rel_accuracy;
+  const double umax_blanket = spec.blanket ? blanket_ustar_max(spec, nt) : 0.0;
+  Plan plan = spec.blanket ? Plan{kBlanketNr, kBlanketNu, 9} : Plan{5, 5, 9};
+  TableData t;
+  long long solves = 0;
+  int round = 0;
+  for (;; ++round) {
+    t = layout(spec, umax_blanket, plan.nr, plan.nu, plan.ns);
+    const double f0 = static_cast<double>(round) / (kMaxRounds + 1);
+    const double f1 = static_cast<double>(round + 1) / (kMaxRounds + 1);
+    if (std::string e = compute_columns(t, nt, prog, f0, f0 + 0.5 * (f1 - f0)); !e.empty()) {
+      if (error) *error = InputError{"", e};
+      return std::nullopt;
+    }
+    solves += t.stats.solves;
+    finalize(t);
+    const Validation v = validate_table(t, nt, spec.blanket);
+    solves += v.solves;
+    prog.report(f1);
+    t.stats.max_rel_err = v.err_centre;
+    t.stats.validation_points = v.centre_points;
+    const double goal = 0.3 * tau;
+    if (std::getenv("PENDULAR_TABLES_DEBUG"))
+      std::fprintf(stderr, "round %d grid %d %d %d: err r %.3g u %.3g s %.3g centre %.3g\n", round,
+                   plan.nr, plan.nu, plan.ns, v.err_r, v.err_u, v.err_s, v.err_centre);
+    const bool done = spec.blanket ? v.err_s <= goal : v.err_centre <= 0.5 * tau;
+    if (done || round == kMaxRounds) break;
+    // Interpolation error ~ h^4 per direction: scale each direction's interval count by
+    // (error / goal)^(1/4), with 5% margin, at most 3x per round (the pilot grid is coarse, so
+    // its errors may not be asymptotic yet); always at least one more interval when refining.
+    auto grow = [&](int n, double e, int cap) {
+      const int iv = n - 1;
+      const double f = std::min(3.0, std::pow(e / goal, 0.25) * 1.05);
+      const int want = static_cast<int>(std::ceil(iv * f));
+      return std::min(cap, std::max(iv + 1, want)) + 1;
+    };
+    Plan next = plan;
+    if (v.err_s > goal) next.ns = grow(plan.ns, v.err_s, kMaxIntervalsS);
+    if (!spec.blanket) {
+      if (v.err_r > goal) next.nr = grow(plan.nr, v.err_r, kMaxIntervalsRU);
+      if (v.err_u > goal) next.nu = grow(plan.nu, v.err_u, kMaxIntervalsRU);
+      if (next.nr == plan.nr && next.nu == plan.nu && next.ns == plan.ns) {
+        // Each direction is fine alone but their sum is not: refine the worst one.
+        const double e = v.err_centre * goal / (0.5 * tau);
+        if (v.err_r >= v.err_u && v.err_r >= v.err_s) next.nr = grow(plan.nr, e, kMaxIntervalsRU);
+        else if (v.err_u >= v.err_s) next.nu = grow(plan.nu, e, kMaxIntervalsRU);
+        else next.ns = grow(plan.ns, e, kMaxIntervalsS);
+      }
+    }
+    if (next.nr == plan.nr && next.nu == plan.nu && next.ns == plan.ns) break;  // at the caps
+    plan = next;
+  }
+  t.stats.refinements = round;
+  t.stats.solves = solves;
+  t.stats.threads = nt;
+  t.stats.nr = t.ax_r.n;
+  t.stats.nu = t.ax_u.n;
+  t.stats.ns = t.ns;
+  t.stats.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  prog.report(1.0);
+  return BridgeTable(std::make_shared<const TableData>(std::move(t)));
+}
+
+}  // namespace pendular::tables

@@ -1,0 +1,40 @@
+// Export of a table's scene to plain CSV and to Yade's capillary files (Law2_ScGeom_CapillaryPhys_
+// Capillarity reads M(r=1) ... M(r=10)).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tables/bridge_table.h"
+
+namespace pendular::tables {
+
+struct ExportResult {
+  bool ok = false;
+  std::string error;               // set when !ok (I/O failure or invalid argument)
+  std::vector<std::string> files;  // paths written
+};
+
+// One CSV (dir/bridge_table.csv) with every table node: r, ustar, s, dstar, dstar_rupture,
+// fstar, vstar, delta1_deg, delta2_deg, sstar, pi_rr, pi_zz. dir must exist or be creatable.
+ExportResult export_csv(const BridgeTable& table, const std::string& dir);
+
+// Yade's ten files M(r=1), M(r=1.1), M(r=1.25), M(r=1.5), M(r=1.75), M(r=2), M(r=3), M(r=4),
+// M(r=5), M(r=10) in dir, at the table's contact angle, for n_ustar suctions uniform in
+// [ustar_min, ustar_max] (0 <= ustar_min < ustar_max <= 2e4, 2 <= n_ustar <= 2000). Values come
+// from direct solves (not the table's nodes), so any r and suction range can be exported.
+// Layout per file: line 1 r; line 2 number of distance groups; each group a line
+// "n 0 0 0 0 0 0 0" then n rows "D* uc* V* F* delta1 delta2 nn11* nn33*" (tab-separated, angles
+// in degrees, delta1 on the small grain), rows by increasing uc*, groups by increasing D*, first
+// group D* = 0; a row exists only where D* < d*_rupt(uc*).
+// n_distances distance groups per file (2 <= n_distances <= 2000), D* uniform from 0 to the
+// largest d*_rupt among the exported suctions (excluded, so every group has a row: Yade's reader
+// cannot take an empty group). `threads` solver threads (<= 0: hardware count).
+ExportResult export_yade(const BridgeTable& table, const std::string& dir, double ustar_min,
+                         double ustar_max, int n_ustar, int n_distances = 100, int threads = 1);
+
+// The ten radius ratios Yade opens, and their file names ("M(r=1)", "M(r=1.1)", ...).
+const std::vector<double>& yade_radius_ratios();
+std::string yade_file_name(double r);
+
+}  // namespace pendular::tables

@@ -1,0 +1,111 @@
+#include "tables/validation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "tables/column.h"
+#include "tables/parallel.h"
+
+namespace pendular::tables::detail {
+namespace {
+
+constexpr std::size_t kMaxProbes = 256;  // per direction; a deterministic stride subsample
+
+struct Probe {
+  double x, y;
+};
+
+// Cells the table answers for: built and intersecting the domain (margin cells are not).
+bool cell_ok(const TableData& t, int i, int j) {
+  return i >= 0 && j >= 0 && i + 1 < t.ax_r.n && j + 1 < t.ax_u.n &&
+         t.cell_built[static_cast<std::size_t>(i) * (t.ax_u.n - 1) + j] &&
+         cell_intersects_domain(t, i, j, 1e-9);
+}
+
+std::vector<Probe> subsample(std::vector<Probe> p) {
+  if (p.size() <= kMaxProbes) return p;
+  std::vector<Probe> out;
+  const double step = static_cast<double>(p.size()) / kMaxProbes;
+  for (std::size_t k = 0; k < kMaxProbes; ++k)
+    out.push_back(p[static_cast<std::size_t>(static_cast<double>(k) * step)]);
+  return out;
+}
+
+double max_error(const TableData& t, const std::vector<Probe>& probes,
+                 const std::vector<double>& sigma, int threads, long long* solves) {
+  std::vector<double> err(probes.size(), 0.0);
+  std::vector<long long> sv(probes.size(), 0);
+  parallel_for(probes.size(), threads, [&](std::size_t n) {
+    err[n] = probe_error(t, probes[n].x, probes[n].y, sigma, &sv[n]);
+  });
+  for (long long v : sv) *solves += v;
+  double m = 0;
+  for (double e : err) m = std::max(m, e);
+  return m;
+}
+
+}  // namespace
+
+double probe_error(const TableData& t, double x, double y, const std::vector<double>& sigma,
+                   long long* solves) {
+  const Column ref = compute_column(t.ax_r.unmap(x), t.theta_rad, t.ax_u.unmap(y), sigma);
+  *solves += ref.solves;
+  if (!ref.ok) {
+    if (std::getenv("PENDULAR_TABLES_DEBUG")) std::fprintf(stderr, "probe: %s\n", ref.error.c_str());
+    return 1.0;
+  }
+  double lr;
+  if (!eval_rupture(t, x, y, &lr)) {
+    if (std::getenv("PENDULAR_TABLES_DEBUG")) std::fprintf(stderr, "probe: no cell at %g %g\n", x, y);
+    return 1.0;
+  }
+  const double dr_tab = std::exp(lr);
+  double worst = 0;
+  for (std::size_t k = 0; k < sigma.size(); ++k) {
+    const double d = ref.dstar_rupture * (1 - sigma[k] * sigma[k]);
+    // Beyond the table's rupture the table says "no bridge"; measure it as the error of the
+    // rupture bridge instead, so the estimate stays graded (and scales like h^4) on coarse grids.
+    NodeValues o;
+    if (!eval_outputs(t, x, y, std::sqrt(std::max(0.0, 1 - d / dr_tab)), o)) return 1.0;
+    worst = std::max(worst, std::abs(std::expm1(o[kLogF] - ref.values[k][kLogF])));
+    worst = std::max(worst, std::abs(std::expm1(o[kLogV] - ref.values[k][kLogV])));
+  }
+  return worst;
+}
+
+Validation validate_table(const TableData& t, int threads, bool blanket) {
+  Validation v;
+  const int nr = t.ax_r.n, nu = t.ax_u.n, ns = t.ns;
+  const double hx = t.ax_r.h(), hy = t.ax_u.h();
+  std::vector<double> s_mid, s_node;
+  for (int k = 0; k + 1 < ns; ++k) s_mid.push_back((k + 0.5) / (ns - 1));
+  for (int k = 1; k < ns; ++k) s_node.push_back(static_cast<double>(k) / (ns - 1));
+  for (double extra : {0.01, 0.03}) {
+    s_mid.push_back(extra);
+    s_node.push_back(extra);
+  }
+  std::vector<Probe> pz, px, py, pc;
+  for (int i = 0; i < nr; ++i)
+    for (int j = 0; j < nu; ++j) {
+      const double x = t.ax_r.node(i), y = t.ax_u.node(j);
+      if (cell_ok(t, i, j) || cell_ok(t, i - 1, j) || cell_ok(t, i, j - 1) || cell_ok(t, i - 1, j - 1))
+        pz.push_back({x, y});
+      if (i + 1 < nr && (cell_ok(t, i, j) || cell_ok(t, i, j - 1))) px.push_back({x + 0.5 * hx, y});
+      if (j + 1 < nu && (cell_ok(t, i, j) || cell_ok(t, i - 1, j))) py.push_back({x, y + 0.5 * hy});
+      if (cell_ok(t, i, j)) pc.push_back({x + 0.5 * hx, y + 0.5 * hy});
+    }
+  pz = subsample(pz);
+  pc = subsample(pc);
+  v.err_s = max_error(t, pz, s_mid, threads, &v.solves);
+  if (!blanket) {
+    v.err_r = max_error(t, subsample(px), s_node, threads, &v.solves);
+    v.err_u = max_error(t, subsample(py), s_node, threads, &v.solves);
+  }
+  v.err_centre = max_error(t, pc, s_mid, threads, &v.solves);
+  v.centre_points = static_cast<int>(pc.size() * s_mid.size());
+  return v;
+}
+
+}  // namespace pendular::tables::detail

@@ -1,0 +1,83 @@
+// Whole-scene properties: determinism for a thread count, momentum balance, spatial sorting.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "dem/loose_cloud.h"
+#include "dem/measurements.h"
+#include "dem/scene.h"
+
+namespace pendular::dem {
+namespace {
+
+Scene compressed_cloud(int threads, std::uint64_t seed = 5) {
+  CloudSpec spec;
+  spec.particles = 300;
+  spec.solid_fraction = 0.35;
+  spec.seed = seed;
+  Packing pk = make_loose_cloud(spec, ParticleSizeDistribution::paper_default());
+  SceneSettings set;
+  set.threads = threads;
+  Scene s(std::move(pk.particles), pk.cell, set);
+  s.cell().set_velocity_gradient(-500.0 * Eigen::Matrix3d::Identity());
+  return s;
+}
+
+TEST(Scene, BitwiseDeterministicForAGivenThreadCount) {
+  Scene a = compressed_cloud(2), b = compressed_cloud(2);
+  for (int k = 0; k < 3000; ++k) {
+    a.step(k % 100 == 0);
+    b.step(k % 100 == 0);
+  }
+  ASSERT_GT(a.last_measure().contacts, 0);
+  EXPECT_EQ(a.particles().x, b.particles().x);
+  EXPECT_EQ(a.particles().vz, b.particles().vz);
+  EXPECT_EQ(a.particles().id, b.particles().id);
+}
+
+TEST(Scene, OneAndTwoThreadsAgreeOnForces) {
+  Scene a = compressed_cloud(1), b = compressed_cloud(2);
+  for (int k = 0; k < 1500; ++k) {
+    a.step(false);
+    b.step(false);
+  }
+  a.step(true);
+  b.step(true);
+  EXPECT_EQ(a.last_measure().contacts, b.last_measure().contacts);
+  const double s1 = mean_stress_pa(total_stress_pa(a)), s2 = mean_stress_pa(total_stress_pa(b));
+  ASSERT_GT(s1, 0.0);
+  EXPECT_NEAR(s1, s2, 1e-6 * s1);
+}
+
+// Pair forces are equal and opposite: the net force over all particles vanishes.
+TEST(Scene, NetForceSumsToZero) {
+  Scene s = compressed_cloud(2);
+  for (int k = 0; k < 2000; ++k) s.step(false);
+  s.step(true);
+  const Particles& p = s.particles();
+  double sx = 0, sy = 0, sz = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    sx += p.fx[i];
+    sy += p.fy[i];
+    sz += p.fz[i];
+  }
+  const double scale = s.last_measure().contact_force_sum_n;
+  ASSERT_GT(scale, 0.0);
+  EXPECT_LT(std::abs(sx) + std::abs(sy) + std::abs(sz), 1e-12 * scale);
+}
+
+// Sorting permutes particles but keeps ids, and results are independent of sorting up to rounding.
+TEST(Scene, SpatialSortingKeepsIdentity) {
+  Scene s = compressed_cloud(1);
+  for (int k = 0; k < 3000; ++k) s.step(false);
+  std::vector<bool> seen(s.particles().size(), false);
+  for (auto id : s.particles().id) {
+    ASSERT_LT(id, seen.size());
+    EXPECT_FALSE(seen[id]);
+    seen[id] = true;
+  }
+  EXPECT_GT(s.pair_list().rebuild_count, 1);
+}
+
+}  // namespace
+}  // namespace pendular::dem

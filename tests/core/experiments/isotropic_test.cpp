@@ -1,0 +1,88 @@
+// Isotropic compaction to a target mean stress.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "dem/measurements.h"
+#include "experiments/isotropic.h"
+
+namespace pendular::experiments {
+namespace {
+
+IsotropicSpec small_spec() {
+  IsotropicSpec s;
+  s.sample.particles = 400;
+  s.sample.seed = 3;
+  s.pressure_pa = 10e3;
+  s.threads = 2;
+  return s;
+}
+
+TEST(IsotropicCompaction, ReachesTargetMeanStressWithinOnePercent) {
+  NullObserver obs;
+  const IsotropicResult r = run_isotropic(small_spec(), obs);
+  ASSERT_TRUE(r.converged);
+  EXPECT_NEAR(r.p_pa, 10e3, 0.01 * 10e3);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(r.stress_pa(k, k), 10e3, 0.02 * 10e3);
+  EXPECT_LE(r.unbalanced, 0.02);
+  EXPECT_GT(r.coordination, 2.0);
+  EXPECT_GT(r.porosity, 0.3);
+  EXPECT_LT(r.porosity, 0.5);
+  // The returned scene is the prepared state, at rest: its own measurement agrees.
+  ASSERT_NE(r.scene, nullptr);
+  EXPECT_NEAR(dem::mean_stress_pa(dem::total_stress_pa(*r.scene)), r.p_pa, 1e-9 * r.p_pa);
+  EXPECT_GT(r.timestep_s, 0.0);
+  EXPECT_LT(r.timestep_s, r.critical_timestep_s);
+}
+
+TEST(IsotropicCompaction, LowerCompactionFrictionGivesDenserSample) {
+  NullObserver obs;
+  IsotropicSpec a = small_spec(), b = small_spec();
+  a.compaction_friction_deg = 30.0;
+  b.compaction_friction_deg = 0.0;
+  const IsotropicResult ra = run_isotropic(a, obs), rb = run_isotropic(b, obs);
+  ASSERT_TRUE(ra.converged && rb.converged);
+  EXPECT_LT(rb.porosity, ra.porosity - 0.01);
+}
+
+TEST(IsotropicCompaction, SameSeedSameSample) {
+  NullObserver obs;
+  const IsotropicResult a = run_isotropic(small_spec(), obs), b = run_isotropic(small_spec(), obs);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.porosity, b.porosity);
+  EXPECT_EQ(a.p_pa, b.p_pa);
+}
+
+class CancelAfterFirst final : public Observer {
+ public:
+  void on_progress(const Progress&) override { ++calls; }
+  bool cancel_requested() override { return calls > 0; }
+  int calls = 0;
+};
+
+TEST(IsotropicCompaction, ObserverCanCancel) {
+  CancelAfterFirst obs;
+  const IsotropicResult r = run_isotropic(small_spec(), obs);
+  EXPECT_TRUE(r.cancelled);
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(obs.calls, 1);
+  EXPECT_LE(r.steps, small_spec().check_interval + 1);
+}
+
+TEST(IsotropicCompaction, RejectsBadSpecNamingTheField) {
+  NullObserver obs;
+  IsotropicSpec s = small_spec();
+  s.pressure_pa = -5;
+  try {
+    run_isotropic(s, obs);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("pressure"), std::string::npos);
+  }
+  s = small_spec();
+  s.fluid.enabled = true;  // the wet law does not exist yet: refuse rather than run dry silently
+  EXPECT_THROW(run_isotropic(s, obs), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pendular::experiments
