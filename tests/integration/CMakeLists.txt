@@ -5,6 +5,11 @@ target_link_libraries(daemon_tests PRIVATE pendular_test_support pendular_proto 
 target_compile_options(daemon_tests PRIVATE ${PENDULAR_WARNINGS})
 gtest_discover_tests(daemon_tests PROPERTIES TIMEOUT 120)
 
+add_executable(jobs_tests jobs_test.cpp)
+target_link_libraries(jobs_tests PRIVATE pendular_test_support pendular_proto GTest::gtest_main)
+target_compile_options(jobs_tests PRIVATE ${PENDULAR_WARNINGS})
+gtest_discover_tests(jobs_tests PROPERTIES TIMEOUT 900)
+
 # A client in another language: Python grpcio against the standard health service.
 # Debian's interpreter, which is the one that sees Debian's python3-grpcio.
 find_program(DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)

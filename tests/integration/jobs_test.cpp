@@ -1,0 +1,306 @@
+// The experiment queue end to end, with a real daemon: submit, run, fetch;
+// cancel; kill -9 and restart; concurrent clients; bad specs.
+#include <google/protobuf/util/json_util.h>
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <atomic>
+#include <fstream>
+#include <functional>
+#include <filesystem>
+#include <set>
+#include <thread>
+
+#include "pendular/v1/experiments.grpc.pb.h"
+#include "process.h"
+
+namespace {
+
+using pendular::testing::Daemon;
+using pendular::testing::pendular_path;
+using pendular::testing::run;
+namespace v1 = pendular::v1;
+
+std::unique_ptr<v1::ExperimentService::Stub> stub(const Daemon& d) {
+  return v1::ExperimentService::NewStub(grpc::CreateChannel(d.address(), grpc::InsecureChannelCredentials()));
+}
+
+std::unique_ptr<grpc::ClientContext> ctx(int seconds = 60) {
+  auto c = std::make_unique<grpc::ClientContext>();
+  c->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(seconds));
+  return c;
+}
+
+// A small dry triaxial: a second or two of work.
+v1::ExperimentSpec small_triaxial(int particles = 200, double max_strain = 0.02, std::uint64_t seed = 1) {
+  v1::ExperimentSpec s;
+  s.mutable_scene()->set_particles(particles);
+  s.mutable_scene()->set_seed(seed);
+  s.mutable_triaxial()->set_confining_pa(20e3);
+  s.mutable_triaxial()->set_max_axial_strain(max_strain);
+  return s;
+}
+
+std::string submit(const Daemon& d, const v1::ExperimentSpec& spec, const std::string& key = "") {
+  v1::SubmitExperimentRequest req;
+  *req.mutable_spec() = spec;
+  req.set_idempotency_key(key);
+  v1::SubmitExperimentResponse resp;
+  auto c = ctx();
+  auto st = stub(d)->SubmitExperiment(c.get(), req, &resp);
+  EXPECT_TRUE(st.ok()) << st.error_message();
+  return resp.id();
+}
+
+// Follows WatchJob until `until` says stop or the job ends; returns the last state seen.
+std::string watch(const Daemon& d, const std::string& id,
+                  const std::function<bool(const v1::JobProgress&)>& until = nullptr) {
+  grpc::ClientContext c;
+  c.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(600));
+  v1::WatchJobRequest req;
+  req.set_id(id);
+  auto reader = stub(d)->WatchJob(&c, req);
+  v1::JobProgress p;
+  std::string state;
+  while (reader->Read(&p)) {
+    state = p.state();
+    if (until && until(p)) {
+      c.TryCancel();
+      break;
+    }
+  }
+  reader->Finish();
+  return state;
+}
+
+v1::Job job(const Daemon& d, const std::string& id) {
+  v1::GetJobRequest req;
+  req.set_id(id);
+  v1::Job j;
+  auto c = ctx();
+  EXPECT_TRUE(stub(d)->GetJob(c.get(), req, &j).ok());
+  return j;
+}
+
+v1::GetResultsResponse results(const Daemon& d, const std::string& id) {
+  v1::GetResultsRequest req;
+  req.set_id(id);
+  v1::GetResultsResponse r;
+  auto c = ctx();
+  auto st = stub(d)->GetResults(c.get(), req, &r);
+  EXPECT_TRUE(st.ok()) << st.error_message();
+  return r;
+}
+
+TEST(Jobs, SubmitRunAndFetchResultsThroughTheCli) {
+  Daemon d;
+  auto sub = run({pendular_path(), "--server", d.address(), "-o", "json", "submit", "triaxial", "--particles", "200",
+                  "--max-strain", "0.02", "--confining", "20kPa"});
+  ASSERT_EQ(sub.exit_code, 0) << sub.err;
+  v1::SubmitExperimentResponse id;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(sub.out, &id).ok()) << sub.out;
+  auto w = run({pendular_path(), "--server", d.address(), "watch", id.id()});
+  EXPECT_EQ(w.exit_code, 0) << w.err;
+  auto st = run({pendular_path(), "--server", d.address(), "-o", "json", "status", id.id()});
+  v1::JobStatus status;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(st.out, &status).ok()) << st.out;
+  EXPECT_EQ(status.state(), "succeeded");
+  EXPECT_EQ(status.attempts(), 1);
+  EXPECT_DOUBLE_EQ(status.progress(), 1.0);
+  auto res = run({pendular_path(), "--server", d.address(), "-o", "json", "results", id.id()});
+  ASSERT_EQ(res.exit_code, 0) << res.err;
+  for (const char* field : {"\"summary\"", "\"series\"", "\"peak_q_pa\"", "\"porosity_initial\"", "\"particle_steps_per_s\""})
+    EXPECT_NE(res.out.find(field), std::string::npos) << field;
+  auto r = results(d, id.id());
+  EXPECT_EQ(r.summary().particles(), 200);
+  EXPECT_GT(r.summary().peak_q_pa(), 0);
+  ASSERT_GT(r.series_size(), 5);
+  EXPECT_NEAR(r.series(r.series_size() - 1).axial_strain(), 0.02, 2e-3);
+  const std::string png = d.data_dir() + "/job.png";
+  auto plot = run({pendular_path(), "--server", d.address(), "plot", id.id(), "--out", png});
+  EXPECT_EQ(plot.exit_code, 0) << plot.err;
+  EXPECT_GT(std::filesystem::file_size(png), 1000u);
+}
+
+TEST(Jobs, IdempotencyKeyNeverMakesASecondJob) {
+  Daemon d;
+  auto a = submit(d, small_triaxial(), "retry-me");
+  auto b = submit(d, small_triaxial(), "retry-me");
+  EXPECT_EQ(a, b);
+  auto c = submit(d, small_triaxial(), "another");
+  EXPECT_NE(a, c);
+}
+
+TEST(Jobs, CancelAQueuedJobAndARunningOne) {
+  Daemon d({"--workers", "1"});
+  const auto running = submit(d, small_triaxial(400, 0.2));
+  const auto queued = submit(d, small_triaxial(200, 0.02));
+  // Wait until the first one runs: the second then waits behind it.
+  watch(d, running, [](const v1::JobProgress& p) { return p.state() == "running" && p.step() > 0; });
+  auto cq = run({pendular_path(), "--server", d.address(), "-o", "json", "cancel", queued});
+  ASSERT_EQ(cq.exit_code, 0) << cq.err;
+  EXPECT_EQ(job(d, queued).state(), "cancelled");
+  auto cr = run({pendular_path(), "--server", d.address(), "cancel", running});
+  ASSERT_EQ(cr.exit_code, 0) << cr.err;
+  EXPECT_EQ(watch(d, running), "cancelled");
+  EXPECT_EQ(job(d, running).state(), "cancelled");
+  // Cancelled jobs have no results.
+  auto r = run({pendular_path(), "--server", d.address(), "results", running});
+  EXPECT_EQ(r.exit_code, 1);
+}
+
+TEST(Jobs, KillNineDuringARunThenRestartCompletesExactlyOnce) {
+  char tmpl[] = "/tmp/pendular-kill9-XXXXXX";
+  ASSERT_NE(::mkdtemp(tmpl), nullptr);
+  const std::string dir = tmpl;
+  std::string done_id, killed_id;
+  std::string done_results;
+  constexpr int kRuns = 20;
+  for (int run_i = 0; run_i < kRuns; ++run_i) {
+    {
+      Daemon d({"--workers", "1"}, dir);
+      if (run_i == 0) {
+        done_id = submit(d, small_triaxial(150, 0.01));
+        ASSERT_EQ(watch(d, done_id), "succeeded");
+        done_results = results(d, done_id).SerializeAsString();
+      }
+      killed_id = submit(d, small_triaxial(300, 0.03, 100 + static_cast<std::uint64_t>(run_i)));
+      watch(d, killed_id, [](const v1::JobProgress& p) { return p.state() == "running" && p.step() > 0; });
+      ASSERT_EQ(d.stop(SIGKILL, 10), -SIGKILL);
+    }
+    Daemon d({"--workers", "1"}, dir);
+    ASSERT_EQ(watch(d, killed_id), "succeeded") << "run " << run_i;
+    auto j = job(d, killed_id);
+    EXPECT_EQ(j.attempts(), 2) << "run " << run_i << ": started once, killed, run again once";
+    auto r = results(d, killed_id);
+    // One attempt's rows, not two: strains increase strictly, no repeats.
+    for (int k = 1; k < r.series_size(); ++k)
+      ASSERT_GT(r.series(k).axial_strain(), r.series(k - 1).axial_strain()) << "run " << run_i << " row " << k;
+    EXPECT_EQ(results(d, done_id).SerializeAsString(), done_results) << "earlier results intact";
+    // No job lost: every job ever submitted is accounted for.
+    v1::ListJobsRequest lr;
+    v1::ListJobsResponse list;
+    auto c = ctx();
+    ASSERT_TRUE(stub(d)->ListJobs(c.get(), lr, &list).ok());
+    EXPECT_EQ(list.jobs_size(), run_i + 2);
+    for (const auto& jj : list.jobs()) EXPECT_EQ(jj.state(), "succeeded") << jj.id();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Jobs, TwentyConcurrentClientsSubmitAndPoll) {
+  Daemon d({"--workers", "2"});
+  std::vector<std::thread> clients;
+  std::vector<std::string> ids(20);
+  std::atomic<int> failures{0};
+  for (int i = 0; i < 20; ++i)
+    clients.emplace_back([&, i] {
+      auto s = stub(d);
+      v1::SubmitExperimentRequest req;
+      *req.mutable_spec() = small_triaxial(60, 0.005, static_cast<std::uint64_t>(i + 1));
+      req.set_idempotency_key("client-" + std::to_string(i));
+      v1::SubmitExperimentResponse resp;
+      auto c = ctx();
+      if (!s->SubmitExperiment(c.get(), req, &resp).ok()) {
+        ++failures;
+        return;
+      }
+      ids[i] = resp.id();
+      // Poll until done.
+      for (;;) {
+        v1::GetJobRequest g;
+        g.set_id(resp.id());
+        v1::Job j;
+        auto cc = ctx();
+        if (!s->GetJob(cc.get(), g, &j).ok()) {
+          ++failures;
+          return;
+        }
+        if (j.state() == "succeeded") return;
+        if (j.state() == "failed" || j.state() == "cancelled") {
+          ++failures;
+          return;
+        }
+        watch(d, resp.id());  // blocks until it ends, no sleeping
+      }
+    });
+  for (auto& t : clients) t.join();
+  EXPECT_EQ(failures.load(), 0);
+  EXPECT_EQ(std::set<std::string>(ids.begin(), ids.end()).size(), 20u);
+}
+
+TEST(Jobs, BadSpecsAreRejectedNamingTheField) {
+  Daemon d({"--max-particles", "5000"});
+  struct Case {
+    std::vector<std::string> args;
+    std::string field;
+  } cases[] = {
+      {{"submit", "triaxial", "--particles", "10"}, "scene.particles"},
+      {{"submit", "triaxial", "--particles", "9000"}, "scene.particles"},
+      {{"submit", "triaxial", "--max-strain", "2"}, "triaxial.max_axial_strain"},
+      {{"submit", "triaxial", "--confining", "-5kPa"}, "triaxial.confining_pa"},
+      {{"submit", "triaxial", "--friction", "120"}, "scene.material.friction_deg"},
+      {{"submit", "triaxial", "--menisci", "contacts_only", "--theta", "20", "--suction", "20kPa"}, "fluid.menisci"},
+      {{"submit", "triaxial", "--menisci", "soggy"}, "fluid.menisci"},
+      {{"submit", "isotropic", "--pressure", "1Pa"}, "isotropic.pressure_pa"},
+      {{"submit", "swcc", "--suctions", "1kPa,2kPa"}, "swcc"},
+      {{"submit", "triaxial", "--confining", "20 bars"}, "--confining"},
+  };
+  for (const auto& k : cases) {
+    std::vector<std::string> argv = {pendular_path(), "--server", d.address()};
+    argv.insert(argv.end(), k.args.begin(), k.args.end());
+    auto r = run(argv);
+    EXPECT_EQ(r.exit_code, 2) << k.field << ": " << r.err;
+    EXPECT_NE(r.err.find(k.field), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  // The limit is RESOURCE_EXHAUSTED through the stub.
+  v1::SubmitExperimentRequest req;
+  *req.mutable_spec() = small_triaxial(9000);
+  v1::SubmitExperimentResponse resp;
+  auto c = ctx();
+  auto st = stub(d)->SubmitExperiment(c.get(), req, &resp);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_NE(st.error_message().find("--max-particles"), std::string::npos);
+}
+
+TEST(Jobs, JsonSpecFileThroughProtobufMapping) {
+  Daemon d;
+  const std::string path = d.data_dir() + "/spec.json";
+  std::ofstream(path) << R"({"scene": {"particles": 120, "seed": 7}, "triaxial": {"confining_pa": 15000, "max_axial_strain": 0.01}})";
+  auto r = run({pendular_path(), "--server", d.address(), "-o", "json", "submit", "triaxial", "-f", path});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  v1::SubmitExperimentResponse id;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &id).ok());
+  EXPECT_EQ(watch(d, id.id()), "succeeded");
+  EXPECT_EQ(results(d, id.id()).summary().particles(), 120);
+  std::ofstream(path) << R"({"scene": {"particles": "many"}})";
+  auto bad = run({pendular_path(), "--server", d.address(), "submit", "triaxial", "-f", path});
+  EXPECT_EQ(bad.exit_code, 2);
+}
+
+TEST(Jobs, CampaignRunsToASummaryTableAndPlot) {
+  Daemon d({"--workers", "2"});
+  auto r = run({pendular_path(), "--server", d.address(), "-o", "json", "submit", "campaign", "--theta", "0,20",
+                "--confining", "10kPa,20kPa", "--particles", "100", "--max-strain", "0.01"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  v1::SubmitCampaignResponse c;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &c).ok()) << r.out;
+  ASSERT_EQ(c.job_ids_size(), 4);
+  for (const auto& id : c.job_ids()) EXPECT_EQ(watch(d, id), "succeeded");
+  auto s = run({pendular_path(), "--server", d.address(), "-o", "json", "summary", c.campaign_id()});
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  v1::CampaignSummary sum;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(s.out, &sum).ok()) << s.out;
+  EXPECT_EQ(sum.jobs_succeeded(), 4);
+  ASSERT_EQ(sum.rows_size(), 2);
+  for (const auto& row : sum.rows()) EXPECT_EQ(row.jobs(), 2);
+  const std::string svg = d.data_dir() + "/campaign.svg";
+  auto p = run({pendular_path(), "--server", d.address(), "plot", c.campaign_id(), "--out", svg});
+  EXPECT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_TRUE(std::filesystem::exists(svg));
+}
+
+}  // namespace
