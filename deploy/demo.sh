@@ -35,3 +35,24 @@ run bridge solve --r 2 --theta 20 --ustar 100 --delta1 10
 run bridge rupture --r 2 --theta 20 --ustar 100
 run -o json bridge at --r1 0.0145mm --r2 0.029mm --suction 20kPa --theta 20 --distance 1um
 run bridge compare --r 1 --theta 10 --volume 1e-3 --distance 0.01
+
+# A scene bridge table (paper Section 3.1: θ = 20°, D50 = 0.058 mm, Dmax/Dmin = 3, u_c = 20 kPa),
+# built once and cached, then a query answered from it.
+run table build --theta 20 --rmin 0.0145mm --rmax 0.0435mm --suction 20kPa
+table_id=$("$bin/pendular" -o json table build --theta 20 --rmin 0.0145mm --rmax 0.0435mm --suction 20kPa |
+           sed -n 's/.*"id":"\([0-9a-f]*\)".*/\1/p')
+run table query "$table_id" --r 2 --ustar 11.9 --distance 0.01
+
+# A small dry campaign: 4 θ × 2 suctions × 2 σ3 = 16 triaxial compressions of 300 particles to 5 %.
+# Until the wet DEM lands every job runs with --menisci dry, so the rows agree: the grid exercises
+# the queue, the workers and the Mohr–Coulomb fits.
+campaign=$("$bin/pendular" -o json submit campaign --theta 0,20,40,60 --suction 20kPa,300kPa \
+             --confining 10kPa,20kPa --particles 300 --max-strain 0.05 --menisci dry)
+campaign_id=$(echo "$campaign" | sed -n 's/.*"campaign_id":"\([^"]*\)".*/\1/p')
+echo; echo "\$ pendular submit campaign ...   # -> $campaign_id"
+for job in $(echo "$campaign" | grep -o 'j-[0-9a-f]*'); do "$bin/pendular" watch "$job" >/dev/null; done
+run jobs --campaign "$campaign_id"
+run summary "$campaign_id"
+run plot "$campaign_id" --out "$data_dir/campaign.png"
+first_job=$(echo "$campaign" | grep -o 'j-[0-9a-f]*' | head -1)
+run plot "$first_job" --out "$data_dir/triaxial.png"

@@ -16,3 +16,9 @@ find_program(DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 add_test(NAME python_health_check
          COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/health_check.py $<TARGET_FILE:pendulard>)
 set_tests_properties(python_health_check PROPERTIES TIMEOUT 60)
+
+# The same proto from Python: messages from protoc, calls through grpcio.
+add_test(NAME python_experiment_client
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python_client.py $<TARGET_FILE:pendulard>
+                 $<TARGET_FILE:protobuf::protoc> ${CMAKE_SOURCE_DIR}/proto)
+set_tests_properties(python_experiment_client PROPERTIES TIMEOUT 300)
