@@ -190,6 +190,29 @@ TEST(Jobs, KillNineDuringARunThenRestartCompletesExactlyOnce) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Jobs, SigtermDuringARunStopsWithinFiveSecondsAndRequeuesTheJob) {
+  char tmpl[] = "/tmp/pendular-term-XXXXXX";
+  ASSERT_NE(::mkdtemp(tmpl), nullptr);
+  const std::string dir = tmpl;
+  std::string id;
+  {
+    Daemon d({"--workers", "1"}, dir);
+    id = submit(d, small_triaxial(2000, 0.2));
+    watch(d, id, [](const v1::JobProgress& p) { return p.state() == "running" && p.step() > 0; });
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(d.stop(SIGTERM, 5.0), 0);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+    EXPECT_NE(d.stderr_text().find("stopped cleanly"), std::string::npos);
+  }
+  {
+    Daemon d({"--workers", "1"}, dir);
+    auto j = job(d, id);
+    EXPECT_TRUE(j.state() == "queued" || j.state() == "running") << j.state();
+    EXPECT_EQ(d.stderr_text().find("did not stop cleanly"), std::string::npos);
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Jobs, TwentyConcurrentClientsSubmitAndPoll) {
   Daemon d({"--workers", "2"});
   std::vector<std::thread> clients;
