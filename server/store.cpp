@@ -126,6 +126,7 @@ Store::~Store() {
 }
 
 void Store::exec(const std::string& sql) {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   char* err = nullptr;
   if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
     std::string msg = err ? err : "unknown error";
@@ -142,6 +143,7 @@ struct Stmt {
 }  // namespace
 
 std::int64_t Store::query_int(const std::string& sql) const {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt st;
   if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st.s, nullptr) != SQLITE_OK)
     throw StoreError(std::string("SQL prepare failed: ") + sqlite3_errmsg(db_));
@@ -150,6 +152,7 @@ std::int64_t Store::query_int(const std::string& sql) const {
 }
 
 std::string Store::query_text(const std::string& sql) const {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt st;
   if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st.s, nullptr) != SQLITE_OK)
     throw StoreError(std::string("SQL prepare failed: ") + sqlite3_errmsg(db_));
@@ -159,6 +162,7 @@ std::string Store::query_text(const std::string& sql) const {
 }
 
 void Store::migrate(std::optional<int> target_version) {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   const int target = target_version.value_or(latest_schema_version());
   if (target < 0 || target > latest_schema_version())
     throw StoreError("schema version " + std::to_string(target) + " is outside [0, " +
@@ -187,6 +191,7 @@ void Store::migrate(std::optional<int> target_version) {
 }
 
 int Store::schema_version() const {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   return static_cast<int>(query_int("SELECT version FROM schema_version"));
 }
 std::string Store::journal_mode() const { return query_text("PRAGMA journal_mode"); }
@@ -194,6 +199,7 @@ bool Store::foreign_keys() const { return query_int("PRAGMA foreign_keys") == 1;
 int Store::busy_timeout_ms() const { return static_cast<int>(query_int("PRAGMA busy_timeout")); }
 
 std::int64_t Store::begin_run(const std::string& version, const std::string& listen) {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt st;
   if (sqlite3_prepare_v2(db_, "INSERT INTO daemon_runs(version, listen) VALUES (?, ?)", -1, &st.s,
                          nullptr) != SQLITE_OK)
@@ -206,20 +212,24 @@ std::int64_t Store::begin_run(const std::string& version, const std::string& lis
 }
 
 void Store::end_run(std::int64_t run_id) {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   exec("UPDATE daemon_runs SET stopped_at = strftime('%Y-%m-%dT%H:%M:%fZ','now'), outcome = 'clean' "
        "WHERE id = " + std::to_string(run_id));
 }
 
 int Store::reap_crashed_runs() {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   exec("UPDATE daemon_runs SET outcome = 'crashed' WHERE outcome IS NULL");
   return sqlite3_changes(db_);
 }
 
 int Store::crashed_runs() const {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   return static_cast<int>(query_int("SELECT COUNT(*) FROM daemon_runs WHERE outcome = 'crashed'"));
 }
 
 void Store::put_table(const TableRow& row) {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt st;
   if (sqlite3_prepare_v2(db_,
                          "INSERT OR REPLACE INTO bridge_tables(id, spec, format_version, solver_version, nodes, "
@@ -263,6 +273,7 @@ TableRow read_table_row(sqlite3_stmt* s, bool with_blob) {
 }  // namespace
 
 std::optional<TableRow> Store::get_table(const std::string& id) const {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt st;
   if (sqlite3_prepare_v2(db_,
                          "SELECT id, spec, format_version, solver_version, nodes, build_s, max_rel_err, created_at, "
@@ -275,6 +286,7 @@ std::optional<TableRow> Store::get_table(const std::string& id) const {
 }
 
 std::vector<TableRow> Store::list_tables() const {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt st;
   if (sqlite3_prepare_v2(db_,
                          "SELECT id, spec, format_version, solver_version, nodes, build_s, max_rel_err, created_at, "
@@ -287,6 +299,7 @@ std::vector<TableRow> Store::list_tables() const {
 }
 
 void Store::corrupt_table_for_test(const std::string& id) {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   exec("UPDATE bridge_tables SET blob = substr(blob, 1, length(blob) / 2) || x'00' || "
        "substr(blob, length(blob) / 2 + 2) WHERE id = '" + id + "'");
 }

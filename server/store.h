@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -64,6 +65,7 @@ struct JobFilter {
   int limit = 100;
 };
 
+// Thread-safe: calls from several threads are serialised.
 class Store {
  public:
   // Opens (creating if needed) the database at `path`, sets WAL mode, a busy
@@ -142,6 +144,10 @@ class Store {
   std::string query_text(const std::string& sql) const;
 
   sqlite3* db_;
+  // One connection serves every thread, and SQLite transactions belong to the
+  // connection, not the thread: each public call holds this lock so one
+  // caller's transaction never swallows another's statements.
+  mutable std::recursive_mutex mu_;
 };
 
 }  // namespace pendular::server

@@ -99,6 +99,7 @@ bool parse_job_state(const std::string& name, JobState& out) {
 }
 
 JobRow Store::insert_job(const JobRow& job, bool* inserted) {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Tx tx(db_);
   if (!job.idempotency_key.empty()) {
     Stmt s(db_, select_jobs("WHERE idempotency_key = ?").c_str());
@@ -117,6 +118,7 @@ JobRow Store::insert_job(const JobRow& job, bool* inserted) {
 std::vector<std::string> Store::insert_campaign(const std::string& id, const std::string& spec,
                                                 const std::string& idempotency_key, const std::vector<JobRow>& jobs,
                                                 std::string* campaign_id) {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Tx tx(db_);
   std::vector<std::string> ids;
   if (!idempotency_key.empty()) {
@@ -145,6 +147,7 @@ std::vector<std::string> Store::insert_campaign(const std::string& id, const std
 }
 
 std::optional<JobRow> Store::get_job(const std::string& id) const {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt s(db_, select_jobs("WHERE id = ?").c_str());
   s.bind(1, id);
   if (!s.row()) return std::nullopt;
@@ -152,6 +155,7 @@ std::optional<JobRow> Store::get_job(const std::string& id) const {
 }
 
 std::optional<JobRow> Store::job_by_idempotency_key(const std::string& key) const {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt s(db_, select_jobs("WHERE idempotency_key = ?").c_str());
   s.bind(1, key);
   if (!s.row()) return std::nullopt;
@@ -159,6 +163,7 @@ std::optional<JobRow> Store::job_by_idempotency_key(const std::string& key) cons
 }
 
 std::vector<JobRow> Store::list_jobs(const JobFilter& f) const {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt s(db_, select_jobs("WHERE seq > ? AND (? = '' OR state = ?) AND (? = '' OR campaign_id = ?) "
                           "ORDER BY seq LIMIT ?")
                   .c_str());
@@ -171,6 +176,7 @@ std::vector<JobRow> Store::list_jobs(const JobFilter& f) const {
 }
 
 int Store::count_jobs(JobState state) const {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt s(db_, "SELECT COUNT(*) FROM jobs WHERE state = ?");
   s.bind(1, std::string(to_string(state)));
   s.row();
@@ -178,6 +184,7 @@ int Store::count_jobs(JobState state) const {
 }
 
 std::optional<JobRow> Store::claim_next_job() {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   // One statement: the claim is atomic even with several workers.
   Stmt s(db_, (std::string("UPDATE jobs SET state = 'running', attempts = attempts + 1, progress = 0, "
                            "started_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') "
@@ -192,18 +199,21 @@ std::optional<JobRow> Store::claim_next_job() {
 }
 
 int Store::requeue_running_jobs() {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt s(db_, "UPDATE jobs SET state = 'queued', progress = 0 WHERE state = 'running'");
   s.run();
   return sqlite3_changes(db_);
 }
 
 void Store::set_progress(const std::string& id, double fraction) {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt s(db_, "UPDATE jobs SET progress = ? WHERE id = ? AND state = 'running'");
   s.bind(1, fraction).bind(2, id);
   s.run();
 }
 
 bool Store::complete_job(const std::string& id, const std::string& summary, const std::vector<std::string>& series) {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Tx tx(db_);
   {
     Stmt s(db_, "UPDATE jobs SET state = 'succeeded', progress = 1, error = '', "
@@ -226,6 +236,7 @@ bool Store::complete_job(const std::string& id, const std::string& summary, cons
 }
 
 bool Store::end_job(const std::string& id, JobState to, const std::string& error) {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt s(db_, "UPDATE jobs SET state = ?, error = ?, finished_at = CASE WHEN ? = 'queued' THEN NULL ELSE "
               "strftime('%Y-%m-%dT%H:%M:%fZ','now') END WHERE id = ? AND state = 'running'");
   const std::string st = to_string(to);
@@ -235,6 +246,7 @@ bool Store::end_job(const std::string& id, JobState to, const std::string& error
 }
 
 std::optional<JobState> Store::cancel_queued_job(const std::string& id) {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt s(db_, "UPDATE jobs SET state = 'cancelled', finished_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') "
               "WHERE id = ? AND state = 'queued'");
   s.bind(1, id);
@@ -245,6 +257,7 @@ std::optional<JobState> Store::cancel_queued_job(const std::string& id) {
 }
 
 std::optional<std::string> Store::job_summary(const std::string& id) const {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt s(db_, "SELECT summary FROM job_results WHERE job_id = ?");
   s.bind(1, id);
   if (!s.row()) return std::nullopt;
@@ -252,6 +265,7 @@ std::optional<std::string> Store::job_summary(const std::string& id) const {
 }
 
 std::vector<std::string> Store::job_series(const std::string& id, std::int64_t offset, int limit) const {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt s(db_, "SELECT row FROM job_series WHERE job_id = ? ORDER BY seq LIMIT ? OFFSET ?");
   s.bind(1, id).bind(2, static_cast<std::int64_t>(limit)).bind(3, offset);
   std::vector<std::string> out;
@@ -260,6 +274,7 @@ std::vector<std::string> Store::job_series(const std::string& id, std::int64_t o
 }
 
 std::int64_t Store::job_series_count(const std::string& id) const {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt s(db_, "SELECT COUNT(*) FROM job_series WHERE job_id = ?");
   s.bind(1, id);
   s.row();

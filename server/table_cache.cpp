@@ -47,10 +47,7 @@ void TableCache::insert_locked(const std::string& id, std::shared_ptr<const tabl
 std::shared_ptr<const tables::BridgeTable> TableCache::load_from_store(const std::string& id, double* build_s,
                                                                        std::size_t* bytes) {
   std::optional<TableRow> row;
-  {
-    std::lock_guard<std::mutex> g(store_mu_);
-    row = store_.get_table(id);
-  }
+  row = store_.get_table(id);
   if (!row) return nullptr;
   std::string error;
   auto t = tables::BridgeTable::deserialize(row->blob, &error);
@@ -110,10 +107,7 @@ CachedTable TableCache::get_or_build(const tables::TableSpec& spec, std::functio
       row.max_rel_err = table->stats().max_rel_err;
       row.blob = table->serialize();
       bytes = row.blob.size();
-      {
-        std::lock_guard<std::mutex> g(store_mu_);
-        store_.put_table(row);
-      }
+      store_.put_table(row);
       spdlog::info("table {} built in {:.2f} s: {} nodes, max rel err {:.2e}, {} KiB", id, out.build_s,
                    table->nodes(), table->stats().max_rel_err, row.blob.size() >> 10);
     }

@@ -72,7 +72,6 @@ class TableCache {
   std::map<std::string, std::shared_ptr<Pending>> pending_;
   std::size_t bytes_ = 0;
   std::size_t builds_ = 0;
-  std::mutex store_mu_;  // the store connection is shared; serialise table I/O on it
 };
 
 }  // namespace pendular::server

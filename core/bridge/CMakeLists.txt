@@ -12,9 +12,10 @@ add_library(pendular_bridge STATIC
   solve.cpp
   branch.cpp
   closed_forms.cpp
+  meniscus_stress.cpp
 )
 target_include_directories(pendular_bridge PUBLIC ${CMAKE_SOURCE_DIR}/core)
-target_link_libraries(pendular_bridge PUBLIC Boost::headers)
+target_link_libraries(pendular_bridge PUBLIC Boost::headers Eigen3::Eigen)
 # -fno-math-errno: the solver never reads errno; without it GCC keeps a library call behind every
 # sqrt and cannot fuse sin/cos pairs, which costs ~15% of a fast solve.
 target_compile_options(pendular_bridge PRIVATE ${PENDULAR_WARNINGS} -fno-math-errno)
