@@ -137,7 +137,8 @@ std::vector<std::string> Store::insert_campaign(const std::string& id, const std
     s.bind(1, id).bind_blob(2, spec).bind_or_null(3, idempotency_key);
     s.run();
   }
-  for (const auto& j : jobs) {
+  for (JobRow j : jobs) {
+    j.campaign_id = id;  // a campaign's jobs belong to it, whatever the caller filled in
     insert_job_row(db_, j);
     ids.push_back(j.id);
   }

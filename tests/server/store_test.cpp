@@ -152,4 +152,107 @@ TEST_F(StoreTest, BridgeTableRowsRoundTripAndReplace) {
   EXPECT_EQ(s->get_table(row.id)->blob.size(), row.blob.size());
 }
 
+pendular::server::JobRow job_row(const std::string& id, int priority = 0, const std::string& key = "") {
+  pendular::server::JobRow j;
+  j.id = id;
+  j.kind = "triaxial";
+  j.spec = std::string("spec\0bytes", 10);
+  j.priority = priority;
+  j.idempotency_key = key;
+  return j;
+}
+
+TEST_F(StoreTest, QueueIsFifoWithinAPriorityAndHigherPriorityFirst) {
+  auto s = Store::open(path_);
+  s->insert_job(job_row("a", 0));
+  s->insert_job(job_row("b", 5));
+  s->insert_job(job_row("c", 0));
+  s->insert_job(job_row("d", 5));
+  std::vector<std::string> order;
+  while (auto j = s->claim_next_job()) order.push_back(j->id);
+  EXPECT_EQ(order, (std::vector<std::string>{"b", "d", "a", "c"}));
+  EXPECT_EQ(s->count_jobs(pendular::server::JobState::running), 4);
+}
+
+TEST_F(StoreTest, ClaimCountsAttemptsAndKeepsSpecBytes) {
+  auto s = Store::open(path_);
+  s->insert_job(job_row("a"));
+  auto j = s->claim_next_job();
+  ASSERT_TRUE(j);
+  EXPECT_EQ(j->attempts, 1);
+  EXPECT_EQ(j->spec, std::string("spec\0bytes", 10));
+  EXPECT_FALSE(j->started_at.empty());
+  EXPECT_EQ(s->requeue_running_jobs(), 1);
+  EXPECT_EQ(s->claim_next_job()->attempts, 2);
+}
+
+TEST_F(StoreTest, IdempotencyKeyReturnsTheFirstJob) {
+  auto s = Store::open(path_);
+  bool inserted = false;
+  auto first = s->insert_job(job_row("a", 0, "k"), &inserted);
+  EXPECT_TRUE(inserted);
+  auto again = s->insert_job(job_row("b", 0, "k"), &inserted);
+  EXPECT_FALSE(inserted);
+  EXPECT_EQ(again.id, "a");
+  EXPECT_FALSE(s->get_job("b"));
+  EXPECT_EQ(s->job_by_idempotency_key("k")->id, "a");
+}
+
+TEST_F(StoreTest, ResultsAreWrittenOnceAndOnlyForRunningJobs) {
+  auto s = Store::open(path_);
+  s->insert_job(job_row("a"));
+  EXPECT_FALSE(s->complete_job("a", "sum", {"r1"})) << "a queued job cannot complete";
+  s->claim_next_job();
+  EXPECT_TRUE(s->complete_job("a", "sum", {"r1", "r2"}));
+  EXPECT_FALSE(s->complete_job("a", "other", {"x"})) << "a succeeded job is not completed twice";
+  EXPECT_EQ(*s->job_summary("a"), "sum");
+  EXPECT_EQ(s->job_series("a", 0, 10), (std::vector<std::string>{"r1", "r2"}));
+  EXPECT_EQ(s->job_series_count("a"), 2);
+  EXPECT_EQ(s->get_job("a")->state, pendular::server::JobState::succeeded);
+}
+
+TEST_F(StoreTest, CancelTakesQueuedJobsAtOnceAndLeavesRunningOnes) {
+  auto s = Store::open(path_);
+  s->insert_job(job_row("run"));
+  s->insert_job(job_row("wait"));
+  s->claim_next_job();
+  EXPECT_EQ(*s->cancel_queued_job("wait"), pendular::server::JobState::cancelled);
+  EXPECT_EQ(*s->cancel_queued_job("run"), pendular::server::JobState::running);
+  EXPECT_FALSE(s->cancel_queued_job("nope"));
+  EXPECT_TRUE(s->end_job("run", pendular::server::JobState::cancelled, "by request"));
+  EXPECT_FALSE(s->claim_next_job()) << "cancelled jobs never run";
+}
+
+TEST_F(StoreTest, CampaignInsertIsAtomicAndIdempotent) {
+  auto s = Store::open(path_);
+  std::string id;
+  auto ids = s->insert_campaign("c1", "spec", "key", {job_row("x"), job_row("y")}, &id);
+  EXPECT_EQ(id, "c1");
+  EXPECT_EQ(ids, (std::vector<std::string>{"x", "y"}));
+  auto again = s->insert_campaign("c2", "spec", "key", {job_row("z")}, &id);
+  EXPECT_EQ(id, "c1");
+  EXPECT_EQ(again, ids);
+  EXPECT_FALSE(s->get_job("z"));
+  // A campaign whose jobs collide with an existing id is rolled back whole.
+  EXPECT_THROW(s->insert_campaign("c3", "spec", "", {job_row("w"), job_row("x")}, &id), StoreError);
+  EXPECT_FALSE(s->get_job("w"));
+}
+
+TEST_F(StoreTest, ListJobsFiltersAndPages) {
+  auto s = Store::open(path_);
+  for (int i = 0; i < 5; ++i) s->insert_job(job_row("j" + std::to_string(i)));
+  s->claim_next_job();
+  pendular::server::JobFilter f;
+  f.limit = 2;
+  auto page1 = s->list_jobs(f);
+  ASSERT_EQ(page1.size(), 2u);
+  f.after_seq = page1.back().seq;
+  auto page2 = s->list_jobs(f);
+  ASSERT_EQ(page2.size(), 2u);
+  EXPECT_EQ(page2[0].id, "j2");
+  pendular::server::JobFilter running;
+  running.state = pendular::server::JobState::running;
+  EXPECT_EQ(s->list_jobs(running).size(), 1u);
+}
+
 }  // namespace
