@@ -1,3 +1,4 @@
+#include "format.h"
 #include "bridge_convert.h"
 
 #include <cmath>
@@ -5,14 +6,6 @@
 #include "bridge/validate.h"
 
 namespace pendular::server {
-
-namespace {
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-}  // namespace
 
 std::optional<bridge::InputError> resolve(const pendular::v1::BridgeConditions& c, const std::string& prefix,
                                           Resolved& out) {
@@ -35,13 +28,13 @@ std::optional<bridge::InputError> resolve(const pendular::v1::BridgeConditions& 
       const std::string p = prefix + ".dimensional.";
       for (auto [name, v] : {std::pair{"r1_m", d.r1_m()}, std::pair{"r2_m", d.r2_m()}})
         if (!std::isfinite(v) || v <= 0 || v > 1.0)
-          return bridge::InputError{p + name, p + name + " must be in (0, 1] m, got " + num(v)};
+          return bridge::InputError{p + name, p + name + " must be in (0, 1] m, got " + format_number(v)};
       if (!std::isfinite(d.suction_pa()) || d.suction_pa() < 0 || d.suction_pa() > 1e9)
-        return bridge::InputError{p + "suction_pa", p + "suction_pa must be in [0, 1e9] Pa, got " + num(d.suction_pa())};
+        return bridge::InputError{p + "suction_pa", p + "suction_pa must be in [0, 1e9] Pa, got " + format_number(d.suction_pa())};
       const double gamma = d.gamma_n_per_m() == 0 ? kDefaultGammaNPerM : d.gamma_n_per_m();
       if (!std::isfinite(gamma) || gamma <= 0 || gamma > 10)
         return bridge::InputError{p + "gamma_n_per_m",
-                                  p + "gamma_n_per_m must be in (0, 10] N/m, got " + num(d.gamma_n_per_m())};
+                                  p + "gamma_n_per_m must be in (0, 10] N/m, got " + format_number(d.gamma_n_per_m())};
       const double big = std::max(d.r1_m(), d.r2_m()), small = std::min(d.r1_m(), d.r2_m());
       out.r = big / small;
       out.ustar = d.suction_pa() * big / gamma;

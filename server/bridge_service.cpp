@@ -1,3 +1,4 @@
+#include "format.h"
 #include "bridge_service.h"
 
 #include <cmath>
@@ -11,6 +12,7 @@ namespace v1 = pendular::v1;
 using bridge::InputError;
 
 namespace {
+
 
 grpc::Status invalid(const InputError& e) { return {grpc::StatusCode::INVALID_ARGUMENT, e.message}; }
 
@@ -36,7 +38,7 @@ std::optional<InputError> solver_options(const v1::SolverSettings& s, bridge::So
   }
   if (s.dz() != 0) o.dz = s.dz();
   if (!std::isfinite(o.dz) || o.dz < kMinServedDz || o.dz > 0.1)
-    return InputError{"solver.dz", "solver.dz must be in [2e-07, 0.1], got " + std::to_string(s.dz())};
+    return InputError{"solver.dz", "solver.dz must be in [2e-07, 0.1], got " + format_number(s.dz())};
   return std::nullopt;
 }
 

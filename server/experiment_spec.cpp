@@ -1,3 +1,4 @@
+#include "format.h"
 #include "experiment_spec.h"
 
 #include <cmath>
@@ -9,11 +10,6 @@ namespace v1 = pendular::v1;
 
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 // Range check that also rejects NaN and infinities.
 std::optional<SpecError> range(const std::string& field, double v, double lo, double hi, bool lo_open = false,
@@ -21,8 +17,8 @@ std::optional<SpecError> range(const std::string& field, double v, double lo, do
   const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
   if (ok) return std::nullopt;
   return SpecError{false, field,
-                   field + " must be in " + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + "]" +
-                       (unit.empty() ? "" : " " + unit) + ", got " + num(v)};
+                   field + " must be in " + (lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) + "]" +
+                       (unit.empty() ? "" : " " + unit) + ", got " + format_number(v)};
 }
 
 }  // namespace
@@ -135,7 +131,7 @@ std::optional<SpecError> validate(const v1::ExperimentSpec& s, const ExperimentL
       const double rows = t.max_axial_strain() / s.outputs().record_strain_interval();
       if (rows > limits.max_series_rows)
         return SpecError{true, "outputs.record_strain_interval",
-                         "triaxial.max_axial_strain / outputs.record_strain_interval = " + num(rows) +
+                         "triaxial.max_axial_strain / outputs.record_strain_interval = " + format_number(rows) +
                              " rows exceeds this daemon's result limit of " + std::to_string(limits.max_series_rows) +
                              " rows (pendulard --max-series-rows)"};
       break;

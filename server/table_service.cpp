@@ -1,3 +1,4 @@
+#include "format.h"
 #include "table_service.h"
 
 #include <spdlog/spdlog.h>
@@ -34,11 +35,6 @@ grpc::Status not_found(const std::string& id) {
           "no usable table " + id + " (see `pendular table list`; build it with `pendular table build`)"};
 }
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 }  // namespace
 
@@ -95,10 +91,10 @@ grpc::Status TableServiceImpl::ListTables(grpc::ServerContext*, const v1::ListTa
 
 grpc::Status TableServiceImpl::QueryTable(grpc::ServerContext*, const v1::QueryTableRequest* req,
                                           v1::QueryTableResponse* resp) {
-  if (!std::isfinite(req->r()) || req->r() < 1) return invalid("r must be in [1, inf), got " + num(req->r()));
+  if (!std::isfinite(req->r()) || req->r() < 1) return invalid("r must be in [1, inf), got " + format_number(req->r()));
   if (!std::isfinite(req->ustar()) || req->ustar() < 0)
-    return invalid("ustar must be in [0, inf), got " + num(req->ustar()));
-  if (!std::isfinite(req->distance())) return invalid("distance must be finite, got " + num(req->distance()));
+    return invalid("ustar must be in [0, inf), got " + format_number(req->ustar()));
+  if (!std::isfinite(req->distance())) return invalid("distance must be finite, got " + format_number(req->distance()));
   auto got = cache_.find(req->id());
   if (!got) return not_found(req->id());
   const auto& table = *got->table;
@@ -170,8 +166,8 @@ grpc::Status TableServiceImpl::ExportTable(grpc::ServerContext*, const v1::Expor
     const int nu = req->ustar_points() == 0 ? 101 : req->ustar_points();
     const int nd = req->distance_points() == 0 ? 50 : req->distance_points();
     if (!std::isfinite(lo) || !std::isfinite(hi) || lo < 0 || hi <= lo || hi > 2e4)
-      return invalid("ustar_min and ustar_max must satisfy 0 <= ustar_min < ustar_max <= 20000, got " + num(lo) +
-                     " and " + num(hi));
+      return invalid("ustar_min and ustar_max must satisfy 0 <= ustar_min < ustar_max <= 20000, got " + format_number(lo) +
+                     " and " + format_number(hi));
     if (nu < 2 || nu > 2000) return invalid("ustar_points must be in [2, 2000], got " + std::to_string(nu));
     if (nd < 2 || nd > 2000) return invalid("distance_points must be in [2, 2000], got " + std::to_string(nd));
     if (static_cast<long long>(nu) * nd > 200000)
