@@ -1,9 +1,9 @@
-#include "format.h"
 #include "bridge_convert.h"
 
 #include <cmath>
 
 #include "bridge/validate.h"
+#include "format.h"
 
 namespace pendular::server {
 

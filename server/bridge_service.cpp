@@ -1,10 +1,10 @@
-#include "format.h"
 #include "bridge_service.h"
 
 #include <cmath>
 
 #include "bridge/bridge.h"
 #include "bridge_convert.h"
+#include "format.h"
 
 namespace pendular::server {
 

@@ -1,5 +1,5 @@
-#include "format.h"
 #include "experiment_spec.h"
+#include "format.h"
 
 #include <cmath>
 #include <cstdio>

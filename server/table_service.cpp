@@ -1,5 +1,5 @@
-#include "format.h"
 #include "table_service.h"
+#include "format.h"
 
 #include <spdlog/spdlog.h>
 #include <unistd.h>
