@@ -34,10 +34,13 @@ std::string quote(const std::string& s) {
 void run_gnuplot(const std::string& script_text, const std::string& dir) {
   const std::string script = dir + "/plot.gp";
   std::ofstream(script) << script_text;
+  const std::string log = dir + "/gnuplot.log";
   pid_t pid = ::fork();
   if (pid == 0) {
     int devnull = ::open("/dev/null", O_WRONLY);
+    int logfd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     ::dup2(devnull, 1);
+    ::dup2(logfd, 2);  // gnuplot's warnings (e.g. a flat range) are not the user's business
     execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
@@ -45,7 +48,12 @@ void run_gnuplot(const std::string& script_text, const std::string& dir) {
   ::waitpid(pid, &status, 0);
   if (!WIFEXITED(status) || WEXITSTATUS(status) == 127)
     throw CliError(kFailure, "gnuplot is not installed (deploy/install-deps.sh installs gnuplot-nox)");
-  if (WEXITSTATUS(status) != 0) throw CliError(kFailure, "gnuplot failed on " + script);
+  if (WEXITSTATUS(status) != 0) {
+    std::ifstream in(log);
+    std::string first;
+    std::getline(in, first);
+    throw CliError(kFailure, "gnuplot failed: " + first);
+  }
 }
 
 struct TempDir {

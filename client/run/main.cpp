@@ -74,8 +74,9 @@ int run_isotropic_cmd(const Common& o, const std::string& pressure, const std::s
   if (!save.empty()) pendular::dem::save_packing(save, r.scene->cell(), r.scene->particles());
   std::printf(
       "{\"particles\": %zu, \"porosity\": %.5f, \"p_pa\": %.2f, \"coordination\": %.4f, \"unbalanced\": %.5f, "
-      "\"converged\": %s, \"timestep_s\": %.4e, \"steps\": %lld, \"wall_s\": %.3f}\n",
+      "\"converged\": %s, \"timestep_s\": %.4e, \"critical_timestep_s\": %.4e, \"steps\": %lld, \"wall_s\": %.3f}\n",
       o.particles, r.porosity, r.p_pa, r.coordination, r.unbalanced, r.converged ? "true" : "false", r.timestep_s,
+      r.critical_timestep_s,
       static_cast<long long>(r.steps), r.wall_s);
   return r.converged ? 0 : 1;
 }
@@ -102,12 +103,12 @@ int run_triaxial_cmd(const Common& o, const std::string& confining, double max_s
       "{\"particles\": %zu, \"porosity_initial\": %.5f, \"peak_q_pa\": %.2f, \"peak_p_pa\": %.2f, "
       "\"phi_peak_deg\": %.3f, \"strain_at_peak\": %.4f, \"residual_q_pa\": %.2f, \"residual_p_pa\": %.2f, "
       "\"phi_residual_deg\": %.3f, \"max_lateral_error\": %.5f, \"axial_strain_rate_per_s\": %.4g, "
-      "\"inertial_number\": %.3g, \"timestep_s\": %.4e, \"preparation_steps\": %lld, \"loading_steps\": %lld, "
+      "\"inertial_number\": %.3g, \"timestep_s\": %.4e, \"critical_timestep_s\": %.4e, \"preparation_steps\": %lld, \"loading_steps\": %lld, "
       "\"steps\": %lld, \"wall_s\": %.3f, \"particle_steps_per_s\": %.4g, \"contacts_per_particle\": %.4f, "
       "\"completed\": %s, \"csv\": \"%s\"}\n",
       o.particles, r.porosity_initial, s.peak_q_pa, s.peak_p_pa, s.phi_peak_deg, s.strain_at_peak, s.residual_q_pa,
       s.residual_p_pa, s.phi_residual_deg, s.max_lateral_error, r.axial_strain_rate_per_s, r.inertial_number,
-      r.timestep_s, static_cast<long long>(r.preparation.steps + r.stabilisation_steps),
+      r.timestep_s, r.preparation.critical_timestep_s, static_cast<long long>(r.preparation.steps + r.stabilisation_steps),
       static_cast<long long>(r.loading_steps), static_cast<long long>(r.steps), r.wall_s, r.particle_steps_per_s,
       r.contacts_per_particle, r.completed ? "true" : "false", csv.c_str());
   return r.completed ? 0 : 1;
@@ -131,6 +132,12 @@ int run_bench_cmd(ex::BenchSpec spec, const std::string& law) {
 int main(int argc, char** argv) {
   CLI::App app{"pendular-run: one dry DEM experiment in-process (periodic cell, paper contact law)"};
   app.require_subcommand(1);
+  app.footer(
+      "Examples:\n"
+      "  pendular-run triaxial --particles 2000 --confining 20kPa --max-strain 0.2 --seed 1 --out run1\n"
+      "  pendular-run isotropic --particles 2000 --pressure 10kPa --seed 1 --save sample.xyzr\n"
+      "  pendular-run bench --packing dense_20000.xyzr --steps 2000 --threads 2 --law peer\n"
+      "Exit codes: 0 done, 1 did not converge/complete or runtime error, 2 bad input.");
 
   Common tri_o;
   std::string confining = "20kPa", out_dir;
@@ -170,7 +177,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "error: %s (see --help)\n", e.what());
     return 2;
   }
   try {
