@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,12 @@
 using namespace pendular::tables;
 
 namespace {
+
+double thread_cpu_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e9 + static_cast<double>(ts.tv_nsec);
+}
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -46,7 +53,7 @@ BridgeTable must_build(const TableSpec& s, int threads) {
 
 // Median single-thread lookup time over random in-domain points (precomputed, so only the
 // lookup is timed); the sum of forces keeps the compiler from dropping the calls.
-double lookup_median_ns(const BridgeTable& t, std::uint64_t seed, double* checksum) {
+double lookup_median_ns(const BridgeTable& t, std::uint64_t seed, double* checksum, double* cpu_median) {
   struct Q {
     double r, u, d;
   };
@@ -62,17 +69,24 @@ double lookup_median_ns(const BridgeTable& t, std::uint64_t seed, double* checks
     if (!t.in_domain(r, u)) continue;
     q.push_back({r, u, uni() * t.rupture_distance(r, u)});
   }
-  std::vector<double> per;
+  // Per batch of 4096 lookups: wall time, and this thread's CPU time (which excludes the time
+  // the shared machine's scheduler gives to other processes).
+  std::vector<double> wall, cpu;
   double sum = 0;
   for (int rep = 0; rep < 301; ++rep) {
+    const double c0 = thread_cpu_ns();
     const auto t0 = std::chrono::steady_clock::now();
     for (const Q& p : q) sum += t.lookup(p.r, p.u, p.d).fstar;
     const auto t1 = std::chrono::steady_clock::now();
-    per.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(q.size()));
+    const double c1 = thread_cpu_ns();
+    wall.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(q.size()));
+    cpu.push_back((c1 - c0) / static_cast<double>(q.size()));
   }
-  std::sort(per.begin(), per.end());
+  std::sort(wall.begin(), wall.end());
+  std::sort(cpu.begin(), cpu.end());
   *checksum = sum;
-  return per[per.size() / 2];
+  *cpu_median = cpu[cpu.size() / 2];
+  return wall[wall.size() / 2];
 }
 
 std::string fmt(const char* f, double v) {
@@ -117,8 +131,8 @@ int main(int argc, char** argv) {
                     s1.data()->column_built == s2.data()->column_built;
   const bool round_trip = back && back->serialize() == blob;
   const AccuracyReport acc = measure_accuracy(s2, points, seed, 2);
-  double chk = 0;
-  const double ns = lookup_median_ns(s2, seed, &chk);
+  double chk = 0, ns_cpu = 0;
+  const double ns = lookup_median_ns(s2, seed, &chk, &ns_cpu);
   const BuildStats& st = s2.stats();
 
   // 2. Blanket (the paper's data set layout) for the same theta and Dmax/Dmin.
@@ -147,7 +161,8 @@ int main(int argc, char** argv) {
               acc.min_vstar, acc.min_fstar, acc.max_abs_err_v, acc.max_abs_err_f);
   std::printf("%-44s %d points with V* < %.0e, max abs err %.3g\n", "  tiny V*", acc.small_v_points,
               acc.small_v, acc.max_abs_err_small_v);
-  std::printf("%-44s %.1f ns (checksum %.6g)\n", "lookup median, 1 thread", ns, chk);
+  std::printf("%-44s %.1f ns wall, %.1f ns thread CPU time (checksum %.6g)\n",
+              "lookup median, 1 thread, random points", ns, ns_cpu, chk);
   std::printf("%-44s %.3f s, u* in [0, %.6g], %zu nodes, %zu bytes\n", "blanket build, 2 threads", build_bl,
               bl.ustar_max(), bl.nodes(), bl.serialize().size());
   std::printf("%-44s F* max %.3g p99 %.3g; V* max %.3g p99 %.3g (%d used, %d skipped; min V* %.3g, %d with V* < 1e-6, max abs err %.3g)\n",
@@ -161,12 +176,12 @@ int main(int argc, char** argv) {
                 "\"max_rel_err_f\":%.4g,\"p99_rel_err_f\":%.4g,\"max_rel_err_v\":%.4g,\"p99_rel_err_v\":%.4g,"
                 "\"max_rel_err_other\":%.4g,\"max_rel_err_rupture\":%.4g,\"min_vstar\":%.4g,\"min_fstar\":%.4g,"
                 "\"max_abs_err_v\":%.4g,\"max_abs_err_f\":%.4g,\"small_v_points\":%d,\"max_abs_err_small_v\":%.4g,"
-                "\"lookup_median_ns\":%.2f}\n",
+                "\"lookup_median_ns\":%.2f,\"lookup_median_cpu_ns\":%.2f}\n",
                 build1, build2, same ? "true" : "false", st.nr, st.nu, st.ns, st.columns, st.nodes,
                 blob.size(), st.max_rel_err, acc.points, acc.skipped, acc.max_rel_err_f,
                 acc.p99_rel_err_f, acc.max_rel_err_v, acc.p99_rel_err_v, acc.max_rel_err_other,
                 acc.max_rel_err_rupture, acc.min_vstar, acc.min_fstar, acc.max_abs_err_v,
-                acc.max_abs_err_f, acc.small_v_points, acc.max_abs_err_small_v, ns);
+                acc.max_abs_err_f, acc.small_v_points, acc.max_abs_err_small_v, ns, ns_cpu);
     std::printf("{\"bench\":\"tables_blanket\",\"build_s_2threads\":%.4f,\"ustar_max\":%.6g,\"nodes\":%zu,"
                 "\"blob_bytes\":%zu,\"max_rel_err_f\":%.4g,\"p99_rel_err_f\":%.4g,\"max_rel_err_v\":%.4g,"
                 "\"p99_rel_err_v\":%.4g,\"points\":%d,\"skipped\":%d,\"min_vstar\":%.4g,\"small_v_points\":%d,"
@@ -177,25 +192,28 @@ int main(int argc, char** argv) {
   }
 
   // 3. Error against table size and build time, for several targets.
-  std::printf("\n%-10s %6s %8s %10s %9s %10s %10s %10s %10s %10s\n", "target", "grid", "nodes", "blob[B]",
-              "build[s]", "valid.err", "F max", "F p99", "V max", "V p99");
+  std::printf("\n%-8s %9s %7s %9s %8s %9s %9s %9s %9s %9s %8s\n", "target", "grid", "nodes",
+              "blob[B]", "build[s]", "valid.err", "F max", "F p99", "V max", "V p99", "look[ns]");
   for (double target : {1e-2, 1e-3, 1e-4, 1e-5, 1e-6}) {
     t0 = now_s();
     const BridgeTable t = must_build(paper_scene(target), 2);
     const double b = now_s() - t0;
     const AccuracyReport a = measure_accuracy(t, points, seed + 1, 2);
     const BuildStats& s = t.stats();
+    double c = 0, lcpu = 0;
+    lookup_median_ns(t, seed, &c, &lcpu);
     char grid[32];
     std::snprintf(grid, sizeof grid, "%dx%dx%d", s.nr, s.nu, s.ns);
-    std::printf("%-10.0e %6s %8zu %10zu %9.3f %10.3g %10.3g %10.3g %10.3g %10.3g\n", target, grid,
+    std::printf("%-8.0e %9s %7zu %9zu %8.3f %9.3g %9.3g %9.3g %9.3g %9.3g %8.1f\n", target, grid,
                 s.nodes, t.serialize().size(), b, s.max_rel_err, a.max_rel_err_f, a.p99_rel_err_f,
-                a.max_rel_err_v, a.p99_rel_err_v);
+                a.max_rel_err_v, a.p99_rel_err_v, lcpu);
     if (json)
       std::printf("{\"bench\":\"tables_target\",\"target\":%.0e,\"nr\":%d,\"nu\":%d,\"ns\":%d,\"nodes\":%zu,"
                   "\"blob_bytes\":%zu,\"build_s\":%.4f,\"validation_max_rel_err\":%.4g,\"max_rel_err_f\":%.4g,"
-                  "\"p99_rel_err_f\":%.4g,\"max_rel_err_v\":%.4g,\"p99_rel_err_v\":%.4g}\n",
+                  "\"p99_rel_err_f\":%.4g,\"max_rel_err_v\":%.4g,\"p99_rel_err_v\":%.4g,\"lookup_median_cpu_ns\":%.2f}\n",
                   target, s.nr, s.nu, s.ns, s.nodes, t.serialize().size(), b, s.max_rel_err,
-                  a.max_rel_err_f, a.p99_rel_err_f, a.max_rel_err_v, a.p99_rel_err_v);
+                  a.max_rel_err_f, a.p99_rel_err_f, a.max_rel_err_v, a.p99_rel_err_v, lcpu);
   }
+  std::printf("(look[ns]: median single-thread lookup, thread CPU time, random in-domain points)\n");
   return 0;
 }

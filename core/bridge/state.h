@@ -7,6 +7,10 @@
 
 namespace pendular::bridge {
 
+// Identity of the solver's results. Anything built from them (bridge tables,
+// their cache keys) records it; bump it whenever a change moves any output.
+inline constexpr const char* kSolverVersion = "bridge-fast-1";
+
 // Which solver computes the profile.
 enum class Method {
   fast,       // closed-form first integral (Eq. 6) + adaptive Gauss-Kronrod in the tangent angle

@@ -10,8 +10,6 @@
 namespace pendular::tables {
 namespace {
 
-constexpr double kDomainTol = 1e-9;
-
 std::string show(double x) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.10g", x);
@@ -41,25 +39,10 @@ const char* to_string(LookupStatus s) noexcept {
 BridgeTable::BridgeTable() = default;
 BridgeTable::BridgeTable(std::shared_ptr<const detail::TableData> d) : data_(std::move(d)) {}
 
-BridgeValues BridgeTable::lookup(double r, double ustar, double dstar) const noexcept {
-  BridgeValues v;
-  const detail::TableData* t = data_.get();
-  if (!t || !detail::domain_contains(*t, r, ustar, kDomainTol) || std::isnan(dstar)) return v;
-  detail::NodeValues o;
-  double dr = 0;
-  const int st = detail::eval_at_distance(*t, t->ax_r.map(r), t->ax_u.map(ustar), dstar, &dr, o);
-  if (st < 0) return v;
-  if (st == 0) {
-    v.status = LookupStatus::no_bridge;
-    v.dstar_rupture = dr;
-    v.error_bound = t->stats.max_rel_err;
-    return v;
-  }
-  return detail::to_values(o, dr, t->stats.max_rel_err);
-}
+// BridgeTable::lookup is defined in interpolate.cpp, next to the kernels it inlines.
 
 bool BridgeTable::in_domain(double r, double ustar) const noexcept {
-  return data_ && detail::domain_contains(*data_, r, ustar, kDomainTol);
+  return data_ && detail::domain_contains(*data_, r, ustar, detail::kDomainTol);
 }
 
 std::optional<std::string> BridgeTable::domain_error(double r, double ustar) const {
@@ -78,7 +61,7 @@ std::optional<std::string> BridgeTable::domain_error(double r, double ustar) con
   for (double lo : t->ustar_lo) {
     ranges += (ranges.empty() ? "" : " U ") + std::string("[") + show(lo) + ", " +
               show(lo * t->ratio) + "]";
-    if (ustar >= lo * (1 - kDomainTol) && ustar <= lo * t->ratio * (1 + kDomainTol))
+    if (ustar >= lo * (1 - detail::kDomainTol) && ustar <= lo * t->ratio * (1 + detail::kDomainTol))
       rmax_here = std::max(rmax_here, ustar / lo);
   }
   if (rmax_here == 0) return "ustar = " + show(ustar) + " outside the covered range " + ranges;
@@ -88,7 +71,7 @@ std::optional<std::string> BridgeTable::domain_error(double r, double ustar) con
 
 double BridgeTable::rupture_distance(double r, double ustar) const noexcept {
   const detail::TableData* t = data_.get();
-  if (!t || !detail::domain_contains(*t, r, ustar, kDomainTol)) return 0;
+  if (!t || !detail::domain_contains(*t, r, ustar, detail::kDomainTol)) return 0;
   // Through the lookup's own path, so that the value is bit-identical to its rupture test.
   detail::NodeValues o;
   double dr = 0;

@@ -1,13 +1,13 @@
 // A precomputed, immutable table of stable capillary bridges over the (r, u*) domain of a scene,
 // each (r, u*) node holding the whole stable branch from contact (d* = 0) to rupture.
 //
-// Interpolation: tensor-product cubic Hermite in (x, y, s) with node derivatives from not-a-knot
-// cubic splines (C1 everywhere, exact at the nodes, O(h^4) error), where x, y map r and u*
-// (log r, log u* in scene mode; r, u* in blanket mode) and s = sqrt(1 - d*/d*_rupt(r, u*)) is the
-// branch variable (s = 1 at contact, 0 at rupture): the branch has a square-root singularity in
-// d* at rupture but is analytic in s. d*_rupt(r, u*) is itself a bicubic Hermite interpolant of
-// log d*_rupt. F* and V* are interpolated as logarithms (relative accuracy where V* is tiny),
-// S* = 2 pi_rr + pi_zz (Eq. 11) exactly.
+// Interpolation: tensor-product cubic Hermite in (x, y, s) with node derivatives from cubic
+// splines along the grid lines (C1 everywhere, exact at the nodes, O(h^4) error), where x, y map
+// r and u* (log r, log u* in scene mode; r, u* in blanket mode) and s = sqrt(1 - d*/d*_rupt(r, u*))
+// is the branch variable (s = 1 at contact, 0 at rupture): the branch has a square-root
+// singularity in d* at rupture but is analytic in s. d*_rupt(r, u*) is itself a bicubic Hermite
+// interpolant of log d*_rupt. Blanket tables interpolate log F*, log V* (V* spans decades),
+// scene tables F*, V* themselves; S* = 2 pi_rr + pi_zz (Eq. 11) exactly. See docs/tables.md.
 #pragma once
 
 #include <cstddef>

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <mutex>
 #include <numbers>
 
@@ -63,6 +61,9 @@ TableData layout(const TableSpec& spec, double blanket_ustar_max, int nr, int nu
     t.ustar_lo.erase(std::unique(t.ustar_lo.begin(), t.ustar_lo.end()), t.ustar_lo.end());
     t.ustar_min = t.ustar_lo.front();
     t.ustar_max = t.ustar_lo.back() * t.ratio;
+    // Log axes: bridge quantities behave like powers of r and u*, and the scene's domain
+    // r <= u* / u*_lo is a triangle with straight edges. (Linear axes would spare the lookup two
+    // log calls but need 7x the nodes for the paper's scene at 1e-4: measured.)
     t.ax_r = Axis{true, 0.0, std::max(std::log(t.ratio), kSliver), nr};
     const double ylo = std::log(t.ustar_min);
     t.ax_u = Axis{true, ylo, std::max(std::log(t.ustar_max), ylo + kSliver), nu};
@@ -196,9 +197,6 @@ std::optional<BridgeTable> BridgeTable::build(const TableSpec& spec, int threads
     t.stats.max_rel_err = v.err_centre;
     t.stats.validation_points = v.centre_points;
     const double goal = 0.3 * tau;
-    if (std::getenv("PENDULAR_TABLES_DEBUG"))
-      std::fprintf(stderr, "round %d grid %d %d %d: err r %.3g u %.3g s %.3g centre %.3g\n", round,
-                   plan.nr, plan.nu, plan.ns, v.err_r, v.err_u, v.err_s, v.err_centre);
     const bool done = spec.blanket ? v.err_s <= goal : v.err_centre <= 0.5 * tau;
     if (done || round == kMaxRounds) break;
     // Interpolation error ~ h^4 per direction: scale each direction's interval count by

@@ -67,7 +67,9 @@ ExportResult export_csv(const BridgeTable& table, const std::string& dir) {
       const bool in = detail::domain_contains(*t, r, u, 1e-9);
       for (int k = 0; k < t->ns; ++k) {
         const double s = (k == t->ns - 1) ? 1.0 : static_cast<double>(k) / (t->ns - 1);
-        const BridgeValues v = detail::to_values(t->values[t->node(i, j, k)], dr, 0);
+        detail::NodeValues nv = t->values[t->node(i, j, k)];
+        for (int o = 0; o < detail::kOutputs; ++o) nv[o] = detail::interpolated_of_stored(*t, o, nv[o]);
+        const BridgeValues v = detail::to_values(*t, nv, dr);
         out << g10(r) << ',' << g10(u) << ',' << g10(s) << ',' << g10(dr * (1 - s * s)) << ','
             << g10(dr) << ',' << (in ? 1 : 0) << ',' << g10(v.fstar) << ',' << g10(v.vstar) << ','
             << g10(v.delta1_rad * kDeg) << ',' << g10(v.delta2_rad * kDeg) << ','

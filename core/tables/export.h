@@ -16,7 +16,7 @@ struct ExportResult {
 };
 
 // One CSV (dir/bridge_table.csv) with every table node: r, ustar, s, dstar, dstar_rupture,
-// fstar, vstar, delta1_deg, delta2_deg, sstar, pi_rr, pi_zz. dir must exist or be creatable.
+// in_domain, fstar, vstar, delta1_deg, delta2_deg, sstar, pi_rr, pi_zz. dir is created if needed.
 ExportResult export_csv(const BridgeTable& table, const std::string& dir);
 
 // Yade's ten files M(r=1), M(r=1.1), M(r=1.25), M(r=1.5), M(r=1.75), M(r=2), M(r=3), M(r=4),
@@ -26,10 +26,13 @@ ExportResult export_csv(const BridgeTable& table, const std::string& dir);
 // Layout per file: line 1 r; line 2 number of distance groups; each group a line
 // "n 0 0 0 0 0 0 0" then n rows "D* uc* V* F* delta1 delta2 nn11* nn33*" (tab-separated, angles
 // in degrees, delta1 on the small grain), rows by increasing uc*, groups by increasing D*, first
-// group D* = 0; a row exists only where D* < d*_rupt(uc*).
+// group D* = 0; a row exists only where the solver has a stable bridge: D* < d*_rupt(uc*), and
+// D* at or beyond the branch's end where it stops before contact (delta1 = 90 deg - theta, at
+// small uc* and large r).
 // n_distances distance groups per file (2 <= n_distances <= 2000), D* uniform from 0 to the
 // largest d*_rupt among the exported suctions (excluded, so every group has a row: Yade's reader
-// cannot take an empty group). `threads` solver threads (<= 0: hardware count).
+// cannot take an empty group; an export where a group would still be empty fails).
+// `threads` solver threads (<= 0: hardware count).
 ExportResult export_yade(const BridgeTable& table, const std::string& dir, double ustar_min,
                          double ustar_max, int n_ustar, int n_distances = 100, int threads = 1);
 

@@ -120,74 +120,68 @@ inline bool find_cell(const TableData& t, double x, double y, int& i, int& j, do
   return false;
 }
 
-// The tricubic sum over the 8 corners' data (8 derivative terms x 6 outputs each). Corner
-// (a, b) of the cell has its two s-corners adjacent in memory at h[a*2+b]; the weight of term
-// (dx, dy, dz) at corner (a, b, c) is wxy[a*2+b][dx*2+dy] * Bz[c][dz].
-static_assert(kOutputs == 6, "the kernels below are written for 6 outputs");
+// The tricubic sum over the 8 corners' data. Corner (a, b) of the cell has its two s-corners
+// (c = 0, 1) adjacent in memory at h[a*2+b]; the weight of term d = dx*4 + dy*2 + dz at corner
+// (a, b, c) is wxy[a*2+b][dx*2+dy] * Bz[c][dz]. Per corner the 8 weights form two 4-vectors
+// and each output's 8 terms are contiguous, so a corner costs 2 multiply-adds per output.
+// (The weights are built in registers: storing 8 scalars and reloading them as a vector stalls
+// store-to-load forwarding, which cost more than the arithmetic.)
+static_assert(kOutputs == 6 && kDerivs == 8, "the kernels below are written for 6 x 8 terms");
 
-// Each of the 4 column corners accumulates into its own registers and they are summed at the
-// end: one long chain of dependent additions would be bound by the add latency, not by
-// throughput (measured: 2x slower).
-
-// Portable kernel: three 2-wide vectors per corner (SSE2 on x86-64 without any -march flag).
+// Portable kernel (2-wide vectors: SSE2 on x86-64 without any -march flag). The weights are
+// built in registers: storing 8 scalars and reloading them as vectors stalls store forwarding.
 void accumulate_generic(const double* const h[4], const double wxy[4][4], const Basis& bz,
                         double* acc) {
   typedef double v2 __attribute__((vector_size(16)));
-  v2 a[4][3];
-  for (int ab = 0; ab < 4; ++ab) {
-    v2 a0 = {0, 0}, a1 = {0, 0}, a2 = {0, 0};
-    for (int c = 0; c < 2; ++c)
-      for (int q = 0; q < 4; ++q)
-        for (int dz = 0; dz < 2; ++dz) {
-          const double w = wxy[ab][q] * bz.b[c][dz];
-          const v2 wv = {w, w};
-          const double* hd = h[ab] + c * kNodeStride + (q * 2 + dz) * kOutputs;
-          v2 h0, h1, h2;
-          std::memcpy(&h0, hd, sizeof h0);
-          std::memcpy(&h1, hd + 2, sizeof h1);
-          std::memcpy(&h2, hd + 4, sizeof h2);
-          a0 += wv * h0;
-          a1 += wv * h1;
-          a2 += wv * h2;
-        }
-    a[ab][0] = a0;
-    a[ab][1] = a1;
-    a[ab][2] = a2;
-  }
-  for (int v = 0; v < 3; ++v) {
-    const v2 sum = (a[0][v] + a[1][v]) + (a[2][v] + a[3][v]);
-    acc[2 * v] = sum[0];
-    acc[2 * v + 1] = sum[1];
-  }
+  v2 a[kOutputs] = {};
+  for (int ab = 0; ab < 4; ++ab)
+    for (int c = 0; c < 2; ++c) {
+      const v2 bzv = {bz.b[c][0], bz.b[c][1]};
+      v2 wv[4];
+      for (int q = 0; q < 4; ++q) wv[q] = wxy[ab][q] * bzv;
+      const double* hc = h[ab] + c * kNodeStride;
+      for (int o = 0; o < kOutputs; ++o) {
+        v2 hv[4];
+        std::memcpy(hv, hc + o * kDerivs, sizeof hv);
+        a[o] += (wv[0] * hv[0] + wv[1] * hv[1]) + (wv[2] * hv[2] + wv[3] * hv[3]);
+      }
+    }
+  for (int o = 0; o < kOutputs; ++o) acc[o] = a[o][0] + a[o][1];
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
 // Same sum with AVX2 + FMA, compiled for this one function (no global -march flag) and chosen
-// at run time only on CPUs that have both: 4 + 2 outputs per fused multiply-add.
+// at run time only on CPUs that have both. Loop order: weights of all 8 corners first (in
+// registers / full-width stack slots), then per output two independent chains of 8 fused
+// multiply-adds: the 6 outputs' 12 chains overlap, instead of 6 chains of 16 in a row.
 __attribute__((target("avx2,fma"))) void accumulate_avx2(const double* const h[4],
                                                           const double wxy[4][4], const Basis& bz,
                                                           double* acc) {
-  __m256d a0[4];
-  __m128d a1[4];
-  for (int ab = 0; ab < 4; ++ab) {
-    __m256d x0 = _mm256_setzero_pd(), y0 = _mm256_setzero_pd();
-    __m128d x1 = _mm_setzero_pd(), y1 = _mm_setzero_pd();
-    for (int c = 0; c < 2; ++c)
-      for (int q = 0; q < 4; ++q) {
-        // dz = 0 and dz = 1 into separate registers: two independent chains per corner.
-        const double* hd = h[ab] + c * kNodeStride + q * 2 * kOutputs;
-        const __m256d w0 = _mm256_set1_pd(wxy[ab][q] * bz.b[c][0]);
-        const __m256d w1 = _mm256_set1_pd(wxy[ab][q] * bz.b[c][1]);
-        x0 = _mm256_fmadd_pd(w0, _mm256_loadu_pd(hd), x0);
-        x1 = _mm_fmadd_pd(_mm256_castpd256_pd128(w0), _mm_loadu_pd(hd + 4), x1);
-        y0 = _mm256_fmadd_pd(w1, _mm256_loadu_pd(hd + kOutputs), y0);
-        y1 = _mm_fmadd_pd(_mm256_castpd256_pd128(w1), _mm_loadu_pd(hd + kOutputs + 4), y1);
-      }
-    a0[ab] = _mm256_add_pd(x0, y0);
-    a1[ab] = _mm_add_pd(x1, y1);
+  __m256d w0[8], w1[8];
+  const double* hn[8];
+  for (int ab = 0; ab < 4; ++ab)
+    for (int c = 0; c < 2; ++c) {
+      // (wxy0 bz0, wxy0 bz1, wxy1 bz0, wxy1 bz1) and the same for wxy2, wxy3.
+      const __m256d bzv = _mm256_setr_pd(bz.b[c][0], bz.b[c][1], bz.b[c][0], bz.b[c][1]);
+      const int n = ab * 2 + c;
+      w0[n] = _mm256_mul_pd(_mm256_setr_pd(wxy[ab][0], wxy[ab][0], wxy[ab][1], wxy[ab][1]), bzv);
+      w1[n] = _mm256_mul_pd(_mm256_setr_pd(wxy[ab][2], wxy[ab][2], wxy[ab][3], wxy[ab][3]), bzv);
+      hn[n] = h[ab] + c * kNodeStride;
+    }
+  __m256d sums[kOutputs];
+  for (int o = 0; o < kOutputs; ++o) {
+    __m256d x = _mm256_setzero_pd(), y = _mm256_setzero_pd();
+    for (int n = 0; n < 8; ++n) {
+      x = _mm256_fmadd_pd(w0[n], _mm256_loadu_pd(hn[n] + o * kDerivs), x);
+      y = _mm256_fmadd_pd(w1[n], _mm256_loadu_pd(hn[n] + o * kDerivs + 4), y);
+    }
+    sums[o] = _mm256_add_pd(x, y);
   }
-  _mm256_storeu_pd(acc, _mm256_add_pd(_mm256_add_pd(a0[0], a0[1]), _mm256_add_pd(a0[2], a0[3])));
-  _mm_storeu_pd(acc + 4, _mm_add_pd(_mm_add_pd(a1[0], a1[1]), _mm_add_pd(a1[2], a1[3])));
+  // Horizontal sums, two outputs per step.
+  for (int o = 0; o < kOutputs; o += 2) {
+    const __m256d hs = _mm256_hadd_pd(sums[o], sums[o + 1]);  // (o0+o1, p0+p1, o2+o3, p2+p3)
+    _mm_storeu_pd(acc + o, _mm_add_pd(_mm256_castpd256_pd128(hs), _mm256_extractf128_pd(hs, 1)));
+  }
 }
 const bool kUseAvx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 #else
@@ -209,6 +203,7 @@ void finalize(TableData& t) {
   t.inv_hx = 1.0 / t.ax_r.h();
   t.inv_hy = 1.0 / t.ax_u.h();
   t.inv_hs = ns - 1.0;
+  t.log_fv = t.spec.blanket;
   t.cell_built.assign(static_cast<std::size_t>(nr - 1) * (nu - 1), 0);
   for (int i = 0; i + 1 < nr; ++i)
     for (int j = 0; j + 1 < nu; ++j)
@@ -217,7 +212,8 @@ void finalize(TableData& t) {
           t.column_built[t.col(i, j + 1)] && t.column_built[t.col(i + 1, j + 1)];
 
   auto cb = [&](int i, int j) { return t.column_built[t.col(i, j)] != 0; };
-  // log d*_rupt: f, fx, fy, fxy (fxy = D_y of fx).
+  // log d*_rupt: f, fx, fy, fxy (fxy = D_y of fx). (Interpolating 1/d*_rupt instead would save
+  // the lookup an exp but needs 2.4x the nodes for the paper's scene at 1e-4: measured.)
   const std::size_t ncol = static_cast<std::size_t>(nr) * nu;
   t.rupt_herm.assign(ncol, {0, 0, 0, 0});
   for (std::size_t c = 0; c < ncol; ++c) t.rupt_herm[c][0] = t.log_rupture[c];
@@ -237,13 +233,14 @@ void finalize(TableData& t) {
   // Node outputs: derivative index dx*4 + dy*2 + dz. Order: f; fz; fx, fxz; fy, fyz, fxy, fxyz.
   t.herm.assign(static_cast<std::size_t>(nr) * nu * ns * kNodeStride, 0.0);
   auto H = [&](int i, int j, int k, int d, int o) -> double& {
-    return t.herm[t.node(i, j, k) * kNodeStride + static_cast<std::size_t>(d) * kOutputs + o];
+    return t.herm[t.node(i, j, k) * kNodeStride + static_cast<std::size_t>(o) * kDerivs + d];
   };
   for (int i = 0; i < nr; ++i)
     for (int j = 0; j < nu; ++j)
       if (cb(i, j))
         for (int k = 0; k < ns; ++k)
-          for (int o = 0; o < kOutputs; ++o) H(i, j, k, 0, o) = t.values[t.node(i, j, k)][o];
+          for (int o = 0; o < kOutputs; ++o)
+            H(i, j, k, 0, o) = interpolated_of_stored(t, o, t.values[t.node(i, j, k)][o]);
   auto along_z = [&](int from, int to) {
     for (int i = 0; i < nr; ++i)
       for (int j = 0; j < nu; ++j)
@@ -278,20 +275,9 @@ void finalize(TableData& t) {
   along_z(6, 7);  // fxyz
 }
 
-bool eval_rupture(const TableData& t, double x, double y, double* log_rupt) noexcept {
-  double tx, ty;
-  int i, j;
-  if (!find_cell(t, x, y, i, j, tx, ty)) return false;
-  const Basis bx(tx), by(ty);
-  double acc = 0;
-  for (int a = 0; a < 2; ++a)
-    for (int b = 0; b < 2; ++b) {
-      const auto& h = t.rupt_herm[t.col(i + a, j + b)];
-      acc += bx.b[a][0] * (by.b[b][0] * h[0] + by.b[b][1] * h[2]) +
-             bx.b[a][1] * (by.b[b][0] * h[1] + by.b[b][1] * h[3]);
-    }
-  *log_rupt = acc;
-  return true;
+bool eval_rupture(const TableData& t, double x, double y, double* dstar_rupture) noexcept {
+  NodeValues unused;
+  return eval_at_distance(t, x, y, 0.0, dstar_rupture, unused) >= 0;
 }
 
 bool eval_outputs(const TableData& t, double x, double y, double s, NodeValues& out) noexcept {
@@ -307,21 +293,35 @@ bool eval_outputs(const TableData& t, double x, double y, double s, NodeValues& 
         const double* h = &t.herm[t.node(i + a, j + b, k + c) * kNodeStride];
         for (int d = 0; d < kDerivs; ++d) {
           const double w = bx.b[a][(d >> 2) & 1] * by.b[b][(d >> 1) & 1] * bz.b[c][d & 1];
-          const double* hd = h + d * kOutputs;
-          for (int o = 0; o < kOutputs; ++o) acc[o] += w * hd[o];
+          for (int o = 0; o < kOutputs; ++o) acc[o] += w * h[o * kDerivs + d];
         }
       }
   for (int o = 0; o < kOutputs; ++o) out[o] = acc[o];
   return true;
 }
 
-int eval_at_distance(const TableData& t, double x, double y, double dstar, double* dstar_rupture,
-                     NodeValues& out) noexcept {
+namespace {
+
+// A lookup in two phases: prepare runs the dependent chain cell -> log d*_rupt -> exp -> s ->
+// cell in s, accumulate the corner sum. (Interleaving the phases of 8 independent lookups was
+// measured: no gain, the lookup is throughput-bound.)
+struct Prepared {
+  int status = -1;  // -1 no cell, 0 beyond rupture, 1 bridge
+  double dr = 0;
+  const double* h[4];
+  double wxy[4][4];
+  Basis bz{0.0};
+};
+
+inline void prepare(const TableData& t, double x, double y, double dstar, Prepared& p) noexcept {
   double tx, ty;
   int i, j;
-  if (!find_cell(t, x, y, i, j, tx, ty)) return -1;
+  if (!find_cell(t, x, y, i, j, tx, ty)) {
+    p.status = -1;
+    return;
+  }
   const Basis bx(tx), by(ty);
-  // Rupture distance: bicubic in the same cell.
+  // log d*_rupt: bicubic in the same cell.
   double lr = 0;
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b) {
@@ -329,44 +329,76 @@ int eval_at_distance(const TableData& t, double x, double y, double dstar, doubl
       lr += bx.b[a][0] * (by.b[b][0] * h[0] + by.b[b][1] * h[2]) +
             bx.b[a][1] * (by.b[b][0] * h[1] + by.b[b][1] * h[3]);
     }
-  // exp(-lr) keeps the division off the critical path exp -> s -> cell in s.
-  // The rupture test uses the returned d*_rupt itself, so lookup(rupture_distance()) is a bridge.
+  // exp(-lr) keeps the division off the critical path to s. The rupture test uses the returned
+  // d*_rupt itself, so lookup(rupture_distance()) is a bridge.
   const double inv_dr = std::exp(-lr);
   const double frac = std::max(dstar, 0.0) * inv_dr;
-  const double dr = 1.0 / inv_dr;
-  *dstar_rupture = dr;
-  if (dstar > dr) return 0;
+  p.dr = 1.0 / inv_dr;
+  if (dstar > p.dr) {
+    p.status = 0;
+    return;
+  }
   const double s = std::sqrt(std::max(0.0, 1.0 - frac));
   double tz;
   const int k = locate(s, 0.0, t.inv_hs, t.ns, tz);
-  const Basis bz(tz);
-  const double* h[4];
-  double wxy[4][4];
+  p.bz = Basis(tz);
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b) {
-      h[a * 2 + b] = &t.herm[t.node(i + a, j + b, k) * kNodeStride];
-      for (int q = 0; q < 4; ++q) wxy[a * 2 + b][q] = bx.b[a][q >> 1] * by.b[b][q & 1];
+      p.h[a * 2 + b] = &t.herm[t.node(i + a, j + b, k) * kNodeStride];
+      for (int m = 0; m < 4; ++m) p.wxy[a * 2 + b][m] = bx.b[a][m >> 1] * by.b[b][m & 1];
     }
-  double acc[kOutputs];
-  accumulate(h, wxy, bz, acc);
-  for (int o = 0; o < kOutputs; ++o) out[o] = acc[o];
+  p.status = 1;
+}
+
+}  // namespace
+
+int eval_at_distance(const TableData& t, double x, double y, double dstar, double* dstar_rupture,
+                     NodeValues& out) noexcept {
+  Prepared p;
+  prepare(t, x, y, dstar, p);
+  if (p.status < 0) return -1;
+  *dstar_rupture = p.dr;
+  if (p.status == 0) return 0;
+  accumulate(p.h, p.wxy, p.bz, out.data());
   return 1;
 }
 
-BridgeValues to_values(const NodeValues& o, double dstar_rupture, double error_bound) noexcept {
+BridgeValues to_values(const TableData& t, const NodeValues& o, double dstar_rupture) noexcept {
   BridgeValues v;
   v.status = LookupStatus::bridge;
   v.exists = true;
-  v.fstar = std::exp(o[kLogF]);
-  v.vstar = std::exp(o[kLogV]);
+  v.fstar = fv_of_interpolated(t, o[kLogF]);
+  v.vstar = fv_of_interpolated(t, o[kLogV]);
   v.delta1_rad = o[kDelta1];
   v.delta2_rad = o[kDelta2];
   v.pi_rr = o[kPiRR];
   v.pi_zz = o[kPiZZ];
   v.sstar = 2 * v.pi_rr + v.pi_zz;
   v.dstar_rupture = dstar_rupture;
-  v.error_bound = error_bound;
+  v.error_bound = t.stats.max_rel_err;
   return v;
 }
 
 }  // namespace pendular::tables::detail
+
+namespace pendular::tables {
+
+// The hot path, in the same translation unit as the kernels so that everything inlines.
+BridgeValues BridgeTable::lookup(double r, double ustar, double dstar) const noexcept {
+  BridgeValues v;
+  const detail::TableData* t = data_.get();
+  if (!t || !detail::domain_contains(*t, r, ustar, detail::kDomainTol) || std::isnan(dstar)) return v;
+  detail::NodeValues o;
+  double dr = 0;
+  const int st = detail::eval_at_distance(*t, t->ax_r.map(r), t->ax_u.map(ustar), dstar, &dr, o);
+  if (st < 0) return v;
+  if (st == 0) {
+    v.status = LookupStatus::no_bridge;
+    v.dstar_rupture = dr;
+    v.error_bound = t->stats.max_rel_err;
+    return v;
+  }
+  return detail::to_values(*t, o, dr);
+}
+
+}  // namespace pendular::tables

@@ -16,9 +16,8 @@ using InputError = bridge::InputError;
 
 // Binary layout version of BridgeTable::serialize(); bumped on any layout change.
 inline constexpr std::uint32_t kTableFormatVersion = 1;
-// Version of the bridge solver the nodes were computed with. core/bridge defines no version yet,
-// so tables owns this string: bump it whenever core/bridge changes its results.
-inline constexpr const char* kBridgeSolverVersion = "bridge-fast-1";
+// Version of the bridge solver the nodes were computed with (owned by core/bridge).
+inline constexpr const char* kBridgeSolverVersion = bridge::kSolverVersion;
 
 struct TableSpec {
   double theta_deg = 0;              // contact angle, [0, 85]

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "tables/column.h"
 #include "tables/parallel.h"
@@ -52,16 +50,9 @@ double probe_error(const TableData& t, double x, double y, const std::vector<dou
                    long long* solves) {
   const Column ref = compute_column(t.ax_r.unmap(x), t.theta_rad, t.ax_u.unmap(y), sigma);
   *solves += ref.solves;
-  if (!ref.ok) {
-    if (std::getenv("PENDULAR_TABLES_DEBUG")) std::fprintf(stderr, "probe: %s\n", ref.error.c_str());
-    return 1.0;
-  }
-  double lr;
-  if (!eval_rupture(t, x, y, &lr)) {
-    if (std::getenv("PENDULAR_TABLES_DEBUG")) std::fprintf(stderr, "probe: no cell at %g %g\n", x, y);
-    return 1.0;
-  }
-  const double dr_tab = std::exp(lr);
+  if (!ref.ok) return 1.0;
+  double dr_tab;
+  if (!eval_rupture(t, x, y, &dr_tab)) return 1.0;
   double worst = 0;
   for (std::size_t k = 0; k < sigma.size(); ++k) {
     const double d = ref.dstar_rupture * (1 - sigma[k] * sigma[k]);
@@ -69,8 +60,10 @@ double probe_error(const TableData& t, double x, double y, const std::vector<dou
     // rupture bridge instead, so the estimate stays graded (and scales like h^4) on coarse grids.
     NodeValues o;
     if (!eval_outputs(t, x, y, std::sqrt(std::max(0.0, 1 - d / dr_tab)), o)) return 1.0;
-    worst = std::max(worst, std::abs(std::expm1(o[kLogF] - ref.values[k][kLogF])));
-    worst = std::max(worst, std::abs(std::expm1(o[kLogV] - ref.values[k][kLogV])));
+    for (int q : {int{kLogF}, int{kLogV}}) {
+      const double want = std::exp(ref.values[k][q]);
+      worst = std::max(worst, std::abs(fv_of_interpolated(t, o[q]) - want) / want);
+    }
   }
   return worst;
 }

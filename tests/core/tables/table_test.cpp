@@ -59,8 +59,10 @@ TEST(BridgeTable, ExactAtNodes) {
         const detail::NodeValues& want = d.values[d.node(i, j, k)];
         detail::NodeValues got;
         ASSERT_TRUE(detail::eval_outputs(d, d.ax_r.node(i), d.ax_u.node(j), s, got));
-        for (int o = 0; o < detail::kOutputs; ++o)
-          EXPECT_NEAR(got[o], want[o], 1e-13 * std::max(1.0, std::abs(want[o])));
+        for (int o = 0; o < detail::kOutputs; ++o) {
+          const double w = detail::interpolated_of_stored(d, o, want[o]);
+          EXPECT_NEAR(got[o], w, 1e-13 * std::max(1.0, std::abs(w)));
+        }
         // Through the public lookup (d* -> s has a square root at rupture: k >= 1 there).
         if (k == 0) continue;
         const BridgeValues v = t.lookup(r, u, dr * (1 - s * s));
