@@ -85,7 +85,10 @@ std::vector<std::pair<std::string, std::string>> cells(const pb::Message& msg, b
     }
     std::string text;
     if (f->is_repeated()) {
-      for (int k = 0; k < r->FieldSize(msg, f); ++k) text += (k ? ";" : "") + scalar_text(msg, f, k);
+      for (int k = 0; k < r->FieldSize(msg, f); ++k) {
+        if (k) text += ';';
+        text += scalar_text(msg, f, k);
+      }
     } else {
       text = scalar_text(msg, f, 0);
     }
