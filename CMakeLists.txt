@@ -16,7 +16,7 @@ option(PENDULAR_BUILD_SERVICE "Build proto/, server/, client/ (needs gRPC)" ON)
 option(PENDULAR_BUILD_TESTS "Build the test suite" ON)
 option(PENDULAR_BUILD_BENCH "Build benchmark programs in bench/" ON)
 # Which core parts to build (and test and bench); a developer working on one part can narrow it.
-set(PENDULAR_CORE_PARTS "bridge;tables;dem;experiments" CACHE STRING "core/ parts to build")
+set(PENDULAR_CORE_PARTS "bridge;tables;dem;wet;experiments" CACHE STRING "core/ parts to build")
 
 set(PENDULAR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 

@@ -1,0 +1,10 @@
+add_executable(wet_tests
+  meniscus_mode_test.cpp
+  capillary_pair_test.cpp
+  interaction_range_test.cpp
+  diagnostics_test.cpp
+  wet_stress_test.cpp
+)
+target_link_libraries(wet_tests PRIVATE pendular_wet GTest::gtest_main)
+target_compile_options(wet_tests PRIVATE ${PENDULAR_WARNINGS})
+gtest_discover_tests(wet_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,35 @@
+// The scene the wet tests run on: the paper's (Section 3.1) theta = 20 deg, R in [0.0145, 0.0435]
+// mm, u_c = 20 kPa, gamma = 0.073 N/m, so u* in [3.97, 11.9], r in [1, 3]. Built once per binary.
+#pragma once
+
+#include <stdexcept>
+
+#include "tables/table.h"
+#include "wet/capillary_params.h"
+
+namespace pendular::wet::test {
+
+inline constexpr double kTheta = 20, kSuction = 20e3, kGamma = 0.073;
+inline constexpr double kRmin = 0.0145e-3, kRmax = 0.0435e-3;
+
+inline const tables::BridgeTable& scene_table() {
+  static const tables::BridgeTable t = [] {
+    tables::TableSpec s;
+    s.theta_deg = kTheta;
+    s.rmin_m = kRmin;
+    s.rmax_m = kRmax;
+    s.suctions_pa = {kSuction};
+    s.gamma_n_per_m = kGamma;
+    s.rel_accuracy = 1e-4;
+    auto b = tables::BridgeTable::build(s, 2);
+    if (!b) throw std::runtime_error("wet test table: build failed");
+    return *b;
+  }();
+  return t;
+}
+
+inline CapillaryParams params(MeniscusMode mode = kDefaultMeniscusMode) {
+  return CapillaryParams{kSuction, kGamma, kTheta, mode, &scene_table()};
+}
+
+}  // namespace pendular::wet::test
