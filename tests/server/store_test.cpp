@@ -240,7 +240,7 @@ TEST_F(StoreTest, CampaignInsertIsAtomicAndIdempotent) {
 
 TEST_F(StoreTest, ListJobsFiltersAndPages) {
   auto s = Store::open(path_);
-  for (int i = 0; i < 5; ++i) s->insert_job(job_row("j" + std::to_string(i)));
+  for (const char* id : {"j0", "j1", "j2", "j3", "j4"}) s->insert_job(job_row(id));
   s->claim_next_job();
   pendular::server::JobFilter f;
   f.limit = 2;
