@@ -53,7 +53,8 @@ BridgeTable must_build(const TableSpec& s, int threads) {
 
 // Median single-thread lookup time over random in-domain points (precomputed, so only the
 // lookup is timed); the sum of forces keeps the compiler from dropping the calls.
-double lookup_median_ns(const BridgeTable& t, std::uint64_t seed, double* checksum, double* cpu_median) {
+double lookup_median_ns(const BridgeTable& t, std::uint64_t seed, double* checksum, double* cpu_median,
+                        bool force_only = false) {
   struct Q {
     double r, u, d;
   };
@@ -76,7 +77,11 @@ double lookup_median_ns(const BridgeTable& t, std::uint64_t seed, double* checks
   for (int rep = 0; rep < 301; ++rep) {
     const double c0 = thread_cpu_ns();
     const auto t0 = std::chrono::steady_clock::now();
-    for (const Q& p : q) sum += t.lookup(p.r, p.u, p.d).fstar;
+    if (force_only) {
+      for (const Q& p : q) sum += t.lookup_force(p.r, p.u, p.d).fstar;
+    } else {
+      for (const Q& p : q) sum += t.lookup(p.r, p.u, p.d).fstar;
+    }
     const auto t1 = std::chrono::steady_clock::now();
     const double c1 = thread_cpu_ns();
     wall.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(q.size()));
@@ -133,6 +138,8 @@ int main(int argc, char** argv) {
   const AccuracyReport acc = measure_accuracy(s2, points, seed, 2);
   double chk = 0, ns_cpu = 0;
   const double ns = lookup_median_ns(s2, seed, &chk, &ns_cpu);
+  double chk_force = 0, ns_force_cpu = 0;
+  const double ns_force = lookup_median_ns(s2, seed, &chk_force, &ns_force_cpu, true);
   const BuildStats& st = s2.stats();
 
   // 2. Blanket (the paper's data set layout) for the same theta and Dmax/Dmin.
@@ -163,6 +170,8 @@ int main(int argc, char** argv) {
               acc.small_v, acc.max_abs_err_small_v);
   std::printf("%-44s %.1f ns wall, %.1f ns thread CPU time (checksum %.6g)\n",
               "lookup median, 1 thread, random points", ns, ns_cpu, chk);
+  std::printf("%-44s %.1f ns wall, %.1f ns thread CPU time (checksum %.6g)\n",
+              "lookup_force (F* only) median, 1 thread", ns_force, ns_force_cpu, chk_force);
   std::printf("%-44s %.3f s, u* in [0, %.6g], %zu nodes, %zu bytes\n", "blanket build, 2 threads", build_bl,
               bl.ustar_max(), bl.nodes(), bl.serialize().size());
   std::printf("%-44s F* max %.3g p99 %.3g; V* max %.3g p99 %.3g (%d used, %d skipped; min V* %.3g, %d with V* < 1e-6, max abs err %.3g)\n",
@@ -176,12 +185,14 @@ int main(int argc, char** argv) {
                 "\"max_rel_err_f\":%.4g,\"p99_rel_err_f\":%.4g,\"max_rel_err_v\":%.4g,\"p99_rel_err_v\":%.4g,"
                 "\"max_rel_err_other\":%.4g,\"max_rel_err_rupture\":%.4g,\"min_vstar\":%.4g,\"min_fstar\":%.4g,"
                 "\"max_abs_err_v\":%.4g,\"max_abs_err_f\":%.4g,\"small_v_points\":%d,\"max_abs_err_small_v\":%.4g,"
-                "\"lookup_median_ns\":%.2f,\"lookup_median_cpu_ns\":%.2f}\n",
+                "\"lookup_median_ns\":%.2f,\"lookup_median_cpu_ns\":%.2f,\"lookup_force_median_ns\":%.2f,"
+                "\"lookup_force_median_cpu_ns\":%.2f}\n",
                 build1, build2, same ? "true" : "false", st.nr, st.nu, st.ns, st.columns, st.nodes,
                 blob.size(), st.max_rel_err, acc.points, acc.skipped, acc.max_rel_err_f,
                 acc.p99_rel_err_f, acc.max_rel_err_v, acc.p99_rel_err_v, acc.max_rel_err_other,
                 acc.max_rel_err_rupture, acc.min_vstar, acc.min_fstar, acc.max_abs_err_v,
-                acc.max_abs_err_f, acc.small_v_points, acc.max_abs_err_small_v, ns, ns_cpu);
+                acc.max_abs_err_f, acc.small_v_points, acc.max_abs_err_small_v, ns, ns_cpu, ns_force,
+                ns_force_cpu);
     std::printf("{\"bench\":\"tables_blanket\",\"build_s_2threads\":%.4f,\"ustar_max\":%.6g,\"nodes\":%zu,"
                 "\"blob_bytes\":%zu,\"max_rel_err_f\":%.4g,\"p99_rel_err_f\":%.4g,\"max_rel_err_v\":%.4g,"
                 "\"p99_rel_err_v\":%.4g,\"points\":%d,\"skipped\":%d,\"min_vstar\":%.4g,\"small_v_points\":%d,"

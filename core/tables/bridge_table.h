@@ -73,6 +73,15 @@ class BridgeTable {
   // d* < 0 (overlap) is treated as contact, d* = 0. NaN or uncovered (r, u*) -> out_of_domain.
   BridgeValues lookup(double r, double ustar, double dstar) const noexcept;
 
+  // The DEM step's path: only F* (and the rupture distance), a sixth of lookup()'s interpolation
+  // work. Same domain and status as lookup(); F* equal to rounding (~1e-15 relative).
+  struct Force {
+    LookupStatus status = LookupStatus::out_of_domain;
+    double fstar = 0;
+    double dstar_rupture = 0;
+  };
+  Force lookup_force(double r, double ustar, double dstar) const noexcept;
+
   // True if (r, u*) is covered (r, u* as in lookup; relative tolerance 1e-9 on the boundaries).
   bool in_domain(double r, double ustar) const noexcept;
   // nullopt if covered; otherwise a message naming the variable and the covered range.

@@ -363,6 +363,21 @@ int eval_at_distance(const TableData& t, double x, double y, double dstar, doubl
   return 1;
 }
 
+// One output's corner sum: the same terms as accumulate() for output o (summed in another order,
+// so equal to rounding).
+double accumulate_one(const double* const h[4], const double wxy[4][4], const Basis& bz, int o) noexcept {
+  double a0 = 0, a1 = 0;
+  for (int ab = 0; ab < 4; ++ab)
+    for (int c = 0; c < 2; ++c) {
+      const double* hc = h[ab] + c * kNodeStride + o * kDerivs;
+      for (int q = 0; q < 4; ++q) {
+        a0 += wxy[ab][q] * bz.b[c][0] * hc[2 * q];
+        a1 += wxy[ab][q] * bz.b[c][1] * hc[2 * q + 1];
+      }
+    }
+  return a0 + a1;
+}
+
 BridgeValues to_values(const TableData& t, const NodeValues& o, double dstar_rupture) noexcept {
   BridgeValues v;
   v.status = LookupStatus::bridge;
@@ -399,6 +414,23 @@ BridgeValues BridgeTable::lookup(double r, double ustar, double dstar) const noe
     return v;
   }
   return detail::to_values(*t, o, dr);
+}
+
+BridgeTable::Force BridgeTable::lookup_force(double r, double ustar, double dstar) const noexcept {
+  Force f;
+  const detail::TableData* t = data_.get();
+  if (!t || !detail::domain_contains(*t, r, ustar, detail::kDomainTol) || std::isnan(dstar)) return f;
+  detail::Prepared p;
+  detail::prepare(*t, t->ax_r.map(r), t->ax_u.map(ustar), dstar, p);
+  if (p.status < 0) return f;
+  f.dstar_rupture = p.dr;
+  if (p.status == 0) {
+    f.status = LookupStatus::no_bridge;
+    return f;
+  }
+  f.status = LookupStatus::bridge;
+  f.fstar = detail::fv_of_interpolated(*t, detail::accumulate_one(p.h, p.wxy, p.bz, detail::kLogF));
+  return f;
 }
 
 }  // namespace pendular::tables

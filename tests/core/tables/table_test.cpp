@@ -130,6 +130,24 @@ TEST(BridgeTable, RuptureIsHandled) {
   }
 }
 
+TEST(BridgeTable, ForceLookupAgreesWithFullLookup) {
+  const BridgeTable& t = scene_table();
+  for (auto [r, u] : domain_points(t, 200, 11)) {
+    const double dr = t.rupture_distance(r, u);
+    for (double f : {-0.01, 0.0, 0.3, 0.99, 1.0, 1.01}) {
+      const BridgeValues full = t.lookup(r, u, f * dr);
+      const BridgeTable::Force force = t.lookup_force(r, u, f * dr);
+      ASSERT_EQ(force.status, full.status) << r << " " << u << " " << f;
+      EXPECT_EQ(force.dstar_rupture, full.dstar_rupture);
+      if (full.exists) {
+        EXPECT_LT(rel(force.fstar, full.fstar), 1e-14);
+      }
+    }
+  }
+  EXPECT_EQ(t.lookup_force(0.5, 8.0, 0.0).status, LookupStatus::out_of_domain);
+  EXPECT_EQ(t.lookup_force(1.5, 8.0, std::nan("")).status, LookupStatus::out_of_domain);
+}
+
 TEST(BridgeTable, OverlapIsTreatedAsContact) {
   const BridgeTable& t = scene_table();
   const BridgeValues c = t.lookup(1.5, 8.0, 0.0), o = t.lookup(1.5, 8.0, -1e-3);
