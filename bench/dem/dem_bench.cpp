@@ -7,9 +7,32 @@
 #include <string>
 #include <vector>
 
+#include <chrono>
+
 #include "experiments/bench_run.h"
 
 namespace ex = pendular::experiments;
+
+namespace {
+
+// STREAM-style triad a = b + s c over three arrays of `bytes_per_array`; best of `reps`, in GB/s
+// counting 24 bytes per element (two reads, one write; write-allocate traffic not counted).
+double triad_gb_per_s(std::size_t bytes_per_array, int reps) {
+  const std::size_t n = bytes_per_array / sizeof(double);
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  double best = 0.0;
+  for (int r = 0; r < reps; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double s = 0.5 + r;
+    for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + s * c[i];
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    best = std::max(best, 24.0 * static_cast<double>(n) / dt / 1e9);
+  }
+  if (a[n / 2] < 0) std::printf("unreachable\n");  // keep the loop
+  return best;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::int64_t steps = 2000;
@@ -21,8 +44,14 @@ int main(int argc, char** argv) {
       steps = std::atoll(argv[++a]);
     } else if (s == "--repeats" && a + 1 < argc) {
       repeats = std::atoi(argv[++a]);
+    } else if (s == "--bandwidth") {
+      // Memory-traffic ceiling: single-thread triad, DRAM-sized and cache-sized (the 20k working set
+      // is a few MB).
+      std::printf("triad 256 MB arrays: %.1f GB/s\n", triad_gb_per_s(std::size_t{256} << 20, 5));
+      std::printf("triad   2 MB arrays: %.1f GB/s\n", triad_gb_per_s(std::size_t{2} << 20, 200));
+      return 0;
     } else if (s == "--help" || s == "-h") {
-      std::printf("usage: dem_bench [--steps K] [--repeats R] PACKING.xyzr...\n");
+      std::printf("usage: dem_bench [--steps K] [--repeats R] PACKING.xyzr...\n       dem_bench --bandwidth\n");
       return 0;
     } else {
       files.push_back(s);

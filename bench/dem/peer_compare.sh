@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs LAMMPS, LIGGGHTS and Pendular on the same peer-bench packings, same steps, in one run, and
-# prints a Markdown table of particle-steps per second (best and median of REPEATS) with ratios.
+# prints a Markdown table of particle-steps per second (best and median of REPEATS, interleaved)
+# with ratios.
 #
 #   bench/dem/peer_compare.sh [-n "1000 5000 20000"] [-s STEPS] [-r REPEATS] [-b BUILD_DIR] [-p PEER_DIR]
 #
@@ -67,25 +68,25 @@ echo "| N | code | law | procs/threads | best M p-steps/s | median | contacts/pa
 echo "|---:|---|---|---:|---:|---:|---:|---:|"
 for n in $sizes; do
   for np in 1 2; do
-    declare -A best=()
-    r_ours=""; r_paper=""; cpp=""
-    for code in lammps liggghts; do
-      [[ $code == lammps && $have_lmp == 0 ]] && continue
-      [[ $code == liggghts && $have_lig == 0 ]] && continue
-      [[ $np -gt 1 && $have_mpi == 0 ]] && continue
-      vals=""
-      for r in $(seq "$repeats"); do vals+="$(peer_rate $code "$n" "$np")"$'\n'; done
-      best[$code]="$(printf '%s' "$vals" | grep -v '^$' | stats)"
-    done
-    for law in peer paper; do
-      vals=""
-      for r in $(seq "$repeats"); do
-        j="$(ours_json "$n" "$np" "$law")"
-        vals+="$(echo "$j" | field particle_steps_per_s | awk '{printf "%.4f", $1 / 1e6}')"$'\n'
-        cpp="$(echo "$j" | field contacts_per_particle)"
+    declare -A vals=() best=()
+    cpp_peer=""; cpp_paper=""
+    # Repeats interleaved (one run of every code per round), so that a change in machine load hits
+    # all codes alike instead of one block.
+    for r in $(seq "$repeats"); do
+      for code in lammps liggghts; do
+        [[ $code == lammps && $have_lmp == 0 ]] && continue
+        [[ $code == liggghts && $have_lig == 0 ]] && continue
+        [[ $np -gt 1 && $have_mpi == 0 ]] && continue
+        vals[$code]+="$(peer_rate $code "$n" "$np")"$'\n'
       done
-      best["pendular-$law"]="$(printf '%s' "$vals" | grep -v '^$' | stats)"
-      eval "cpp_$law=\$cpp"
+      for law in peer paper; do
+        j="$(ours_json "$n" "$np" "$law")"
+        vals[pendular-$law]+="$(echo "$j" | field particle_steps_per_s | awk '{printf "%.4f", $1 / 1e6}')"$'\n'
+        eval "cpp_$law=\$(echo \"\$j\" | field contacts_per_particle)"
+      done
+    done
+    for code in "${!vals[@]}"; do
+      best[$code]="$(printf '%s' "${vals[$code]}" | grep -v '^$' | stats)"
     done
     ours_best="$(echo "${best[pendular-peer]}" | cut -d' ' -f1)"
     for code in lammps liggghts pendular-peer pendular-paper; do
@@ -99,6 +100,6 @@ for n in $sizes; do
       esac
       echo "| $n | $name | $law | $np | $b | $m | $c | $ratio |"
     done
-    unset best
+    unset best vals
   done
 done

@@ -105,12 +105,12 @@ int run_triaxial_cmd(const Common& o, const std::string& confining, double max_s
       "\"phi_residual_deg\": %.3f, \"max_lateral_error\": %.5f, \"axial_strain_rate_per_s\": %.4g, "
       "\"inertial_number\": %.3g, \"timestep_s\": %.4e, \"critical_timestep_s\": %.4e, \"preparation_steps\": %lld, \"loading_steps\": %lld, "
       "\"steps\": %lld, \"wall_s\": %.3f, \"particle_steps_per_s\": %.4g, \"contacts_per_particle\": %.4f, "
-      "\"completed\": %s, \"csv\": \"%s\"}\n",
+      "\"preparation_converged\": %s, \"completed\": %s, \"csv\": \"%s\"}\n",
       o.particles, r.porosity_initial, s.peak_q_pa, s.peak_p_pa, s.phi_peak_deg, s.strain_at_peak, s.residual_q_pa,
       s.residual_p_pa, s.phi_residual_deg, s.max_lateral_error, r.axial_strain_rate_per_s, r.inertial_number,
       r.timestep_s, r.preparation.critical_timestep_s, static_cast<long long>(r.preparation.steps + r.stabilisation_steps),
       static_cast<long long>(r.loading_steps), static_cast<long long>(r.steps), r.wall_s, r.particle_steps_per_s,
-      r.contacts_per_particle, r.completed ? "true" : "false", csv.c_str());
+      r.contacts_per_particle, r.preparation.converged ? "true" : "false", r.completed ? "true" : "false", csv.c_str());
   return r.completed ? 0 : 1;
 }
 

@@ -21,7 +21,7 @@ struct FrictionalLaw {
   static PairForce apply(const LawParams& p, const ContactGeometry& g, double meff_kg, double dt_s,
                          PairState& s) {
     const ContactPhysics ph = Stiffness::physics(p, g.r1_m, g.r2_m);
-    const double vn = dot(g.relative_velocity, g.normal);
+    const double vn = g.normal_velocity;
     const V3 vt = g.relative_velocity - vn * g.normal;
     const double fn = LinearNormal::force(ph, g) + Damping::normal(p, meff_kg, vn);
     const V3 ft = CoulombSlider::update(p, ph, g.normal, vt, dt_s, fn, Damping::tangential(p, meff_kg, vt), s);

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "dem/contact_physics.h"
 #include "dem/pair_state.h"
@@ -36,10 +37,19 @@ struct RowSums {
   std::int64_t contacts = 0;
 };
 
+// A force/torque contribution to a particle owned by another thread, applied by its owner after
+// the pair phase (in fixed thread order, so sums are reproducible for a given thread count).
+struct ForeignContribution {
+  std::uint32_t j;
+  double f[6];  // fx, fy, fz, tx, ty, tz
+};
+
 enum class KernelLaw { kPaper, kPeer };
 
-// Accumulates forces and torques of rows [ilo, ihi) into out (which must be zeroed by the caller).
+// Accumulates forces and torques of rows [ilo, ihi) into out (zeroed by the caller over
+// [ilo, own_hi)). Partners j >= own_hi belong to other threads: their share goes to `foreign`.
 void accumulate_rows(KernelLaw law, bool measure, const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
-                     std::size_t ihi, RowSums& sums);
+                     std::size_t ihi, std::size_t own_hi, std::vector<ForeignContribution>& foreign,
+                     RowSums& sums);
 
 }  // namespace pendular::dem::detail

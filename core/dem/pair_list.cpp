@@ -100,6 +100,7 @@ void PairList::rebuild(Particles& p, const PeriodicCell& cell, const NeighborSet
       const int b0 = static_cast<int>(bi % nb[0]), b1 = static_cast<int>((bi / nb[0]) % nb[1]),
                 b2 = static_cast<int>(bi / (nb[0] * nb[1]));
       const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
+      const std::size_t row_start = out.size();
       for (int o2 = -1; o2 <= 1; ++o2) {
         int c2 = b2 + o2, s2 = 0;
         if (c2 < 0) { c2 += nb[2]; s2 = -1; } else if (c2 >= nb[2]) { c2 -= nb[2]; s2 = 1; }
@@ -125,11 +126,18 @@ void PairList::rebuild(Particles& p, const PeriodicCell& cell, const NeighborSet
           }
         }
       }
+      // Bin scan order is not sorted by j: sort this particle's short run (insertion sort) so the
+      // force loop streams partners in index order.
+      for (std::size_t a = row_start + 1; a < out.size(); ++a) {
+        const Pair v = out[a];
+        std::size_t b = a;
+        while (b > row_start && (out[b - 1].j > v.j || (out[b - 1].j == v.j && out[b - 1].image > v.image))) {
+          out[b] = out[b - 1];
+          --b;
+        }
+        out[b] = v;
+      }
     }
-    // Bin scan order is not sorted by j; sort each particle's run for streaming access.
-    std::sort(out.begin(), out.end(), [](const Pair& a, const Pair& b) {
-      return a.i != b.i ? a.i < b.i : (a.j != b.j ? a.j < b.j : a.image < b.image);
-    });
   }
   pairs.clear();
   for (auto& f : found) pairs.insert(pairs.end(), f.begin(), f.end());

@@ -44,16 +44,78 @@ std::size_t Scene::index_of(std::uint32_t id) const {
   throw std::out_of_range("no particle with this id");
 }
 
-void Scene::step(bool measure) {
-  compute_forces(measure);  // the law is dispatched once per step, inside
-  integrate(measure);
-}
-
 void Scene::run(std::int64_t steps) {
   for (std::int64_t k = 0; k < steps; ++k) step(false);
 }
 
-void Scene::compute_forces(bool measure) {
+namespace {
+
+// Constants of one integration step.
+struct StepConsts {
+  double dt, alpha;
+  double l[9];  // velocity gradient
+  double m[9];  // affine map from the list build to the end of this step
+};
+
+// Leapfrog update of particles [lo, hi) with Cundall local damping; returns the largest squared
+// fluctuation displacement since the list build, and (if measuring) the sum of |F|.
+void integrate_range(Particles& P, const PairList& pl, const StepConsts& k, std::size_t lo, std::size_t hi,
+                     bool measure, double& max_u2, double& force_sum) {
+  const double dt = k.dt, alpha = k.alpha;
+  const double l00 = k.l[0], l01 = k.l[1], l02 = k.l[2], l10 = k.l[3], l11 = k.l[4], l12 = k.l[5], l20 = k.l[6],
+               l21 = k.l[7], l22 = k.l[8];
+  const double m00 = k.m[0], m01 = k.m[1], m02 = k.m[2], m10 = k.m[3], m11 = k.m[4], m12 = k.m[5], m20 = k.m[6],
+               m21 = k.m[7], m22 = k.m[8];
+  double* x = P.x.data(); double* y = P.y.data(); double* z = P.z.data();
+  double* vx = P.vx.data(); double* vy = P.vy.data(); double* vz = P.vz.data();
+  double* wx = P.wx.data(); double* wy = P.wy.data(); double* wz = P.wz.data();
+  const double *fx = P.fx.data(), *fy = P.fy.data(), *fz = P.fz.data();
+  const double *tx = P.tx.data(), *ty = P.ty.data(), *tz = P.tz.data();
+  const double *im = P.inv_mass.data(), *ii = P.inv_inertia.data();
+  const double *rx = pl.ref_x.data(), *ry = pl.ref_y.data(), *rz = pl.ref_z.data();
+  // Cundall: each component of the force is reduced by alpha|f| when it does work, increased when
+  // it resists motion (sign of f times the mid-step velocity estimate). Written branch-free
+  // (sign as a difference of comparisons) so the loop vectorises.
+  const auto damp = [alpha](double f, double v, double a_half) {
+    const double s = f * (v + a_half);
+    const double sgn = static_cast<double>(s > 0.0) - static_cast<double>(s < 0.0);
+    return f * (1.0 - alpha * sgn);
+  };
+  double mu2 = 0.0, fs = 0.0;
+  if (measure) {
+    for (std::size_t i = lo; i < hi; ++i) fs += std::sqrt(fx[i] * fx[i] + fy[i] * fy[i] + fz[i] * fz[i]);
+  }
+#pragma omp simd reduction(max : mu2)
+  for (std::size_t i = lo; i < hi; ++i) {
+    const double hm = 0.5 * dt * im[i], hi2 = 0.5 * dt * ii[i];
+    const double nvx = vx[i] + dt * im[i] * damp(fx[i], vx[i], hm * fx[i]);
+    const double nvy = vy[i] + dt * im[i] * damp(fy[i], vy[i], hm * fy[i]);
+    const double nvz = vz[i] + dt * im[i] * damp(fz[i], vz[i], hm * fz[i]);
+    vx[i] = nvx;
+    vy[i] = nvy;
+    vz[i] = nvz;
+    wx[i] += dt * ii[i] * damp(tx[i], wx[i], hi2 * tx[i]);
+    wy[i] += dt * ii[i] * damp(ty[i], wy[i], hi2 * ty[i]);
+    wz[i] += dt * ii[i] * damp(tz[i], wz[i], hi2 * tz[i]);
+    const double xi = x[i], yi = y[i], zi = z[i];
+    const double nx = xi + dt * (nvx + l00 * xi + l01 * yi + l02 * zi);
+    const double ny = yi + dt * (nvy + l10 * xi + l11 * yi + l12 * zi);
+    const double nz = zi + dt * (nvz + l20 * xi + l21 * yi + l22 * zi);
+    x[i] = nx;
+    y[i] = ny;
+    z[i] = nz;
+    const double ux = nx - (m00 * rx[i] + m01 * ry[i] + m02 * rz[i]);
+    const double uy = ny - (m10 * rx[i] + m11 * ry[i] + m12 * rz[i]);
+    const double uz = nz - (m20 * rx[i] + m21 * ry[i] + m22 * rz[i]);
+    mu2 = std::max(mu2, ux * ux + uy * uy + uz * uz);
+  }
+  max_u2 = mu2;
+  force_sum = fs;
+}
+
+}  // namespace
+
+void Scene::step(bool measure) {
   Particles& P = particles_;
   const std::size_t n = P.size();
   const int nt = settings_.threads;
@@ -78,46 +140,55 @@ void Scene::compute_forces(bool measure) {
   in.dt_s = dt_;
   const detail::KernelLaw law = settings_.law == LawKind::kPaper ? detail::KernelLaw::kPaper : detail::KernelLaw::kPeer;
 
-  if (static_cast<int>(thread_buffers_.size()) != nt - 1) thread_buffers_.assign(nt - 1, {});
-  for (auto& b : thread_buffers_) b.resize(6 * n);
   std::vector<detail::RowSums> sums(nt);
   const std::size_t np = pairs_.pairs.size();
-
-#pragma omp parallel num_threads(nt)
+  StepConsts k;
+  k.dt = dt_;
+  k.alpha = settings_.local_damping;
   {
-    const int t = omp_get_thread_num();
-    detail::ForceOutputs out;
-    if (t == 0) {
-      out = {P.fx.data(), P.fy.data(), P.fz.data(), P.tx.data(), P.ty.data(), P.tz.data()};
-    } else {
-      double* b = thread_buffers_[t - 1].data();
-      out = {b, b + n, b + 2 * n, b + 3 * n, b + 4 * n, b + 5 * n};
-    }
-    for (double* a : {out.fx, out.fy, out.fz, out.tx, out.ty, out.tz}) std::fill(a, a + n, 0.0);
-    // Rows split so that each thread gets about np / nt pairs.
-    const std::uint32_t* first = in.first;
-    const std::size_t ilo = static_cast<std::size_t>(
-        std::lower_bound(first, first + n, static_cast<std::uint32_t>(np * t / nt)) - first);
-    const std::size_t ihi = t == nt - 1 ? n
-                                        : static_cast<std::size_t>(std::lower_bound(first, first + n,
-                                                                                    static_cast<std::uint32_t>(np * (t + 1) / nt)) -
-                                                                   first);
-    detail::accumulate_rows(law, measure, in, out, ilo, ihi, sums[t]);
-#pragma omp barrier
+    const Eigen::Matrix3d mn = (Eigen::Matrix3d::Identity() + lg * dt_) * pairs_.deformation_since_build(cell_);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        k.l[3 * r + c] = lg(r, c);
+        k.m[3 * r + c] = mn(r, c);
+      }
+  }
+  std::vector<double> max_u2(nt, 0.0), fsum(nt, 0.0);
+
+  // Ownership: thread t owns rows (and particles) [bounds[t], bounds[t+1]), split by pair count.
+  // In the half list j > i, and particles are in bin order, so partners nearly always fall in the
+  // owner's range or just above it; those above go to a short per-thread list applied by their
+  // owner after a barrier, in fixed thread order (reproducible for a given thread count).
+  std::vector<std::size_t> bounds(nt + 1, n);
+  bounds[0] = 0;
+  for (int t = 1; t < nt; ++t) {
+    bounds[t] = static_cast<std::size_t>(
+        std::lower_bound(in.first, in.first + n, static_cast<std::uint32_t>(np * t / nt)) - in.first);
+  }
+  if (static_cast<int>(foreign_.size()) != nt) foreign_.assign(nt, {});
+  detail::ForceOutputs out{P.fx.data(), P.fy.data(), P.fz.data(), P.tx.data(), P.ty.data(), P.tz.data()};
+  const auto body = [&](int t) {
+    const std::size_t lo = bounds[t], hi = bounds[t + 1];
+    for (double* a : {out.fx, out.fy, out.fz, out.tx, out.ty, out.tz}) std::fill(a + lo, a + hi, 0.0);
+    foreign_[t].clear();
+    detail::accumulate_rows(law, measure, in, out, lo, hi, hi, foreign_[t], sums[t]);
     if (nt > 1) {
-      // Fixed-order reduction of the thread buffers into the particle arrays.
-      const std::size_t plo = n * t / nt, phi = n * (t + 1) / nt;
-      double* dst[6] = {P.fx.data(), P.fy.data(), P.fz.data(), P.tx.data(), P.ty.data(), P.tz.data()};
-      for (int b = 0; b < nt - 1; ++b) {
-        const double* src = thread_buffers_[b].data();
-        for (int c = 0; c < 6; ++c) {
-          double* o = dst[c];
-          const double* s = src + c * n;
-#pragma omp simd
-          for (std::size_t k = plo; k < phi; ++k) o[k] += s[k];
+#pragma omp barrier
+      for (int u = 0; u < nt; ++u) {
+        for (const detail::ForeignContribution& c : foreign_[u]) {
+          if (c.j < lo || c.j >= hi) continue;
+          out.fx[c.j] += c.f[0]; out.fy[c.j] += c.f[1]; out.fz[c.j] += c.f[2];
+          out.tx[c.j] += c.f[3]; out.ty[c.j] += c.f[4]; out.tz[c.j] += c.f[5];
         }
       }
     }
+    integrate_range(P, pairs_, k, lo, hi, measure, max_u2[t], fsum[t]);
+  };
+  if (nt == 1) {
+    body(0);
+  } else {
+#pragma omp parallel num_threads(nt)
+    body(omp_get_thread_num());
   }
   if (measure) {
     measure_ = StepMeasure{};
@@ -131,80 +202,14 @@ void Scene::compute_forces(bool measure) {
     }
     measure_.stress.add(ForceType::kContact, m);
   }
-}
-
-void Scene::integrate(bool measure) {
-  Particles& P = particles_;
-  const std::size_t n = P.size();
-  const int nt = settings_.threads;
-  const double dt = dt_, alpha = settings_.local_damping;
-  const Eigen::Matrix3d& lg = cell_.velocity_gradient();
-  const double l00 = lg(0, 0), l01 = lg(0, 1), l02 = lg(0, 2), l10 = lg(1, 0), l11 = lg(1, 1), l12 = lg(1, 2),
-               l20 = lg(2, 0), l21 = lg(2, 1), l22 = lg(2, 2);
-  // Affine map from the list build to the end of this step, for the displacement test.
-  const Eigen::Matrix3d mn = (Eigen::Matrix3d::Identity() + lg * dt) * pairs_.deformation_since_build(cell_);
-  const double m00 = mn(0, 0), m01 = mn(0, 1), m02 = mn(0, 2), m10 = mn(1, 0), m11 = mn(1, 1), m12 = mn(1, 2),
-               m20 = mn(2, 0), m21 = mn(2, 1), m22 = mn(2, 2);
-  double* x = P.x.data(); double* y = P.y.data(); double* z = P.z.data();
-  double* vx = P.vx.data(); double* vy = P.vy.data(); double* vz = P.vz.data();
-  double* wx = P.wx.data(); double* wy = P.wy.data(); double* wz = P.wz.data();
-  const double *fx = P.fx.data(), *fy = P.fy.data(), *fz = P.fz.data();
-  const double *tx = P.tx.data(), *ty = P.ty.data(), *tz = P.tz.data();
-  const double *im = P.inv_mass.data(), *ii = P.inv_inertia.data();
-  const double *rx = pairs_.ref_x.data(), *ry = pairs_.ref_y.data(), *rz = pairs_.ref_z.data();
-  std::vector<double> max_u2(nt, 0.0), fsum(nt, 0.0);
-
-  // Cundall: each component of the force is reduced by alpha|f| when it does work, increased when
-  // it resists motion (sign of f times the mid-step velocity estimate). Written branch-free
-  // (sign as a difference of comparisons) so the loop vectorises.
-  const auto damp = [alpha](double f, double v, double a_half) {
-    const double s = f * (v + a_half);
-    const double sgn = static_cast<double>(s > 0.0) - static_cast<double>(s < 0.0);
-    return f * (1.0 - alpha * sgn);
-  };
-#pragma omp parallel num_threads(nt)
-  {
-    const int t = omp_get_thread_num();
-    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
-    double mu2 = 0.0, fs = 0.0;
-    if (measure) {
-      for (std::size_t i = lo; i < hi; ++i) fs += std::sqrt(fx[i] * fx[i] + fy[i] * fy[i] + fz[i] * fz[i]);
-    }
-#pragma omp simd reduction(max : mu2)
-    for (std::size_t i = lo; i < hi; ++i) {
-      const double hm = 0.5 * dt * im[i], hi2 = 0.5 * dt * ii[i];
-      const double nvx = vx[i] + dt * im[i] * damp(fx[i], vx[i], hm * fx[i]);
-      const double nvy = vy[i] + dt * im[i] * damp(fy[i], vy[i], hm * fy[i]);
-      const double nvz = vz[i] + dt * im[i] * damp(fz[i], vz[i], hm * fz[i]);
-      vx[i] = nvx;
-      vy[i] = nvy;
-      vz[i] = nvz;
-      wx[i] += dt * ii[i] * damp(tx[i], wx[i], hi2 * tx[i]);
-      wy[i] += dt * ii[i] * damp(ty[i], wy[i], hi2 * ty[i]);
-      wz[i] += dt * ii[i] * damp(tz[i], wz[i], hi2 * tz[i]);
-      const double xi = x[i], yi = y[i], zi = z[i];
-      const double nx = xi + dt * (nvx + l00 * xi + l01 * yi + l02 * zi);
-      const double ny = yi + dt * (nvy + l10 * xi + l11 * yi + l12 * zi);
-      const double nz = zi + dt * (nvz + l20 * xi + l21 * yi + l22 * zi);
-      x[i] = nx;
-      y[i] = ny;
-      z[i] = nz;
-      const double ux = nx - (m00 * rx[i] + m01 * ry[i] + m02 * rz[i]);
-      const double uy = ny - (m10 * rx[i] + m11 * ry[i] + m12 * rz[i]);
-      const double uz = nz - (m20 * rx[i] + m21 * ry[i] + m22 * rz[i]);
-      mu2 = std::max(mu2, ux * ux + uy * uy + uz * uz);
-    }
-    max_u2[t] = mu2;
-    fsum[t] = fs;
-  }
   double u2 = 0.0, f_total = 0.0;
   for (int t = 0; t < nt; ++t) {
     u2 = std::max(u2, max_u2[t]);
     f_total += fsum[t];
   }
   if (measure) measure_.net_force_sum_n = f_total;
-  cell_.advance(dt);
-  time_ += dt;
+  cell_.advance(dt_);
+  time_ += dt_;
   ++steps_;
   if (pairs_.needs_rebuild(u2, cell_, settings_.neighbor)) rebuild_neighbors();
 }

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include "dem/contact_physics.h"
+#include "dem/force_kernel.h"
 #include "dem/pair_list.h"
 #include "dem/particles.h"
 #include "dem/periodic_cell.h"
@@ -26,7 +27,7 @@ struct SceneSettings {
   double local_damping = 0.2;   // Cundall non-viscous damping coefficient
   double timestep_s = 0.0;      // 0: timestep_safety times the critical step
   double timestep_safety = 0.5;
-  NeighborSettings neighbor;    // skin 0: 0.25 times the smallest radius... set in Scene
+  NeighborSettings neighbor;    // skin_m 0: the scene uses 0.4 times the smallest radius
   int threads = 1;
 };
 
@@ -71,8 +72,6 @@ class Scene {
   std::size_t index_of(std::uint32_t id) const;
 
  private:
-  void compute_forces(bool measure);
-  void integrate(bool measure);
 
   Particles particles_;
   PeriodicCell cell_;
@@ -82,9 +81,8 @@ class Scene {
   double dt_ = 0.0;
   double time_ = 0.0;
   std::int64_t steps_ = 0;
-  // Per-thread force/torque buffers for threads 1..T-1 (thread 0 writes the particle arrays);
-  // reduced in fixed thread order so results are deterministic for a given thread count.
-  std::vector<std::vector<double>> thread_buffers_;
+  // Per-thread contributions to particles owned by other threads (see step()).
+  std::vector<std::vector<detail::ForeignContribution>> foreign_;
 };
 
 }  // namespace pendular::dem

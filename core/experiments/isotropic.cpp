@@ -36,7 +36,6 @@ HoldResult hold_isotropic(dem::Scene& scene, double pressure_pa, double max_rate
   ss.max_strain_rate_per_s = max_rate_per_s;
   StressServo servo({true, true, true}, Eigen::Vector3d::Constant(pressure_pa), ss);
   HoldResult r;
-  const auto t0 = std::chrono::steady_clock::now();
   const double v0 = scene.cell().volume_m3();
   for (std::int64_t k = 1; k <= max_steps; ++k) {
     scene.step(true);
@@ -54,10 +53,8 @@ HoldResult hold_isotropic(dem::Scene& scene, double pressure_pa, double max_rate
     pr.strain = 1.0 - scene.cell().volume_m3() / v0;
     pr.p_pa = p;
     pr.q_pa = s(2, 2) - 0.5 * (s(0, 0) + s(1, 1));
-    pr.fraction = std::min(1.0, p / pressure_pa);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    pr.eta_s = -1.0;
-    (void)wall;
+    pr.fraction = std::min(1.0, std::max(0.0, p / pressure_pa));
+    pr.eta_s = -1.0;  // convergence time of a servo is not predictable from progress so far
     observer.on_progress(pr);
     if (ok) {
       r.converged = true;

@@ -42,10 +42,8 @@ TriaxialSummary summarise(const std::vector<TriaxialRecord>& records, double con
   const TriaxialRecord* peak = &records.front();
   for (const auto& r : records) {
     if (r.q_pa > peak->q_pa) peak = &r;
-    const double lat = 0.5 * (r.sigma_lateral_x_pa + r.sigma_lateral_y_pa);
     s.max_lateral_error = std::max({s.max_lateral_error, std::abs(r.sigma_lateral_x_pa - confining_pa) / confining_pa,
                                     std::abs(r.sigma_lateral_y_pa - confining_pa) / confining_pa});
-    (void)lat;
   }
   s.peak_q_pa = peak->q_pa;
   s.peak_p_pa = peak->p_pa;

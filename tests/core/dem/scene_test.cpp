@@ -81,3 +81,27 @@ TEST(Scene, SpatialSortingKeepsIdentity) {
 
 }  // namespace
 }  // namespace pendular::dem
+
+namespace pendular::dem {
+namespace {
+
+// The per-scene interaction range widens the list: a pair 0.3 R apart (beyond contact) is listed
+// with range_factor 0.4 and not with 0 (same skin). A capillary law will rely on this.
+TEST(Scene, InteractionRangeFactorWidensPairList) {
+  const double r = 25e-6, gap = 0.3 * r;
+  for (double factor : {0.0, 0.4}) {
+    Particles p;
+    p.add(0.2e-3, 0.2e-3, 0.2e-3, r, 2650.0);
+    p.add(0.2e-3 + 2 * r + gap, 0.2e-3, 0.2e-3, r, 2650.0);
+    SceneSettings set;
+    set.neighbor.skin_m = 0.1 * r;
+    set.neighbor.range_factor = factor;
+    Scene s(std::move(p), PeriodicCell::box(0.5e-3, 0.5e-3, 0.5e-3), set);
+    EXPECT_EQ(s.pair_list().pairs.size(), factor > 0 ? 1u : 0u) << "range factor " << factor;
+    s.step(true);
+    EXPECT_EQ(s.last_measure().contacts, 0);  // dry law: no force at a distance
+  }
+}
+
+}  // namespace
+}  // namespace pendular::dem

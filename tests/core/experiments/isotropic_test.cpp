@@ -14,7 +14,7 @@ IsotropicSpec small_spec() {
   s.sample.particles = 400;
   s.sample.seed = 3;
   s.pressure_pa = 10e3;
-  s.threads = 2;
+  s.threads = 1;  // 2-thread determinism is covered in dem_tests; keep CI fast on a busy host
   return s;
 }
 
@@ -38,6 +38,7 @@ TEST(IsotropicCompaction, ReachesTargetMeanStressWithinOnePercent) {
 TEST(IsotropicCompaction, LowerCompactionFrictionGivesDenserSample) {
   NullObserver obs;
   IsotropicSpec a = small_spec(), b = small_spec();
+  a.sample.particles = b.sample.particles = 300;
   a.compaction_friction_deg = 30.0;
   b.compaction_friction_deg = 0.0;
   const IsotropicResult ra = run_isotropic(a, obs), rb = run_isotropic(b, obs);

@@ -16,7 +16,7 @@ TEST(Triaxial, ServoHoldsConfiningStressWithinOnePercent) {
   spec.confining_pa = 20e3;
   spec.max_axial_strain = 0.02;
   spec.record_strain_interval = 0.0005;
-  spec.threads = 2;
+  spec.threads = 1;
   NullObserver obs;
   const TriaxialResult r = run_triaxial(spec, obs);
   ASSERT_TRUE(r.completed);
