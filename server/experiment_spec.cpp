@@ -30,14 +30,15 @@ v1::ExperimentSpec with_defaults(v1::ExperimentSpec s) {
   auto* m = sc->mutable_material();
   if (m->young_pa() == 0) m->set_young_pa(50e6);
   if (m->stiffness_ratio() == 0) m->set_stiffness_ratio(0.5);
-  if (m->friction_deg() == 0) m->set_friction_deg(30);
+  // Presence, not zero, means "given": 0 friction and 0 damping are valid choices.
+  if (!m->has_friction_deg()) m->set_friction_deg(30);
   if (m->density_kg_m3() == 0) m->set_density_kg_m3(2650);
-  if (m->local_damping() == 0) m->set_local_damping(0.2);
+  if (!m->has_local_damping()) m->set_local_damping(0.2);
   auto* f = s.mutable_fluid();
   if (f->menisci().empty()) f->set_menisci("dry");
   if (f->gamma_n_per_m() == 0) f->set_gamma_n_per_m(0.073);
   auto* p = s.mutable_preparation();
-  if (p->compaction_friction_deg() == 0) p->set_compaction_friction_deg(30);
+  if (!p->has_compaction_friction_deg()) p->set_compaction_friction_deg(30);
   if (p->stress_tolerance() == 0) p->set_stress_tolerance(0.01);
   if (p->unbalanced_threshold() == 0) p->set_unbalanced_threshold(0.01);
   switch (s.protocol_case()) {

@@ -1,0 +1,94 @@
+// Experiment specs at the service boundary: defaults, explicit zeros,
+// field-naming validation, and the Mohr–Coulomb fit of campaign peaks.
+#include "experiment_service.h"
+#include "experiment_spec.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+namespace {
+
+using pendular::server::ExperimentLimits;
+using pendular::server::validate;
+using pendular::server::with_defaults;
+namespace v1 = pendular::v1;
+
+v1::ExperimentSpec triaxial() {
+  v1::ExperimentSpec s;
+  s.mutable_triaxial();
+  return s;
+}
+
+TEST(ExperimentSpec, DefaultsFollowTheIssueAndTable1) {
+  auto s = with_defaults(triaxial());
+  EXPECT_EQ(s.scene().particles(), 2000);
+  EXPECT_DOUBLE_EQ(s.scene().material().young_pa(), 50e6);
+  EXPECT_DOUBLE_EQ(s.scene().material().stiffness_ratio(), 0.5);
+  EXPECT_DOUBLE_EQ(s.scene().material().friction_deg(), 30);
+  EXPECT_DOUBLE_EQ(s.triaxial().confining_pa(), 20e3);
+  EXPECT_DOUBLE_EQ(s.triaxial().max_axial_strain(), 0.2);
+  EXPECT_DOUBLE_EQ(s.triaxial().inertial_number(), 1e-3);
+  EXPECT_EQ(s.fluid().menisci(), "dry");
+  EXPECT_FALSE(validate(s, ExperimentLimits{}).has_value());
+}
+
+TEST(ExperimentSpec, ExplicitZeroFrictionAndDampingAreKept) {
+  auto in = triaxial();
+  in.mutable_preparation()->set_compaction_friction_deg(0);
+  in.mutable_scene()->mutable_material()->set_friction_deg(0);
+  in.mutable_scene()->mutable_material()->set_local_damping(0);
+  auto s = with_defaults(in);
+  EXPECT_EQ(s.preparation().compaction_friction_deg(), 0);
+  EXPECT_EQ(s.scene().material().friction_deg(), 0);
+  EXPECT_EQ(s.scene().material().local_damping(), 0);
+  EXPECT_EQ(pendular::server::to_triaxial(s).preparation.compaction_friction_deg, 0);
+}
+
+TEST(ExperimentSpec, ValidationNamesTheFieldAndItsRange) {
+  struct Case {
+    std::function<void(v1::ExperimentSpec&)> edit;
+    std::string field;
+    bool resource;
+  } cases[] = {
+      {[](auto& s) { s.mutable_scene()->set_particles(10); }, "scene.particles", false},
+      {[](auto& s) { s.mutable_scene()->set_particles(30000); }, "scene.particles", true},
+      {[](auto& s) { s.mutable_triaxial()->set_max_axial_strain(std::nan("")); }, "triaxial.max_axial_strain", false},
+      {[](auto& s) { s.mutable_triaxial()->set_confining_pa(-1); }, "triaxial.confining_pa", false},
+      {[](auto& s) { s.mutable_scene()->mutable_material()->set_friction_deg(95); }, "scene.material.friction_deg", false},
+      {[](auto& s) { s.mutable_fluid()->set_menisci("contacts_only"); }, "fluid.menisci", false},
+      {[](auto& s) { s.mutable_outputs()->set_record_strain_interval(1e-6); }, "outputs.record_strain_interval", false},
+      {[](auto& s) { s.mutable_outputs()->set_record_strain_interval(1e-4); }, "outputs.record_strain_interval", true},
+      {[](auto& s) { s.mutable_scene()->mutable_psd()->add_curve()->set_diameter_m(1e-4); }, "scene.psd.curve", false},
+      {[](auto& s) { s.clear_triaxial(); }, "protocol", false},
+  };
+  ExperimentLimits limits;
+  limits.max_series_rows = 1000;  // 0.2 strain at 1e-4 per record is 2000 rows
+  for (const auto& k : cases) {
+    auto s = with_defaults(triaxial());
+    k.edit(s);
+    auto e = validate(s, limits);
+    ASSERT_TRUE(e.has_value()) << k.field;
+    EXPECT_EQ(e->field.rfind(k.field, 0), 0u) << e->field;
+    EXPECT_NE(e->message.find(k.field), std::string::npos) << e->message;
+    EXPECT_EQ(e->resource, k.resource) << k.field;
+  }
+}
+
+TEST(MohrCoulomb, RecoversCohesionAndFrictionFromExactPeaks) {
+  const double phi = 30 * M_PI / 180, c = 2000;
+  const double kp = (1 + std::sin(phi)) / (1 - std::sin(phi));
+  std::vector<std::pair<double, double>> pts;
+  for (double s3 : {10e3, 20e3, 40e3}) pts.emplace_back(s3, kp * s3 + 2 * c * std::sqrt(kp));
+  auto fit = pendular::server::fit_mohr_coulomb(pts);
+  ASSERT_TRUE(fit.ok);
+  EXPECT_NEAR(fit.friction_deg, 30, 1e-9);
+  EXPECT_NEAR(fit.cohesion_pa, 2000, 1e-6);
+  EXPECT_NEAR(fit.residual_pa, 0, 1e-6);
+  pts[1].second += 300;  // scatter shows in the residual
+  EXPECT_GT(pendular::server::fit_mohr_coulomb(pts).residual_pa, 100);
+  EXPECT_FALSE(pendular::server::fit_mohr_coulomb({{10e3, 30e3}, {10e3, 31e3}}).ok) << "one sigma3 fits nothing";
+}
+
+}  // namespace
