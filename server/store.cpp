@@ -5,6 +5,8 @@
 #include <array>
 #include <string_view>
 
+#include "store_sql.h"
+
 namespace pendular::server {
 namespace {
 
@@ -135,30 +137,16 @@ void Store::exec(const std::string& sql) {
   }
 }
 
-namespace {
-struct Stmt {
-  sqlite3_stmt* s = nullptr;
-  ~Stmt() { sqlite3_finalize(s); }
-};
-}  // namespace
-
 std::int64_t Store::query_int(const std::string& sql) const {
   std::lock_guard<std::recursive_mutex> lock(mu_);
-  Stmt st;
-  if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st.s, nullptr) != SQLITE_OK)
-    throw StoreError(std::string("SQL prepare failed: ") + sqlite3_errmsg(db_));
-  if (sqlite3_step(st.s) != SQLITE_ROW) return 0;
-  return sqlite3_column_int64(st.s, 0);
+  sql::Stmt st(db_, sql.c_str());
+  return st.row() ? st.int64(0) : 0;
 }
 
 std::string Store::query_text(const std::string& sql) const {
   std::lock_guard<std::recursive_mutex> lock(mu_);
-  Stmt st;
-  if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st.s, nullptr) != SQLITE_OK)
-    throw StoreError(std::string("SQL prepare failed: ") + sqlite3_errmsg(db_));
-  if (sqlite3_step(st.s) != SQLITE_ROW) return {};
-  const unsigned char* t = sqlite3_column_text(st.s, 0);
-  return t ? reinterpret_cast<const char*>(t) : "";
+  sql::Stmt st(db_, sql.c_str());
+  return st.row() ? st.text(0) : std::string();
 }
 
 void Store::migrate(std::optional<int> target_version) {
@@ -200,14 +188,7 @@ int Store::busy_timeout_ms() const { return static_cast<int>(query_int("PRAGMA b
 
 std::int64_t Store::begin_run(const std::string& version, const std::string& listen) {
   std::lock_guard<std::recursive_mutex> lock(mu_);
-  Stmt st;
-  if (sqlite3_prepare_v2(db_, "INSERT INTO daemon_runs(version, listen) VALUES (?, ?)", -1, &st.s,
-                         nullptr) != SQLITE_OK)
-    throw StoreError(std::string("SQL prepare failed: ") + sqlite3_errmsg(db_));
-  sqlite3_bind_text(st.s, 1, version.c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_text(st.s, 2, listen.c_str(), -1, SQLITE_TRANSIENT);
-  if (sqlite3_step(st.s) != SQLITE_DONE)
-    throw StoreError(std::string("cannot record daemon run: ") + sqlite3_errmsg(db_));
+  sql::Stmt(db_, "INSERT INTO daemon_runs(version, listen) VALUES (?, ?)").bind(1, version).bind(2, listen).run();
   return sqlite3_last_insert_rowid(db_);
 }
 
@@ -230,43 +211,33 @@ int Store::crashed_runs() const {
 
 void Store::put_table(const TableRow& row) {
   std::lock_guard<std::recursive_mutex> lock(mu_);
-  Stmt st;
-  if (sqlite3_prepare_v2(db_,
-                         "INSERT OR REPLACE INTO bridge_tables(id, spec, format_version, solver_version, nodes, "
-                         "build_s, max_rel_err, blob) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
-                         -1, &st.s, nullptr) != SQLITE_OK)
-    throw StoreError(std::string("SQL prepare failed: ") + sqlite3_errmsg(db_));
-  sqlite3_bind_text(st.s, 1, row.id.c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_text(st.s, 2, row.spec.c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_int64(st.s, 3, row.format_version);
-  sqlite3_bind_text(st.s, 4, row.solver_version.c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_int64(st.s, 5, row.nodes);
-  sqlite3_bind_double(st.s, 6, row.build_s);
-  sqlite3_bind_double(st.s, 7, row.max_rel_err);
-  sqlite3_bind_blob64(st.s, 8, row.blob.data(), row.blob.size(), SQLITE_TRANSIENT);
-  if (sqlite3_step(st.s) != SQLITE_DONE)
-    throw StoreError(std::string("cannot store bridge table: ") + sqlite3_errmsg(db_));
+  sql::Stmt st(db_,
+               "INSERT OR REPLACE INTO bridge_tables(id, spec, format_version, solver_version, nodes, build_s, "
+               "max_rel_err, blob) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+  st.bind(1, row.id).bind(2, row.spec).bind(3, row.format_version).bind(4, row.solver_version);
+  st.bind(5, row.nodes).bind(6, row.build_s).bind(7, row.max_rel_err);
+  st.bind_blob(8, row.blob.data(), row.blob.size());
+  st.run();
 }
 
 namespace {
-TableRow read_table_row(sqlite3_stmt* s, bool with_blob) {
-  auto text = [&](int i) {
-    const unsigned char* t = sqlite3_column_text(s, i);
-    return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
-  };
+constexpr const char* kTableColumns =
+    "SELECT id, spec, format_version, solver_version, nodes, build_s, max_rel_err, created_at, length(blob)";
+
+TableRow read_table_row(const sql::Stmt& s, bool with_blob) {
   TableRow row;
-  row.id = text(0);
-  row.spec = text(1);
-  row.format_version = sqlite3_column_int64(s, 2);
-  row.solver_version = text(3);
-  row.nodes = sqlite3_column_int64(s, 4);
-  row.build_s = sqlite3_column_double(s, 5);
-  row.max_rel_err = sqlite3_column_double(s, 6);
-  row.created_at = text(7);
-  row.blob_bytes = sqlite3_column_int64(s, 8);
+  row.id = s.text(0);
+  row.spec = s.text(1);
+  row.format_version = s.int64(2);
+  row.solver_version = s.text(3);
+  row.nodes = s.int64(4);
+  row.build_s = s.real(5);
+  row.max_rel_err = s.real(6);
+  row.created_at = s.text(7);
+  row.blob_bytes = s.int64(8);
   if (with_blob) {
-    const auto* b = static_cast<const std::uint8_t*>(sqlite3_column_blob(s, 9));
-    row.blob.assign(b, b + sqlite3_column_bytes(s, 9));
+    const std::string b = s.blob(9);
+    row.blob.assign(b.begin(), b.end());
   }
   return row;
 }
@@ -274,34 +245,26 @@ TableRow read_table_row(sqlite3_stmt* s, bool with_blob) {
 
 std::optional<TableRow> Store::get_table(const std::string& id) const {
   std::lock_guard<std::recursive_mutex> lock(mu_);
-  Stmt st;
-  if (sqlite3_prepare_v2(db_,
-                         "SELECT id, spec, format_version, solver_version, nodes, build_s, max_rel_err, created_at, "
-                         "length(blob), blob FROM bridge_tables WHERE id = ?",
-                         -1, &st.s, nullptr) != SQLITE_OK)
-    throw StoreError(std::string("SQL prepare failed: ") + sqlite3_errmsg(db_));
-  sqlite3_bind_text(st.s, 1, id.c_str(), -1, SQLITE_TRANSIENT);
-  if (sqlite3_step(st.s) != SQLITE_ROW) return std::nullopt;
-  return read_table_row(st.s, true);
+  sql::Stmt st(db_, (std::string(kTableColumns) + ", blob FROM bridge_tables WHERE id = ?").c_str());
+  st.bind(1, id);
+  if (!st.row()) return std::nullopt;
+  return read_table_row(st, true);
 }
 
 std::vector<TableRow> Store::list_tables() const {
   std::lock_guard<std::recursive_mutex> lock(mu_);
-  Stmt st;
-  if (sqlite3_prepare_v2(db_,
-                         "SELECT id, spec, format_version, solver_version, nodes, build_s, max_rel_err, created_at, "
-                         "length(blob) FROM bridge_tables ORDER BY created_at, id",
-                         -1, &st.s, nullptr) != SQLITE_OK)
-    throw StoreError(std::string("SQL prepare failed: ") + sqlite3_errmsg(db_));
+  sql::Stmt st(db_, (std::string(kTableColumns) + " FROM bridge_tables ORDER BY created_at, id").c_str());
   std::vector<TableRow> out;
-  while (sqlite3_step(st.s) == SQLITE_ROW) out.push_back(read_table_row(st.s, false));
+  while (st.row()) out.push_back(read_table_row(st, false));
   return out;
 }
 
 void Store::corrupt_table_for_test(const std::string& id) {
   std::lock_guard<std::recursive_mutex> lock(mu_);
-  exec("UPDATE bridge_tables SET blob = substr(blob, 1, length(blob) / 2) || x'00' || "
-       "substr(blob, length(blob) / 2 + 2) WHERE id = '" + id + "'");
+  sql::Stmt(db_, "UPDATE bridge_tables SET blob = substr(blob, 1, length(blob) / 2) || x'00' || "
+                 "substr(blob, length(blob) / 2 + 2) WHERE id = ?")
+      .bind(1, id)
+      .run();
 }
 
 }  // namespace pendular::server

@@ -34,10 +34,11 @@ class Stmt {
     sqlite3_bind_double(s_, i, v);
     return *this;
   }
-  Stmt& bind_blob(int i, const std::string& bytes) {
-    sqlite3_bind_blob64(s_, i, bytes.data(), bytes.size(), SQLITE_TRANSIENT);
+  Stmt& bind_blob(int i, const void* data, std::size_t size) {
+    sqlite3_bind_blob64(s_, i, data, size, SQLITE_TRANSIENT);
     return *this;
   }
+  Stmt& bind_blob(int i, const std::string& bytes) { return bind_blob(i, bytes.data(), bytes.size()); }
   Stmt& bind_null(int i) {
     sqlite3_bind_null(s_, i);
     return *this;
