@@ -1,11 +1,13 @@
 // pendular-run: runs one experiment in-process and prints a JSON summary on stdout.
 //   pendular-run triaxial --particles N --confining 20kPa --max-strain 0.2 --seed S [--threads T] [--out DIR]
 //   pendular-run isotropic --particles N --pressure 10kPa --seed S [--save FILE]
+//   wet: add --suction 20kPa [--theta 20] [--gamma 0.073] [--menisci contacts_then_stretched]
 //   pendular-run bench --packing FILE --steps K [--threads T] [--law peer|paper]
 // Bad input: exit code 2 and one line on stderr naming the field and its allowed range.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -44,6 +46,11 @@ struct Common {
   int threads = 1;
   double compaction_friction_deg = 30.0;
   double friction_deg = 30.0;
+  // Wet (capillary bridges): enabled by --suction.
+  std::string suction;
+  double theta_deg = 0.0;
+  double gamma_n_per_m = 0.073;
+  std::string menisci = "contacts_then_stretched";
 };
 
 void add_common(CLI::App* c, Common& o) {
@@ -54,6 +61,11 @@ void add_common(CLI::App* c, Common& o) {
       ->check(CLI::Range(0.0, 89.0));
   c->add_option("--friction", o.friction_deg, "contact friction angle during loading, deg")
       ->check(CLI::Range(0.0, 89.0));
+  c->add_option("--suction", o.suction, "matric suction with unit, e.g. 20kPa: enables capillary bridges");
+  c->add_option("--theta", o.theta_deg, "liquid contact angle, deg (wet)")->check(CLI::Range(0.0, 85.0));
+  c->add_option("--gamma", o.gamma_n_per_m, "surface tension, N/m (wet)")->check(CLI::Range(1e-6, 1.0));
+  c->add_option("--menisci", o.menisci, "meniscus mode (wet)")
+      ->check(CLI::IsMember({"contacts_only", "contacts_then_stretched", "all_admissible"}));
 }
 
 ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
@@ -64,6 +76,22 @@ ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
   s.compaction_friction_deg = o.compaction_friction_deg;
   s.pressure_pa = pressure_pa;
   s.threads = o.threads;
+  if (!o.suction.empty()) {
+    s.fluid.enabled = true;
+    s.fluid.suction_pa = ex::parse_pressure_pa(o.suction, "--suction", 1.0, 1e8);
+    s.fluid.contact_angle_deg = o.theta_deg;
+    s.fluid.surface_tension_n_per_m = o.gamma_n_per_m;
+    using pendular::wet::MeniscusMode;  // (header-only here: the dry-only build links no core/wet)
+    if (o.menisci == "contacts_only") {
+      s.fluid.menisci = MeniscusMode::contacts_only;
+    } else if (o.menisci == "contacts_then_stretched") {
+      s.fluid.menisci = MeniscusMode::contacts_then_stretched;
+    } else if (o.menisci == "all_admissible") {
+      s.fluid.menisci = MeniscusMode::all_admissible;
+    } else {
+      throw std::invalid_argument("--menisci: unknown mode " + o.menisci);
+    }
+  }
   return s;
 }
 
@@ -130,7 +158,7 @@ int run_bench_cmd(ex::BenchSpec spec, const std::string& law) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"pendular-run: one dry DEM experiment in-process (periodic cell, paper contact law)"};
+  CLI::App app{"pendular-run: one DEM experiment in-process (periodic cell, paper contact law; wet with --suction)"};
   app.require_subcommand(1);
   app.footer(
       "Examples:\n"

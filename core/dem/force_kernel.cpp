@@ -4,12 +4,17 @@
 
 #include "dem/contact_law.h"
 #include "dem/pair_list.h"
+// The inline law (header only); its wet instantiations below exist only with PENDULAR_DEM_WET,
+// so a dry-only build never references the table lookup.
+#include "wet/capillary_pair.h"
 
 namespace pendular::dem::detail {
 
 namespace {
 
-template <class Law, bool kMeasure>
+// kWet: the capillary law on top of Law (in.capillary non-null, mode != dry). kWet = false is the
+// dry kernel, unchanged: every wet statement is behind `if constexpr (kWet)`.
+template <class Law, bool kMeasure, bool kWet>
 [[gnu::always_inline]] inline void rows(const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
                                          std::size_t ihi, std::size_t own_hi,
                                          std::vector<ForeignContribution>& foreign, RowSums& sums) {
@@ -27,6 +32,12 @@ template <class Law, bool kMeasure>
   double s00 = 0, s01 = 0, s02 = 0, s10 = 0, s11 = 0, s12 = 0, s20 = 0, s21 = 0, s22 = 0;
   double k0 = 0, k1 = 0, k2 = 0, fsum = 0, energy = 0;
   std::int64_t contacts = 0;
+  [[maybe_unused]] const wet::CapillaryParams* cap = in.capillary;
+  [[maybe_unused]] wet::Meniscus* menisc = in.meniscus;
+  [[maybe_unused]] double c00 = 0, c01 = 0, c02 = 0, c10 = 0, c11 = 0, c12 = 0, c20 = 0, c21 = 0, c22 = 0;
+  [[maybe_unused]] std::int64_t menisci = 0;
+  // all_admissible looks every listed pair up; the history modes only pairs holding a meniscus.
+  [[maybe_unused]] const bool lookup_apart = kWet && cap->mode == wet::MeniscusMode::all_admissible;
   for (std::size_t i = ilo; i < ihi; ++i) {
     // Particle i stays in registers; only the partner j is gathered and scattered.
     const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
@@ -41,9 +52,38 @@ template <class Law, bool kMeasure>
       const double r2 = norm2(d);
       const double rj = rad[j], rs = ri + rj;
       if (r2 >= rs * rs) {
-        // Dry law: the spring breaks on separation. Usually already empty: test that first so
-        // the unpredictable contact test above is the only hard branch.
-        if (!state[q].empty()) state[q] = PairState{};
+        if constexpr (kWet) {
+          // The spring breaks on separation; the meniscus may survive (contacts_then_stretched)
+          // or form at a distance (all_admissible).
+          if (!state[q].empty()) state[q] = PairState{};
+          wet::Meniscus& mq = menisc[q];
+          if (!mq.present && !lookup_apart) continue;  // capillary_pair would return none
+          const double dist = std::sqrt(r2);
+          const wet::CapillaryResult cr = wet::capillary_pair(*cap, ri, rj, dist - rs, false, mq);
+          if (cr.status == wet::CapillaryStatus::bridge) {
+            const V3 fc = (cr.force_n / dist) * d;  // on i, towards j
+            fxi += fc.x; fyi += fc.y; fzi += fc.z;
+            if (j < own_hi) {
+              fx[j] -= fc.x; fy[j] -= fc.y; fz[j] -= fc.z;
+            } else {
+              foreign.push_back({j, {-fc.x, -fc.y, -fc.z, 0.0, 0.0, 0.0}});
+            }
+            if constexpr (kMeasure) {
+              c00 -= fc.x * d.x; c01 -= fc.x * d.y; c02 -= fc.x * d.z;
+              c10 -= fc.y * d.x; c11 -= fc.y * d.y; c12 -= fc.y * d.z;
+              c20 -= fc.z * d.x; c21 -= fc.z * d.y; c22 -= fc.z * d.z;
+              ++menisci;
+            }
+          } else if (cr.status == wet::CapillaryStatus::out_of_domain && !sums.domain_error) {
+            sums.domain_error = true;
+            sums.error_i = static_cast<std::uint32_t>(i);
+            sums.error_j = j;
+          }
+        } else {
+          // Dry law: the spring breaks on separation. Usually already empty: test that first so
+          // the unpredictable contact test above is the only hard branch.
+          if (!state[q].empty()) state[q] = PairState{};
+        }
         continue;
       }
       const double dist = std::sqrt(r2);
@@ -54,13 +94,32 @@ template <class Law, bool kMeasure>
       const double meff = Law::DampingModel::kActive ? 1.0 / (imi + im[j]) : 0.0;
       const PairForce pf = Law::apply(prm, g, meff, dt, state[q]);
       const V3 f = pf.force_on_1;
-      fxi += f.x; fyi += f.y; fzi += f.z;
+      V3 ftot = f;  // contact plus (wet) capillary force on i
+      if constexpr (kWet) {
+        const wet::CapillaryResult cr = wet::capillary_pair(*cap, ri, rj, dist - rs, true, menisc[q]);
+        if (cr.status == wet::CapillaryStatus::bridge) {
+          const V3 fc = (cr.force_n / dist) * d;  // on i, towards j
+          ftot = f + fc;
+          if constexpr (kMeasure) {
+            c00 -= fc.x * d.x; c01 -= fc.x * d.y; c02 -= fc.x * d.z;
+            c10 -= fc.y * d.x; c11 -= fc.y * d.y; c12 -= fc.y * d.z;
+            c20 -= fc.z * d.x; c21 -= fc.z * d.y; c22 -= fc.z * d.z;
+            ++menisci;
+          }
+        } else if (cr.status == wet::CapillaryStatus::out_of_domain && !sums.domain_error) {
+          sums.domain_error = true;
+          sums.error_i = static_cast<std::uint32_t>(i);
+          sums.error_j = j;
+        }
+      }
+      fxi += ftot.x; fyi += ftot.y; fzi += ftot.z;
       txi += pf.n_cross_ft.x; tyi += pf.n_cross_ft.y; tzi += pf.n_cross_ft.z;
       if (j < own_hi) {  // rows and partners are spatially sorted: nearly always true
-        fx[j] -= f.x; fy[j] -= f.y; fz[j] -= f.z;
+        fx[j] -= ftot.x; fy[j] -= ftot.y; fz[j] -= ftot.z;
         tx[j] += rj * pf.n_cross_ft.x; ty[j] += rj * pf.n_cross_ft.y; tz[j] += rj * pf.n_cross_ft.z;
       } else {
-        foreign.push_back({j, {-f.x, -f.y, -f.z, rj * pf.n_cross_ft.x, rj * pf.n_cross_ft.y, rj * pf.n_cross_ft.z}});
+        foreign.push_back(
+            {j, {-ftot.x, -ftot.y, -ftot.z, rj * pf.n_cross_ft.x, rj * pf.n_cross_ft.y, rj * pf.n_cross_ft.z}});
       }
       if constexpr (kMeasure) {
         // Love-Weber: force on 2 (= -f) times branch 1->2.
@@ -90,6 +149,11 @@ template <class Law, bool kMeasure>
     sums.force_sum += fsum;
     sums.energy += energy;
     sums.contacts += contacts;
+    if constexpr (kWet) {
+      const double c[9] = {c00, c01, c02, c10, c11, c12, c20, c21, c22};
+      for (int k = 0; k < 9; ++k) sums.capillary_moment[k] += c[k];
+      sums.menisci += menisci;
+    }
   } else {
     (void)sums;
   }
@@ -101,12 +165,24 @@ template <class Law, bool kMeasure>
 void accumulate_rows(KernelLaw law, bool measure, const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
                      std::size_t ihi, std::size_t own_hi, std::vector<ForeignContribution>& foreign,
                      RowSums& sums) {
+#if PENDULAR_DEM_WET
+  if (in.capillary != nullptr) {
+    if (law == KernelLaw::kPaper) {
+      measure ? rows<PaperLaw, true, true>(in, out, ilo, ihi, own_hi, foreign, sums)
+              : rows<PaperLaw, false, true>(in, out, ilo, ihi, own_hi, foreign, sums);
+    } else {
+      measure ? rows<PeerLaw, true, true>(in, out, ilo, ihi, own_hi, foreign, sums)
+              : rows<PeerLaw, false, true>(in, out, ilo, ihi, own_hi, foreign, sums);
+    }
+    return;
+  }
+#endif
   if (law == KernelLaw::kPaper) {
-    measure ? rows<PaperLaw, true>(in, out, ilo, ihi, own_hi, foreign, sums)
-            : rows<PaperLaw, false>(in, out, ilo, ihi, own_hi, foreign, sums);
+    measure ? rows<PaperLaw, true, false>(in, out, ilo, ihi, own_hi, foreign, sums)
+            : rows<PaperLaw, false, false>(in, out, ilo, ihi, own_hi, foreign, sums);
   } else {
-    measure ? rows<PeerLaw, true>(in, out, ilo, ihi, own_hi, foreign, sums)
-            : rows<PeerLaw, false>(in, out, ilo, ihi, own_hi, foreign, sums);
+    measure ? rows<PeerLaw, true, false>(in, out, ilo, ihi, own_hi, foreign, sums)
+            : rows<PeerLaw, false, false>(in, out, ilo, ihi, own_hi, foreign, sums);
   }
 }
 

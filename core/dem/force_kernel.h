@@ -10,6 +10,7 @@
 #include "dem/contact_physics.h"
 #include "dem/pair_state.h"
 #include "dem/vec3.h"
+#include "wet/capillary_params.h"
 
 namespace pendular::dem::detail {
 
@@ -22,6 +23,9 @@ struct ForceInputs {
   double l[9];                  // velocity gradient, row-major
   LawParams params;
   double dt_s;
+  // Capillary law (validated by Scene, mode != dry), or nullptr for the dry kernel.
+  const wet::CapillaryParams* capillary = nullptr;
+  wet::Meniscus* meniscus = nullptr;  // parallel to packed (PairList::meniscus); wet only
 };
 
 struct ForceOutputs {
@@ -35,6 +39,12 @@ struct RowSums {
   double force_sum = 0.0;
   double energy = 0.0;
   std::int64_t contacts = 0;
+  // Wet kernel only.
+  double capillary_moment[9] = {};  // sum f2_cap (x) l, row-major (f2_cap the capillary force on 2)
+  std::int64_t menisci = 0;         // pairs holding a meniscus after this step's call
+  // First pair (row order) whose (r, u*) the bridge table does not cover: the step must not go on.
+  bool domain_error = false;
+  std::uint32_t error_i = 0, error_j = 0;  // particle indices
 };
 
 // A force/torque contribution to a particle owned by another thread, applied by its owner after
@@ -48,6 +58,8 @@ enum class KernelLaw { kPaper, kPeer };
 
 // Accumulates forces and torques of rows [ilo, ihi) into out (zeroed by the caller over
 // [ilo, own_hi)). Partners j >= own_hi belong to other threads: their share goes to `foreign`.
+// With in.capillary set, the wet instantiation adds the capillary force of every listed pair
+// (see docs/wet.md); an out-of-domain pair sets sums.domain_error (its force is not applied).
 void accumulate_rows(KernelLaw law, bool measure, const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
                      std::size_t ihi, std::size_t own_hi, std::vector<ForeignContribution>& foreign,
                      RowSums& sums);

@@ -37,10 +37,13 @@ void PairList::rebuild(Particles& p, const PeriodicCell& cell, const NeighborSet
   // 2. Keep the old pairs that carry state; they are matched to the new list in step 6.
   std::vector<Pair> old_pairs;
   std::vector<PairState> old_state;
+  std::vector<wet::Meniscus> old_meniscus;
+  const bool had_menisci = meniscus.size() == pairs.size() && !pairs.empty();
   for (std::size_t q = 0; q < pairs.size(); ++q) {
-    if (state[q].empty()) continue;
+    if (!carries_state(state[q], had_menisci ? &meniscus[q] : nullptr)) continue;
     old_pairs.push_back(pairs[q]);
     old_state.push_back(state[q]);
+    if (had_menisci) old_meniscus.push_back(meniscus[q]);
   }
 
   // 3. Bins: at least one list cutoff wide across every pair of faces.
@@ -150,6 +153,12 @@ void PairList::rebuild(Particles& p, const PeriodicCell& cell, const NeighborSet
   // 6. Carry state: map each old pair to new indices (permutation) and its new image shift (the
   // wraps of step 1), orient it as the new list does, and find it in its short CSR row.
   state.assign(pairs.size(), PairState{});
+  if (s.menisci) {
+    meniscus.assign(pairs.size(), wet::Meniscus{});
+  } else {
+    meniscus.clear();
+  }
+  const bool carry_menisci = s.menisci && had_menisci;
   std::vector<std::uint32_t> new_index(n);
   for (std::size_t k = 0; k < n; ++k) new_index[s.sort_particles ? order[k] : k] = static_cast<std::uint32_t>(k);
   const std::size_t nold = old_pairs.size();
@@ -173,6 +182,8 @@ void PairList::rebuild(Particles& p, const PeriodicCell& cell, const NeighborSet
     for (std::uint32_t r = first[a]; r < first[a + 1]; ++r) {
       if (packed[r] == want) {
         state[r] = st;
+        // Orientation-free: delta1 is on the smaller sphere (equal radii: equal angles).
+        if (carry_menisci) meniscus[r] = old_meniscus[q];
         break;
       }
     }

@@ -31,12 +31,16 @@ struct NeighborSettings {
   // law; about 0.4 for capillary bridges). Per scene.
   double range_factor = 0.0;
   bool sort_particles = true;  // reorder particles in bin order at each rebuild (cache locality)
+  // Keep PairList::meniscus (set by a wet scene): a per-pair wet::Meniscus carried across rebuilds.
+  bool menisci = false;
 };
 
 class PairList {
  public:
   std::vector<Pair> pairs;
   std::vector<PairState> state;  // parallel to pairs
+  // Parallel to pairs if the settings ask for menisci (wet scenes), else empty.
+  std::vector<wet::Meniscus> meniscus;
   // CSR view: pairs of particle i (as first particle) are [first[i], first[i+1]), sorted by j.
   std::vector<std::uint32_t> first;
   // Hot-loop copy of pairs: j in the low 27 bits, image code in the high 5 (4 bytes per pair).

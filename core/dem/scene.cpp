@@ -4,11 +4,16 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 #include <omp.h>
 
 #include "dem/contact_law.h"
 #include "dem/force_kernel.h"
+#if PENDULAR_DEM_WET
+#include "wet/capillary_pair.h"
+#include "wet/interaction_range.h"
+#endif
 
 namespace pendular::dem {
 
@@ -21,6 +26,34 @@ Scene::Scene(Particles particles, PeriodicCell cell, SceneSettings settings)
     settings_.neighbor.skin_m = 0.4 * rmin;
   }
   dt_ = settings_.timestep_s > 0.0 ? settings_.timestep_s : settings_.timestep_safety * critical_timestep_s();
+  apply_capillary(settings_.capillary);  // before the first rebuild: it may widen the list
+  rebuild_neighbors();
+}
+
+void Scene::apply_capillary(std::optional<wet::CapillaryParams> params) {
+  if (!params || params->mode == wet::MeniscusMode::dry) {
+    capillary_.reset();
+    settings_.capillary = params;
+    settings_.neighbor.menisci = false;
+    return;
+  }
+#if PENDULAR_DEM_WET
+  if (const auto e = wet::validate(*params))
+    throw std::invalid_argument("scene capillary parameters: " + e->field + ": " + e->message);
+  if (const auto e = wet::check_radii(*params, particles_.radius))
+    throw std::invalid_argument("scene capillary parameters: " + *e);
+  settings_.neighbor.range_factor =
+      std::max(settings_.neighbor.range_factor, wet::interaction_range_factor(params->mode, *params->table));
+  capillary_ = params;
+  settings_.capillary = params;
+  settings_.neighbor.menisci = true;
+#else
+  throw std::invalid_argument("scene capillary parameters: this build has no core/wet (PENDULAR_CORE_PARTS)");
+#endif
+}
+
+void Scene::set_capillary(std::optional<wet::CapillaryParams> params) {
+  apply_capillary(std::move(params));
   rebuild_neighbors();
 }
 
@@ -138,6 +171,8 @@ void Scene::step(bool measure) {
     for (int c = 0; c < 3; ++c) in.l[3 * r + c] = lg(r, c);
   in.params = settings_.params;
   in.dt_s = dt_;
+  in.capillary = capillary();
+  in.meniscus = in.capillary != nullptr ? pairs_.meniscus.data() : nullptr;
   const detail::KernelLaw law = settings_.law == LawKind::kPaper ? detail::KernelLaw::kPaper : detail::KernelLaw::kPeer;
 
   std::vector<detail::RowSums> sums(nt);
@@ -174,6 +209,10 @@ void Scene::step(bool measure) {
     detail::accumulate_rows(law, measure, in, out, lo, hi, hi, foreign_[t], sums[t]);
     if (nt > 1) {
 #pragma omp barrier
+      if (in.capillary != nullptr) {  // every thread sees the same flags after the barrier
+        for (int u = 0; u < nt; ++u)
+          if (sums[u].domain_error) return;
+      }
       for (int u = 0; u < nt; ++u) {
         for (const detail::ForeignContribution& c : foreign_[u]) {
           if (c.j < lo || c.j >= hi) continue;
@@ -182,6 +221,7 @@ void Scene::step(bool measure) {
         }
       }
     }
+    if (nt == 1 && sums[0].domain_error) return;
     integrate_range(P, pairs_, k, lo, hi, measure, max_u2[t], fsum[t]);
   };
   if (nt == 1) {
@@ -189,6 +229,19 @@ void Scene::step(bool measure) {
   } else {
 #pragma omp parallel num_threads(nt)
     body(omp_get_thread_num());
+  }
+  if (in.capillary != nullptr) {
+    for (const detail::RowSums& r : sums) {  // fixed thread order: the first pair in row order
+      if (!r.domain_error) continue;
+#if PENDULAR_DEM_WET
+      std::string why = wet::pair_domain_error(*in.capillary, P.radius[r.error_i], P.radius[r.error_j],
+                                               P.id[r.error_i], P.id[r.error_j]);
+      if (why.empty())  // at the table's boundary tolerance: still not a silent zero
+        why = "capillary pair (particles " + std::to_string(P.id[r.error_i]) + ", " +
+              std::to_string(P.id[r.error_j]) + ") failed the bridge table lookup";
+      throw std::runtime_error(why);
+#endif
+    }
   }
   if (measure) {
     measure_ = StepMeasure{};
@@ -201,6 +254,14 @@ void Scene::step(bool measure) {
       measure_.elastic_energy_j += r.energy;
     }
     measure_.stress.add(ForceType::kContact, m);
+    if (in.capillary != nullptr) {
+      Eigen::Matrix3d mc = Eigen::Matrix3d::Zero();
+      for (const detail::RowSums& r : sums) {
+        for (int c = 0; c < 9; ++c) mc(c / 3, c % 3) += r.capillary_moment[c];
+        measure_.menisci += r.menisci;
+      }
+      measure_.stress.add(ForceType::kCapillary, mc);
+    }
   }
   double u2 = 0.0, f_total = 0.0;
   for (int t = 0; t < nt; ++t) {

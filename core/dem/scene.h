@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -13,6 +14,7 @@
 #include "dem/particles.h"
 #include "dem/periodic_cell.h"
 #include "dem/stress.h"
+#include "wet/capillary_params.h"
 
 namespace pendular::dem {
 
@@ -29,6 +31,11 @@ struct SceneSettings {
   double timestep_safety = 0.5;
   NeighborSettings neighbor;    // skin_m 0: the scene uses 0.4 times the smallest radius
   int threads = 1;
+  // Capillary bridges (core/wet): nullopt or mode dry = a dry scene (the dry kernel, unchanged).
+  // Otherwise validated at construction (wet::validate, wet::check_radii on the radii); the
+  // neighbour range_factor is raised to wet::interaction_range_factor. The table is not owned
+  // and must outlive the scene. Read at construction / set_capillary only.
+  std::optional<wet::CapillaryParams> capillary;
 };
 
 // Quantities gathered during a measuring step (configuration at the start of that step).
@@ -39,6 +46,7 @@ struct StepMeasure {
   double contact_force_sum_n = 0.0;        // sum of |f| over contacts
   double elastic_energy_j = 0.0;           // normal + tangential spring energy
   double net_force_sum_n = 0.0;            // sum over particles of |F| (before damping)
+  std::int64_t menisci = 0;                // pairs holding a capillary bridge (wet scenes)
 };
 
 class Scene {
@@ -46,6 +54,9 @@ class Scene {
   Scene(Particles particles, PeriodicCell cell, SceneSettings settings);
 
   // One step; with measure = true, fills last_measure() for the configuration the forces saw.
+  // Wet scenes: a pair whose (r, u*) the bridge table does not cover throws std::runtime_error
+  // with wet::pair_domain_error (naming the particle ids) before the integration: positions,
+  // velocities and time are not advanced (forces and pair states are partly updated).
   void step(bool measure = false);
   void run(std::int64_t steps);
 
@@ -66,12 +77,20 @@ class Scene {
   double time_s() const { return time_; }
   std::int64_t steps_done() const { return steps_; }
 
+  // Switches the capillary law (nullopt or mode dry: dry). Validates as at construction (throws
+  // std::invalid_argument naming the field, or the first uncovered pair of radii), raises the
+  // neighbour range_factor as needed (never lowers it) and rebuilds the list. Menisci persist.
+  void set_capillary(std::optional<wet::CapillaryParams> params);
+  // The active capillary law, or nullptr for a dry scene.
+  const wet::CapillaryParams* capillary() const { return capillary_ ? &*capillary_ : nullptr; }
+
   // Forces an immediate neighbour rebuild (after external changes to positions or radii).
   void rebuild_neighbors();
   // Index of the particle with the given id (ids survive spatial sorting); linear search.
   std::size_t index_of(std::uint32_t id) const;
 
  private:
+  void apply_capillary(std::optional<wet::CapillaryParams> params);
 
   Particles particles_;
   PeriodicCell cell_;
@@ -81,6 +100,7 @@ class Scene {
   double dt_ = 0.0;
   double time_ = 0.0;
   std::int64_t steps_ = 0;
+  std::optional<wet::CapillaryParams> capillary_;  // validated, mode != dry; nullopt: dry kernel
   // Per-thread contributions to particles owned by other threads (see step()).
   std::vector<std::vector<detail::ForeignContribution>> foreign_;
 };

@@ -11,3 +11,8 @@ add_library(pendular_experiments STATIC
 target_include_directories(pendular_experiments PUBLIC ${CMAKE_SOURCE_DIR}/core)
 target_link_libraries(pendular_experiments PUBLIC pendular_dem)
 target_compile_options(pendular_experiments PRIVATE ${PENDULAR_WARNINGS} $<$<CONFIG:Release>:-O3>)
+# Wet protocols (FluidSpec.enabled) need the bridge tables and the capillary law.
+if("wet" IN_LIST PENDULAR_CORE_PARTS)
+  target_link_libraries(pendular_experiments PUBLIC pendular_wet_law pendular_tables)
+  target_compile_definitions(pendular_experiments PRIVATE PENDULAR_EXPERIMENTS_WET=1)
+endif()

@@ -1,5 +1,6 @@
 #include "experiments/isotropic.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -79,9 +80,13 @@ IsotropicResult run_isotropic(const IsotropicSpec& spec, Observer& observer) {
   cloud.seed = spec.sample.seed;
   dem::Packing pk = dem::make_loose_cloud(cloud, make_psd(spec.sample));
   IsotropicResult res;
-  res.scene = std::make_unique<dem::Scene>(std::move(pk.particles), pk.cell,
-                                           paper_scene_settings(spec.material, spec.compaction_friction_deg,
-                                                                spec.threads));
+  dem::SceneSettings set = paper_scene_settings(spec.material, spec.compaction_friction_deg, spec.threads);
+  if (spec.fluid.enabled) {
+    const auto [lo, hi] = std::minmax_element(pk.particles.radius.begin(), pk.particles.radius.end());
+    res.bridge_table = build_fluid_table(spec.fluid, *lo, *hi, spec.threads);
+    set.capillary = capillary_params(spec.fluid, *res.bridge_table);
+  }
+  res.scene = std::make_unique<dem::Scene>(std::move(pk.particles), pk.cell, set);
   dem::Scene& scene = *res.scene;
   const double d50 = median_diameter_m(spec.sample);
   const double max_rate =

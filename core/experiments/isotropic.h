@@ -15,7 +15,7 @@ namespace pendular::experiments {
 struct IsotropicSpec {
   SampleSpec sample;
   MaterialSpec material;
-  FluidSpec fluid;                     // must stay disabled for now
+  FluidSpec fluid;                     // wet compaction if enabled (table built from the cloud's radii)
   double pressure_pa = 10e3;           // target mean total stress
   double compaction_friction_deg = 30.0;
   double stress_tolerance = 0.01;      // |p - target| / target, and each axis within 2x this
@@ -40,6 +40,8 @@ struct IsotropicResult {
   double critical_timestep_s = 0.0;
   std::int64_t steps = 0;
   double wall_s = 0.0;
+  // Wet runs: the scene's bridge table (the scene points into it: keep it while the scene lives).
+  std::shared_ptr<const tables::BridgeTable> bridge_table;
 };
 
 // Throws std::invalid_argument (field and range in the message) on a bad spec.

@@ -1,7 +1,9 @@
 #include "experiments/material.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 namespace pendular::experiments {
@@ -47,7 +49,46 @@ void validate(const SampleSpec& s) {
 }
 
 void validate(const FluidSpec& f) {
-  require(!f.enabled, "fluid.enabled: the capillary law is not implemented yet (dry only)");
+  if (!f.enabled) return;
+#if !PENDULAR_EXPERIMENTS_WET
+  require(false, "fluid.enabled: this build has no core/wet (PENDULAR_CORE_PARTS)");
+#endif
+  require(std::isfinite(f.suction_pa) && f.suction_pa > 0 && f.suction_pa <= 1e8,
+          "fluid.suction_pa must be in (0, 1e8] Pa when the fluid is enabled");
+  require(std::isfinite(f.surface_tension_n_per_m) && f.surface_tension_n_per_m > 0 &&
+              f.surface_tension_n_per_m <= 10,
+          "fluid.surface_tension_n_per_m must be in (0, 10] N/m");
+  require(f.contact_angle_deg >= 0 && f.contact_angle_deg < 90, "fluid.contact_angle_deg must be in [0, 90) deg");
+}
+
+std::shared_ptr<const tables::BridgeTable> build_fluid_table(const FluidSpec& f, double rmin_m, double rmax_m,
+                                                             int threads) {
+  require(f.enabled, "build_fluid_table: the fluid is not enabled");
+  validate(f);
+  require(rmin_m > 0 && rmin_m <= rmax_m, "build_fluid_table: radii must satisfy 0 < rmin <= rmax");
+#if !PENDULAR_EXPERIMENTS_WET
+  (void)threads;
+  throw std::invalid_argument("fluid.enabled: this build has no core/wet (PENDULAR_CORE_PARTS)");
+#else
+  tables::TableSpec ts;
+  ts.theta_deg = f.contact_angle_deg;
+  ts.rmin_m = rmin_m;
+  ts.rmax_m = rmax_m;
+  ts.suctions_pa = {f.suction_pa};
+  ts.gamma_n_per_m = f.surface_tension_n_per_m;
+  ts.rel_accuracy = 1e-4;
+  tables::InputError err;
+  std::optional<tables::BridgeTable> t = tables::BridgeTable::build(ts, std::max(1, threads), {}, &err);
+  if (!t) {
+    if (!err.field.empty()) throw std::invalid_argument("fluid: bridge table spec: " + err.field + ": " + err.message);
+    throw std::runtime_error("fluid: bridge table build failed: " + err.message);
+  }
+  return std::make_shared<const tables::BridgeTable>(std::move(*t));
+#endif
+}
+
+wet::CapillaryParams capillary_params(const FluidSpec& f, const tables::BridgeTable& table) {
+  return wet::CapillaryParams{f.suction_pa, f.surface_tension_n_per_m, f.contact_angle_deg, f.menisci, &table};
 }
 
 }  // namespace pendular::experiments

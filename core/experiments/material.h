@@ -2,11 +2,14 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "dem/psd.h"
 #include "dem/scene.h"
+#include "tables/bridge_table.h"
+#include "wet/meniscus_mode.h"
 
 namespace pendular::experiments {
 
@@ -27,14 +30,18 @@ struct SampleSpec {
   double cloud_solid_fraction = 0.25;  // of the random loose cloud before compaction
 };
 
-// Unused for now: the slot where a wet capillary law (a second pairwise law with a longer range,
-// about 0.4 R beyond contact) will be configured. Protocols reject enabled = true until it exists.
+// The wet capillary law (core/wet, pendular regime). Enabled: the protocol builds a scene bridge
+// table for this fluid over the sample's radii (tables::BridgeTable::build, theta, suction, gamma,
+// relative accuracy 1e-4) and passes it to the scene (dem::SceneSettings::capillary); the
+// neighbour range follows from the table (wet::interaction_range_factor). Servos use the total
+// (contact + capillary) stress.
 struct FluidSpec {
   bool enabled = false;
   double suction_pa = 0.0;
   double contact_angle_deg = 0.0;
   double surface_tension_n_per_m = 0.073;
-  double range_factor = 0.4;  // interaction reach beyond contact / larger radius
+  double range_factor = 0.4;  // unused: the scene derives the range from the bridge table
+  wet::MeniscusMode menisci = wet::kDefaultMeniscusMode;
 };
 
 dem::ParticleSizeDistribution make_psd(const SampleSpec& s);
@@ -45,5 +52,13 @@ dem::SceneSettings paper_scene_settings(const MaterialSpec& m, double friction_d
 void validate(const MaterialSpec& m);
 void validate(const SampleSpec& s);
 void validate(const FluidSpec& f);
+
+// Scene bridge table for an enabled fluid over radii [rmin_m, rmax_m] (built with `threads`).
+// Throws std::invalid_argument (fluid disabled or invalid, bad radii, a build without core/wet) or
+// std::runtime_error (the table build failed), naming the cause.
+std::shared_ptr<const tables::BridgeTable> build_fluid_table(const FluidSpec& f, double rmin_m, double rmax_m,
+                                                             int threads);
+// The scene's capillary block for an enabled fluid and its table (the table must outlive the scene).
+wet::CapillaryParams capillary_params(const FluidSpec& f, const tables::BridgeTable& table);
 
 }  // namespace pendular::experiments

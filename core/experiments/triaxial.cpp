@@ -33,6 +33,14 @@ void validate(const TriaxialSpec& spec) {
   IsotropicSpec prep = spec.preparation;
   prep.pressure_pa = spec.confining_pa;
   prep.threads = spec.threads;
+  if (spec.fluid.enabled) {
+    const FluidSpec& a = spec.fluid;
+    const FluidSpec& b = spec.preparation.fluid;
+    require(!b.enabled || (a.suction_pa == b.suction_pa && a.contact_angle_deg == b.contact_angle_deg &&
+                           a.surface_tension_n_per_m == b.surface_tension_n_per_m && a.menisci == b.menisci),
+            "fluid and preparation.fluid are both enabled and differ");
+    prep.fluid = spec.fluid;
+  }
   validate(prep);
 }
 
@@ -161,6 +169,7 @@ TriaxialResult run_triaxial(const TriaxialSpec& spec, Observer& observer) {
   IsotropicSpec prep = spec.preparation;
   prep.pressure_pa = spec.confining_pa;
   prep.threads = spec.threads;
+  if (spec.fluid.enabled) prep.fluid = spec.fluid;  // the wet law for the whole protocol
   IsotropicResult pr = run_isotropic(prep, observer);
   TriaxialResult res;
   if (pr.cancelled) {

@@ -12,7 +12,9 @@ namespace pendular::experiments {
 struct TriaxialSpec {
   // Sample preparation; its pressure_pa is overridden by confining_pa (compaction to sigma3).
   IsotropicSpec preparation;
-  FluidSpec fluid;                   // unused slot for the wet law; must stay disabled
+  // Wet test if enabled: run_triaxial uses it for the whole protocol (preparation included;
+  // preparation.fluid must then be disabled or equal). load_triaxial uses the scene's own law.
+  FluidSpec fluid;
   double confining_pa = 20e3;        // sigma3
   double max_axial_strain = 0.20;    // engineering, compression positive
   double inertial_number = 1e-3;     // I = rate d50 sqrt(rho / sigma3) picks the axial rate

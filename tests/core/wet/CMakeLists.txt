@@ -4,7 +4,15 @@ add_executable(wet_tests
   interaction_range_test.cpp
   diagnostics_test.cpp
   wet_stress_test.cpp
+  dem_wiring_test.cpp
 )
 target_link_libraries(wet_tests PRIVATE pendular_wet GTest::gtest_main)
 target_compile_options(wet_tests PRIVATE ${PENDULAR_WARNINGS})
 gtest_discover_tests(wet_tests DISCOVERY_TIMEOUT 60)
+# The wet protocols of core/experiments (FluidSpec.enabled), when that part is built.
+if(TARGET pendular_experiments)
+  add_executable(wet_experiments_tests wet_experiments_test.cpp)
+  target_link_libraries(wet_experiments_tests PRIVATE pendular_experiments pendular_wet GTest::gtest_main)
+  target_compile_options(wet_experiments_tests PRIVATE ${PENDULAR_WARNINGS})
+  gtest_discover_tests(wet_experiments_tests DISCOVERY_TIMEOUT 60)
+endif()
