@@ -95,6 +95,19 @@ ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
   return s;
 }
 
+// The wet summary fields, appended to the JSON object of a wet run (nothing for a dry one).
+std::string wet_fields(const ex::WetSummary& w) {
+  if (!w.wet) return "";
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                ", \"saturation\": %.6g, \"menisci\": %zu, \"p_cap_pa\": %.4f, \"q_cap_pa\": %.4f, "
+                "\"p_chi_pa\": %.4f, \"p_gamma_pa\": %.4f, \"p_cap_forces_pa\": %.4f, "
+                "\"overlapping_menisci_fraction\": %.5f",
+                w.saturation, w.menisci, w.p_cap_pa, w.q_cap_pa, w.p_chi_pa, w.p_gamma_pa, w.p_cap_forces_pa,
+                w.overlapping_menisci_fraction);
+  return buf;
+}
+
 int run_isotropic_cmd(const Common& o, const std::string& pressure, const std::string& save) {
   const double p = ex::parse_pressure_pa(pressure, "--pressure", 100.0, 10e6);
   StderrProgress obs;
@@ -102,10 +115,10 @@ int run_isotropic_cmd(const Common& o, const std::string& pressure, const std::s
   if (!save.empty()) pendular::dem::save_packing(save, r.scene->cell(), r.scene->particles());
   std::printf(
       "{\"particles\": %zu, \"porosity\": %.5f, \"p_pa\": %.2f, \"coordination\": %.4f, \"unbalanced\": %.5f, "
-      "\"converged\": %s, \"timestep_s\": %.4e, \"critical_timestep_s\": %.4e, \"steps\": %lld, \"wall_s\": %.3f}\n",
+      "\"converged\": %s, \"timestep_s\": %.4e, \"critical_timestep_s\": %.4e, \"steps\": %lld, \"wall_s\": %.3f%s}\n",
       o.particles, r.porosity, r.p_pa, r.coordination, r.unbalanced, r.converged ? "true" : "false", r.timestep_s,
       r.critical_timestep_s,
-      static_cast<long long>(r.steps), r.wall_s);
+      static_cast<long long>(r.steps), r.wall_s, wet_fields(r.wet).c_str());
   return r.converged ? 0 : 1;
 }
 
@@ -133,12 +146,13 @@ int run_triaxial_cmd(const Common& o, const std::string& confining, double max_s
       "\"phi_residual_deg\": %.3f, \"max_lateral_error\": %.5f, \"axial_strain_rate_per_s\": %.4g, "
       "\"inertial_number\": %.3g, \"timestep_s\": %.4e, \"critical_timestep_s\": %.4e, \"preparation_steps\": %lld, \"loading_steps\": %lld, "
       "\"steps\": %lld, \"wall_s\": %.3f, \"particle_steps_per_s\": %.4g, \"contacts_per_particle\": %.4f, "
-      "\"preparation_converged\": %s, \"completed\": %s, \"csv\": \"%s\"}\n",
+      "\"preparation_converged\": %s, \"completed\": %s, \"csv\": \"%s\"%s}\n",
       o.particles, r.porosity_initial, s.peak_q_pa, s.peak_p_pa, s.phi_peak_deg, s.strain_at_peak, s.residual_q_pa,
       s.residual_p_pa, s.phi_residual_deg, s.max_lateral_error, r.axial_strain_rate_per_s, r.inertial_number,
       r.timestep_s, r.preparation.critical_timestep_s, static_cast<long long>(r.preparation.steps + r.stabilisation_steps),
       static_cast<long long>(r.loading_steps), static_cast<long long>(r.steps), r.wall_s, r.particle_steps_per_s,
-      r.contacts_per_particle, r.preparation.converged ? "true" : "false", r.completed ? "true" : "false", csv.c_str());
+      r.contacts_per_particle, r.preparation.converged ? "true" : "false", r.completed ? "true" : "false", csv.c_str(),
+      wet_fields(r.wet_initial).c_str());
   return r.completed ? 0 : 1;
 }
 

@@ -1,5 +1,9 @@
 #include "experiments/isotropic.h"
 
+#if PENDULAR_EXPERIMENTS_WET
+#include "wet/scene_state.h"
+#endif
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -70,6 +74,25 @@ HoldResult hold_isotropic(dem::Scene& scene, double pressure_pa, double max_rate
   return r;
 }
 
+WetSummary wet_summary([[maybe_unused]] const dem::Scene& scene) {
+  WetSummary w;
+#if PENDULAR_EXPERIMENTS_WET
+  const auto& cap = scene.settings().capillary;
+  if (!cap || cap->mode == wet::MeniscusMode::dry) return w;
+  const wet::WetSceneState st = wet::measure_wet(scene);
+  w.wet = true;
+  w.menisci = st.menisci;
+  w.saturation = st.saturation;
+  w.overlapping_menisci_fraction = st.overlapping_menisci_fraction;
+  w.p_cap_pa = st.stress.p_cap_pa;
+  w.q_cap_pa = st.stress.q_cap_pa;
+  w.p_chi_pa = st.stress.p_chi_pa;
+  w.p_gamma_pa = st.stress.p_gamma_pa;
+  w.p_cap_forces_pa = st.stress.p_cap_forces_pa;
+#endif
+  return w;
+}
+
 IsotropicResult run_isotropic(const IsotropicSpec& spec, Observer& observer) {
   validate(spec);
   const auto t0 = std::chrono::steady_clock::now();
@@ -106,6 +129,7 @@ IsotropicResult run_isotropic(const IsotropicSpec& spec, Observer& observer) {
   res.unbalanced = dem::unbalanced_force_ratio(scene);
   res.timestep_s = scene.timestep_s();
   res.critical_timestep_s = scene.critical_timestep_s();
+  res.wet = wet_summary(scene);
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

@@ -27,8 +27,25 @@ struct IsotropicSpec {
   int threads = 1;
 };
 
+// The wet state at a record point (all zero in a dry scene): menisci, S_r, the share of particles
+// with overlapping wetted caps (the pendular-regime check), and the capillary stresses, Eq. 17
+// (p_cap, q_cap; p_chi + p_gamma = p_cap, Eq. 18) beside Love–Weber over capillary forces.
+// Stresses compression positive, Pa.
+struct WetSummary {
+  bool wet = false;
+  std::size_t menisci = 0;
+  double saturation = 0;
+  double overlapping_menisci_fraction = 0;
+  double p_cap_pa = 0, q_cap_pa = 0, p_chi_pa = 0, p_gamma_pa = 0;
+  double p_cap_forces_pa = 0;
+};
+// The wet summary of a scene now (zero for a dry scene). Throws std::runtime_error naming the pair
+// if a meniscus lies outside the scene's table.
+WetSummary wet_summary(const dem::Scene& scene);
+
 struct IsotropicResult {
   std::unique_ptr<dem::Scene> scene;   // the prepared state, ready for loading
+  WetSummary wet;                      // at the end of compaction
   bool converged = false;
   bool cancelled = false;
   double porosity = 0.0;

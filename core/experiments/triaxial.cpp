@@ -95,6 +95,7 @@ TriaxialResult load_triaxial(dem::Scene& scene, const TriaxialSpec& spec, Observ
 
   const double hzz0 = scene.cell().h()(2, 2), v0 = scene.cell().volume_m3();
   res.porosity_initial = dem::porosity(scene);
+  res.wet_initial = wet_summary(scene);
   scene.step(true);
   res.contacts_per_particle = dem::coordination_number(scene);
   std::int64_t steps = 1;

@@ -54,6 +54,7 @@ struct TriaxialSummary {
 
 struct TriaxialResult {
   IsotropicResult preparation;      // its scene holds the final (loaded) state
+  WetSummary wet_initial;           // at the start of loading (S_r as in the paper's Table 2)
   std::vector<TriaxialRecord> records;
   TriaxialSummary summary;
   double porosity_initial = 0.0;    // at the start of loading

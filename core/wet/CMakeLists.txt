@@ -22,6 +22,7 @@ add_library(pendular_wet STATIC
   saturation.cpp
   menisci_overlap.cpp
   wet_stress.cpp
+  scene_state.cpp
 )
 target_include_directories(pendular_wet PUBLIC ${CMAKE_SOURCE_DIR}/core)
 target_link_libraries(pendular_wet PUBLIC pendular_wet_law pendular_dem pendular_tables pendular_bridge Eigen3::Eigen)

@@ -3,6 +3,7 @@
 // stress with a tensile capillary part.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "dem/measurements.h"
@@ -45,6 +46,40 @@ TEST(WetExperiments, IsotropicCompactionWithMenisciReachesTotalStress) {
   const double p_con = dem::mean_stress_pa(m.stress.stress_pa(dem::ForceType::kContact, v));
   EXPECT_LT(p_cap, 0.0);  // capillary forces pull: tensile
   EXPECT_NEAR(p_con + p_cap, r.p_pa, 1e-9 * r.p_pa);
+}
+
+TEST(WetExperiments, WetSummaryAtTheEndOfCompaction) {
+  IsotropicSpec s;
+  s.sample.particles = 300;
+  s.sample.seed = 5;
+  s.pressure_pa = 10e3;
+  s.fluid = water_20kpa();
+  NullObserver obs;
+  const IsotropicResult wet20 = run_isotropic(s, obs);
+  ASSERT_TRUE(wet20.converged);
+  const WetSummary& w = wet20.wet;
+  ASSERT_TRUE(w.wet);
+  EXPECT_EQ(static_cast<std::int64_t>(w.menisci), wet20.scene->last_measure().menisci);
+  EXPECT_GT(w.saturation, 0.0);
+  EXPECT_LT(w.saturation, 0.2) << "pendular regime: a few percent at 20 kPa";
+  EXPECT_LT(w.p_cap_pa, 0.0);
+  EXPECT_NEAR(w.p_chi_pa + w.p_gamma_pa, w.p_cap_pa, 1e-9 * std::abs(w.p_cap_pa));  // Eq. 18
+  // The capillary stress measured at the record step is the one the servo balanced.
+  const double v = wet20.scene->cell().volume_m3();
+  const double p_cap_step =
+      dem::mean_stress_pa(wet20.scene->last_measure().stress.stress_pa(dem::ForceType::kCapillary, v));
+  EXPECT_NEAR(w.p_cap_forces_pa, p_cap_step, 1e-3 * std::abs(p_cap_step));
+  EXPECT_GE(w.overlapping_menisci_fraction, 0.0);
+  EXPECT_LE(w.overlapping_menisci_fraction, 1.0);
+  // A larger contact angle holds less water at the same suction (the paper's Table 2 trend).
+  s.fluid.contact_angle_deg = 60;
+  const IsotropicResult wet60 = run_isotropic(s, obs);
+  ASSERT_TRUE(wet60.converged);
+  EXPECT_LT(wet60.wet.saturation, wet20.wet.saturation);
+  EXPECT_GT(wet60.wet.p_cap_pa, wet20.wet.p_cap_pa) << "and a weaker (less tensile) capillary stress";
+  // A dry run reports no wet state.
+  s.fluid = FluidSpec{};
+  EXPECT_FALSE(run_isotropic(s, obs).wet.wet);
 }
 
 TEST(WetExperiments, EnabledFluidIsValidated) {

@@ -1,0 +1,41 @@
+#include "wet/scene_state.h"
+
+#include <stdexcept>
+#include <vector>
+
+#include "wet/capillary_pair.h"
+#include "wet/menisci_overlap.h"
+#include "wet/saturation.h"
+
+namespace pendular::wet {
+
+WetSceneState measure_wet(const dem::Scene& scene) {
+  const auto& cap = scene.settings().capillary;
+  if (!cap || cap->mode == MeniscusMode::dry) throw std::invalid_argument("measure_wet needs a wet scene");
+  const dem::Particles& P = scene.particles();
+  const dem::PairList& pl = scene.pair_list();
+  const Eigen::Matrix3d& h = scene.cell().h();
+  WetStress stress(*cap);
+  std::vector<MeniscusCaps> caps;
+  for (std::size_t q = 0; q < pl.pairs.size() && q < pl.meniscus.size(); ++q) {
+    const Meniscus& m = pl.meniscus[q];
+    if (!m.present) continue;
+    const dem::Pair& p = pl.pairs[q];
+    const auto s = dem::image_shift(p.image);
+    const Eigen::Vector3d l = Eigen::Vector3d(P.x[p.j], P.y[p.j], P.z[p.j]) +
+                              h * Eigen::Vector3d(s[0], s[1], s[2]) - Eigen::Vector3d(P.x[p.i], P.y[p.i], P.z[p.i]);
+    const double ri = P.radius[p.i], rj = P.radius[p.j];
+    if (stress.add_pair(ri, rj, l) == tables::LookupStatus::out_of_domain)
+      throw std::runtime_error(pair_domain_error(*cap, ri, rj, P.id[p.i], P.id[p.j]));
+    caps.push_back(caps_of(p.i, p.j, ri, rj, l, m));
+  }
+  WetSceneState out;
+  const double volume = scene.cell().volume_m3();
+  out.stress = stress.report(volume);
+  out.menisci = stress.menisci();
+  out.saturation = saturation(stress.liquid_volume_m3(), volume, P.total_volume_m3());
+  out.overlapping_menisci_fraction = P.size() ? overlapping_menisci_fraction(P.size(), caps) : 0.0;
+  return out;
+}
+
+}  // namespace pendular::wet
