@@ -44,8 +44,9 @@ table_id=$("$bin/pendular" -o json table build --theta 20 --rmin 0.0145mm --rmax
 run table query "$table_id" --r 2 --ustar 11.9 --distance 0.01
 
 # A small dry campaign: 4 θ × 2 suctions × 2 σ3 = 16 triaxial compressions of 300 particles to 5 %.
-# Until the wet DEM lands every job runs with --menisci dry, so the rows agree: the grid exercises
-# the queue, the workers and the Mohr–Coulomb fits.
+# It runs with --menisci dry, so θ and suction only label the jobs and the rows agree: the grid
+# exercises the queue, the workers and the Mohr–Coulomb fits in a few minutes. (Wet campaigns take
+# --menisci contacts_then_stretched and suctions > 0, and take longer.)
 campaign=$("$bin/pendular" -o json submit campaign --theta 0,20,40,60 --suction 20kPa,300kPa \
              --confining 10kPa,20kPa --particles 300 --max-strain 0.05 --menisci dry)
 campaign_id=$(echo "$campaign" | sed -n 's/.*"campaign_id":"\([^"]*\)".*/\1/p')

@@ -1,4 +1,6 @@
 #include "experiment_spec.h"
+
+#include "wet/meniscus_mode.h"
 #include "format.h"
 
 #include <cmath>
@@ -99,16 +101,14 @@ std::optional<SpecError> validate(const v1::ExperimentSpec& s, const ExperimentL
   if (auto e = range("scene.material.density_kg_m3", m.density_kg_m3(), 1, 1e5, true, "kg/m^3")) return e;
   if (auto e = range("scene.material.local_damping", m.local_damping(), 0, 0.99)) return e;
   const auto& f = s.fluid();
-  if (f.menisci() != "dry") {
-    for (const char* mode : {"contacts_only", "contacts_then_stretched", "all_admissible"})
-      if (f.menisci() == mode)
-        return SpecError{false, "fluid.menisci",
-                         "fluid.menisci '" + f.menisci() +
-                             "' needs the wet DEM, which this pendulard does not have yet; use dry"};
+  if (!wet::parse_meniscus_mode(f.menisci()))
     return SpecError{false, "fluid.menisci",
                      "fluid.menisci must be one of dry, contacts_only, contacts_then_stretched, all_admissible, got '" +
                          f.menisci() + "'"};
-  }
+  if (f.menisci() != "dry" && !(f.suction_pa() > 0))
+    return SpecError{false, "fluid.suction_pa",
+                     "fluid.suction_pa must be > 0 Pa with fluid.menisci " + f.menisci() + ", got " +
+                         format_number(f.suction_pa())};
   if (auto e = range("fluid.theta_deg", f.theta_deg(), 0, 90)) return e;
   if (f.theta_deg() >= 90) return SpecError{false, "fluid.theta_deg", "fluid.theta_deg must be in [0, 90) deg"};
   if (auto e = range("fluid.suction_pa", f.suction_pa(), 0, 1e8, false, "Pa")) return e;
@@ -161,6 +161,12 @@ experiments::IsotropicSpec to_isotropic(const v1::ExperimentSpec& s) {
   out.compaction_friction_deg = s.preparation().compaction_friction_deg();
   out.stress_tolerance = s.preparation().stress_tolerance();
   out.unbalanced_threshold = s.preparation().unbalanced_threshold();
+  const auto& f = s.fluid();
+  out.fluid.enabled = f.menisci() != "dry";
+  out.fluid.suction_pa = f.suction_pa();
+  out.fluid.contact_angle_deg = f.theta_deg();
+  out.fluid.surface_tension_n_per_m = f.gamma_n_per_m();
+  out.fluid.menisci = wet::parse_meniscus_mode(f.menisci()).value_or(wet::kDefaultMeniscusMode);
   out.pressure_pa = s.has_isotropic() ? s.isotropic().pressure_pa()
                                       : (s.preparation().pressure_pa() > 0 ? s.preparation().pressure_pa() : 10e3);
   out.threads = s.threads();
@@ -175,6 +181,7 @@ experiments::TriaxialSpec to_triaxial(const v1::ExperimentSpec& s) {
   out.inertial_number = s.triaxial().inertial_number();
   out.record_strain_interval = s.outputs().record_strain_interval();
   out.threads = s.threads();
+  out.fluid = out.preparation.fluid;
   return out;
 }
 

@@ -204,6 +204,7 @@ void JobQueue::run_job(const JobRow& job) {
       summary.set_porosity(r.preparation.porosity);
       summary.set_p_pa(r.preparation.p_pa);
       summary.set_coordination(r.contacts_per_particle);
+      summary.set_saturation(r.wet_initial.saturation);  // at the start of loading, as in Table 2
       for (const auto& rec : r.records) {
         v1::SeriesRow row;
         row.set_step(rec.step);
@@ -226,6 +227,7 @@ void JobQueue::run_job(const JobRow& job) {
       summary.set_p_pa(r.p_pa);
       summary.set_coordination(r.coordination);
       summary.set_contacts_per_particle(r.coordination);
+      summary.set_saturation(r.wet.saturation);
       summary.set_steps(r.steps);
       summary.set_wall_s(r.wall_s);
       if (r.wall_s > 0) summary.set_particle_steps_per_s(static_cast<double>(r.steps) * spec.scene().particles() / r.wall_s);

@@ -265,7 +265,7 @@ TEST(Jobs, BadSpecsAreRejectedNamingTheField) {
       {{"submit", "triaxial", "--max-strain", "2"}, "triaxial.max_axial_strain"},
       {{"submit", "triaxial", "--confining", "-5kPa"}, "triaxial.confining_pa"},
       {{"submit", "triaxial", "--friction", "120"}, "scene.material.friction_deg"},
-      {{"submit", "triaxial", "--menisci", "contacts_only", "--theta", "20", "--suction", "20kPa"}, "fluid.menisci"},
+      {{"submit", "triaxial", "--menisci", "contacts_only", "--theta", "20"}, "fluid.suction_pa"},
       {{"submit", "triaxial", "--menisci", "soggy"}, "fluid.menisci"},
       {{"submit", "isotropic", "--pressure", "1Pa"}, "isotropic.pressure_pa"},
       {{"submit", "swcc", "--suctions", "1kPa,2kPa"}, "swcc"},
@@ -287,6 +287,24 @@ TEST(Jobs, BadSpecsAreRejectedNamingTheField) {
   auto st = stub(d)->SubmitExperiment(c.get(), req, &resp);
   EXPECT_EQ(st.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_NE(st.error_message().find("--max-particles"), std::string::npos);
+}
+
+TEST(Jobs, WetTriaxialRunsAndReportsSaturation) {
+  Daemon d;
+  auto sub = run({pendular_path(), "--server", d.address(), "-o", "json", "submit", "triaxial", "--particles", "150",
+                  "--max-strain", "0.01", "--confining", "20kPa", "--suction", "20kPa", "--theta", "20", "--menisci",
+                  "contacts_only"});
+  ASSERT_EQ(sub.exit_code, 0) << sub.err;
+  v1::SubmitExperimentResponse id;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(sub.out, &id).ok()) << sub.out;
+  ASSERT_EQ(watch(d, id.id()), "succeeded") << job(d, id.id()).error();
+  auto r = results(d, id.id());
+  EXPECT_GT(r.summary().saturation(), 0.0);
+  EXPECT_LT(r.summary().saturation(), 0.2);
+  // The same sample dry holds no water.
+  auto dry = submit(d, small_triaxial(150, 0.01));
+  ASSERT_EQ(watch(d, dry), "succeeded");
+  EXPECT_EQ(results(d, dry).summary().saturation(), 0.0);
 }
 
 TEST(Jobs, JsonSpecFileThroughProtobufMapping) {
