@@ -38,6 +38,29 @@ template <class Law, bool kMeasure, bool kWet>
   [[maybe_unused]] std::int64_t menisci = 0;
   // all_admissible looks every listed pair up; the history modes only pairs holding a meniscus.
   [[maybe_unused]] const bool lookup_apart = kWet && cap->mode == wet::MeniscusMode::all_admissible;
+  // One pair's capillary force on i (towards j), with its Love–Weber moment and the first
+  // out-of-table pair recorded; false when the pair holds no bridge. Used apart and in contact.
+  [[maybe_unused]] const auto capillary = [&](std::size_t i, std::uint32_t j, double ri, double rj, double dist,
+                                              double rs, const V3& d, bool in_contact, wet::Meniscus& m,
+                                              V3& fc) [[gnu::always_inline]] {
+    const wet::CapillaryResult cr = wet::capillary_pair(*cap, ri, rj, dist - rs, in_contact, m);
+    if (cr.status == wet::CapillaryStatus::bridge) {
+      fc = (cr.force_n / dist) * d;
+      if constexpr (kMeasure) {
+        c00 -= fc.x * d.x; c01 -= fc.x * d.y; c02 -= fc.x * d.z;
+        c10 -= fc.y * d.x; c11 -= fc.y * d.y; c12 -= fc.y * d.z;
+        c20 -= fc.z * d.x; c21 -= fc.z * d.y; c22 -= fc.z * d.z;
+        ++menisci;
+      }
+      return true;
+    }
+    if (cr.status == wet::CapillaryStatus::out_of_domain && !sums.domain_error) {
+      sums.domain_error = true;
+      sums.error_i = static_cast<std::uint32_t>(i);
+      sums.error_j = j;
+    }
+    return false;
+  };
   for (std::size_t i = ilo; i < ihi; ++i) {
     // Particle i stays in registers; only the partner j is gathered and scattered.
     const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
@@ -58,26 +81,14 @@ template <class Law, bool kMeasure, bool kWet>
           if (!state[q].empty()) state[q] = PairState{};
           wet::Meniscus& mq = menisc[q];
           if (!mq.present && !lookup_apart) continue;  // capillary_pair would return none
-          const double dist = std::sqrt(r2);
-          const wet::CapillaryResult cr = wet::capillary_pair(*cap, ri, rj, dist - rs, false, mq);
-          if (cr.status == wet::CapillaryStatus::bridge) {
-            const V3 fc = (cr.force_n / dist) * d;  // on i, towards j
+          V3 fc;
+          if (capillary(i, j, ri, rj, std::sqrt(r2), rs, d, false, mq, fc)) {
             fxi += fc.x; fyi += fc.y; fzi += fc.z;
             if (j < own_hi) {
               fx[j] -= fc.x; fy[j] -= fc.y; fz[j] -= fc.z;
             } else {
               foreign.push_back({j, {-fc.x, -fc.y, -fc.z, 0.0, 0.0, 0.0}});
             }
-            if constexpr (kMeasure) {
-              c00 -= fc.x * d.x; c01 -= fc.x * d.y; c02 -= fc.x * d.z;
-              c10 -= fc.y * d.x; c11 -= fc.y * d.y; c12 -= fc.y * d.z;
-              c20 -= fc.z * d.x; c21 -= fc.z * d.y; c22 -= fc.z * d.z;
-              ++menisci;
-            }
-          } else if (cr.status == wet::CapillaryStatus::out_of_domain && !sums.domain_error) {
-            sums.domain_error = true;
-            sums.error_i = static_cast<std::uint32_t>(i);
-            sums.error_j = j;
           }
         } else {
           // Dry law: the spring breaks on separation. Usually already empty: test that first so
@@ -96,21 +107,8 @@ template <class Law, bool kMeasure, bool kWet>
       const V3 f = pf.force_on_1;
       V3 ftot = f;  // contact plus (wet) capillary force on i
       if constexpr (kWet) {
-        const wet::CapillaryResult cr = wet::capillary_pair(*cap, ri, rj, dist - rs, true, menisc[q]);
-        if (cr.status == wet::CapillaryStatus::bridge) {
-          const V3 fc = (cr.force_n / dist) * d;  // on i, towards j
-          ftot = f + fc;
-          if constexpr (kMeasure) {
-            c00 -= fc.x * d.x; c01 -= fc.x * d.y; c02 -= fc.x * d.z;
-            c10 -= fc.y * d.x; c11 -= fc.y * d.y; c12 -= fc.y * d.z;
-            c20 -= fc.z * d.x; c21 -= fc.z * d.y; c22 -= fc.z * d.z;
-            ++menisci;
-          }
-        } else if (cr.status == wet::CapillaryStatus::out_of_domain && !sums.domain_error) {
-          sums.domain_error = true;
-          sums.error_i = static_cast<std::uint32_t>(i);
-          sums.error_j = j;
-        }
+        V3 fc;
+        if (capillary(i, j, ri, rj, dist, rs, d, true, menisc[q], fc)) ftot = f + fc;
       }
       fxi += ftot.x; fyi += ftot.y; fzi += ftot.z;
       txi += pf.n_cross_ft.x; tyi += pf.n_cross_ft.y; tzi += pf.n_cross_ft.z;
