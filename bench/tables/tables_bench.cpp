@@ -168,6 +168,8 @@ int main(int argc, char** argv) {
               acc.min_vstar, acc.min_fstar, acc.max_abs_err_v, acc.max_abs_err_f);
   std::printf("%-44s %d points with V* < %.0e, max abs err %.3g\n", "  tiny V*", acc.small_v_points,
               acc.small_v, acc.max_abs_err_small_v);
+  const char* kernel = pendular::tables::detail::lookup_uses_avx2() ? "avx2+fma" : "portable (sse2)";
+  std::printf("%-44s %s\n", "lookup kernel (chosen at run time)", kernel);
   std::printf("%-44s %.1f ns wall, %.1f ns thread CPU time (checksum %.6g)\n",
               "lookup median, 1 thread, random points", ns, ns_cpu, chk);
   std::printf("%-44s %.1f ns wall, %.1f ns thread CPU time (checksum %.6g)\n",
@@ -185,14 +187,15 @@ int main(int argc, char** argv) {
                 "\"max_rel_err_f\":%.4g,\"p99_rel_err_f\":%.4g,\"max_rel_err_v\":%.4g,\"p99_rel_err_v\":%.4g,"
                 "\"max_rel_err_other\":%.4g,\"max_rel_err_rupture\":%.4g,\"min_vstar\":%.4g,\"min_fstar\":%.4g,"
                 "\"max_abs_err_v\":%.4g,\"max_abs_err_f\":%.4g,\"small_v_points\":%d,\"max_abs_err_small_v\":%.4g,"
-                "\"lookup_median_ns\":%.2f,\"lookup_median_cpu_ns\":%.2f,\"lookup_force_median_ns\":%.2f,"
-                "\"lookup_force_median_cpu_ns\":%.2f}\n",
+                "\"lookup_kernel\":\"%s\",\"lookup_median_ns\":%.2f,\"lookup_median_cpu_ns\":%.2f,"
+                "\"lookup_force_median_ns\":%.2f,\"lookup_force_median_cpu_ns\":%.2f}\n",
                 build1, build2, same ? "true" : "false", st.nr, st.nu, st.ns, st.columns, st.nodes,
                 blob.size(), st.max_rel_err, acc.points, acc.skipped, acc.max_rel_err_f,
                 acc.p99_rel_err_f, acc.max_rel_err_v, acc.p99_rel_err_v, acc.max_rel_err_other,
                 acc.max_rel_err_rupture, acc.min_vstar, acc.min_fstar, acc.max_abs_err_v,
-                acc.max_abs_err_f, acc.small_v_points, acc.max_abs_err_small_v, ns, ns_cpu, ns_force,
-                ns_force_cpu);
+                acc.max_abs_err_f, acc.small_v_points, acc.max_abs_err_small_v,
+                pendular::tables::detail::lookup_uses_avx2() ? "avx2+fma" : "portable", ns, ns_cpu,
+                ns_force, ns_force_cpu);
     std::printf("{\"bench\":\"tables_blanket\",\"build_s_2threads\":%.4f,\"ustar_max\":%.6g,\"nodes\":%zu,"
                 "\"blob_bytes\":%zu,\"max_rel_err_f\":%.4g,\"p99_rel_err_f\":%.4g,\"max_rel_err_v\":%.4g,"
                 "\"p99_rel_err_v\":%.4g,\"points\":%d,\"skipped\":%d,\"min_vstar\":%.4g,\"small_v_points\":%d,"

@@ -73,10 +73,8 @@ double BridgeTable::rupture_distance(double r, double ustar) const noexcept {
   const detail::TableData* t = data_.get();
   if (!t || !detail::domain_contains(*t, r, ustar, detail::kDomainTol)) return 0;
   // Through the lookup's own path, so that the value is bit-identical to its rupture test.
-  detail::NodeValues o;
   double dr = 0;
-  if (detail::eval_at_distance(*t, t->ax_r.map(r), t->ax_u.map(ustar), 0.0, &dr, o) < 0) return 0;
-  return dr;
+  return detail::rupture_at(*t, r, ustar, &dr) ? dr : 0;
 }
 
 const TableSpec& BridgeTable::spec() const { return data_ ? data_->spec : empty_spec(); }

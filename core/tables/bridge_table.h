@@ -6,7 +6,8 @@
 // r and u* (log r, log u* in scene mode; r, u* in blanket mode) and s = sqrt(1 - d*/d*_rupt(r, u*))
 // is the branch variable (s = 1 at contact, 0 at rupture): the branch has a square-root
 // singularity in d* at rupture but is analytic in s. d*_rupt(r, u*) is itself a bicubic Hermite
-// interpolant of log d*_rupt. Blanket tables interpolate log F*, log V* (V* spans decades),
+// interpolant of d*_rupt^(-1/4) (scene) or log d*_rupt (blanket). Blanket tables interpolate
+// log F*, log V* (V* spans decades),
 // scene tables F*, V* themselves; S* = 2 pi_rr + pi_zz (Eq. 11) exactly. See docs/tables.md.
 #pragma once
 

@@ -63,10 +63,13 @@ TableData layout(const TableSpec& spec, double blanket_ustar_max, int nr, int nu
     t.ustar_max = t.ustar_lo.back() * t.ratio;
     // Log axes: bridge quantities behave like powers of r and u*, and the scene's domain
     // r <= u* / u*_lo is a triangle with straight edges. (Linear axes would spare the lookup two
-    // log calls but need 7x the nodes for the paper's scene at 1e-4: measured.)
-    t.ax_r = Axis{true, 0.0, std::max(std::log(t.ratio), kSliver), nr};
-    const double ylo = std::log(t.ustar_min);
-    t.ax_u = Axis{true, ylo, std::max(std::log(t.ustar_max), ylo + kSliver), nu};
+    // logs but need 7x the nodes for the paper's scene at 1e-4, and the Moebius map
+    // (v - m)/(v + m), m the geometric centre of the range, nearly log and one division, 3.5x to
+    // 5x: measured; d*_rupt, a near power law, is what needs log axes.) The log is log_pos, an
+    // inline log that the lookup uses too.
+    t.ax_r = Axis{true, 0.0, std::max(log_pos(t.ratio), kSliver), nr};
+    const double ylo = log_pos(t.ustar_min);
+    t.ax_u = Axis{true, ylo, std::max(log_pos(t.ustar_max), ylo + kSliver), nu};
   }
   const std::size_t ncol = static_cast<std::size_t>(nr) * nu;
   t.column_built.assign(ncol, 0);

@@ -71,38 +71,34 @@ void slopes_along(int n, Get get, Set set, Built built) {
   }
 }
 
-// Cubic Hermite basis on t in [0, 1]: b[corner][derivative].
+// Cubic Hermite basis on t in [0, 1]: b[corner][derivative]. Written for a short dependent chain;
+// exactly (1, 0, 0, 0) at t = 0 and (0, 0, 1, 0) at t = 1, and b[0][0] + b[1][0] = 1.
 struct Basis {
   double b[2][2];
-  explicit Basis(double t) {
-    const double t2 = t * t, t3 = t2 * t;
-    b[0][0] = 2 * t3 - 3 * t2 + 1;
-    b[0][1] = t3 - 2 * t2 + t;
-    b[1][0] = -2 * t3 + 3 * t2;
-    b[1][1] = t3 - t2;
+  Basis() = default;
+  [[gnu::always_inline]] explicit Basis(double t) {
+    const double t2 = t * t, tm = t - 1;
+    b[1][0] = t2 * (3 - 2 * t);
+    b[0][0] = 1 - b[1][0];
+    b[0][1] = (t * tm) * tm;
+    b[1][1] = t2 * tm;
   }
 };
 
-// Cell index and local coordinate of c on an axis with n nodes (clamped to the end cells);
-// inv_h is the inverse cell width.
-inline int locate(double c, double lo, double inv_h, int n, double& t) {
+// Cell index and local coordinate of grid coordinate g (clamped to [0, n - 1]).
+[[gnu::always_inline]] inline int locate(double g, int n, double& t) {
   // Clamp first, then truncate (u >= 0): no floor call, and NaN-free for finite input.
-  const double u = std::clamp((c - lo) * inv_h, 0.0, n - 1.0);
+  const double u = std::clamp(g, 0.0, n - 1.0);
   const int i = std::min(static_cast<int>(u), n - 2);
-  t = std::min(u - i, 1.0);
+  t = u - i;  // <= 1 exactly, since u <= n - 1
   return i;
 }
 
-// The built cell containing (x, y). A point on a cell edge (within 1e-9 of the cell width,
-// since node coordinates carry rounding) also belongs to the neighbour across that edge, which
-// is used when the located cell is not built: the interpolant is continuous, so both agree.
-// Returns false if no built cell contains the point.
-inline bool find_cell(const TableData& t, double x, double y, int& i, int& j, double& tx,
-                      double& ty) {
-  i = locate(x, t.ax_r.lo, t.inv_hx, t.ax_r.n, tx);
-  j = locate(y, t.ax_u.lo, t.inv_hy, t.ax_u.n, ty);
+// find_cell's slow path, for a located cell (i, j) that is not built: a point on a cell edge
+// (within 1e-9 of the cell width, since node coordinates carry rounding) also belongs to the
+// neighbour across that edge; the interpolant is continuous, so both agree. False if none is built.
+[[gnu::noinline]] bool edge_neighbour(const TableData& t, int& i, int& j, double& tx, double& ty) {
   const int nr1 = t.ax_r.n - 1, nu1 = t.ax_u.n - 1;
-  if (t.cell_built[static_cast<std::size_t>(i) * nu1 + j]) return true;
   constexpr double kEdge = 1e-9;
   const int di[3] = {0, tx < kEdge ? -1 : 0, tx > 1 - kEdge ? 1 : 0};
   const int dj[3] = {0, ty < kEdge ? -1 : 0, ty > 1 - kEdge ? 1 : 0};
@@ -120,90 +116,297 @@ inline bool find_cell(const TableData& t, double x, double y, int& i, int& j, do
   return false;
 }
 
-// The tricubic sum over the 8 corners' data. Corner (a, b) of the cell has its two s-corners
-// (c = 0, 1) adjacent in memory at h[a*2+b]; the weight of term d = dx*4 + dy*2 + dz at corner
-// (a, b, c) is wxy[a*2+b][dx*2+dy] * Bz[c][dz]. Per corner the 8 weights form two 4-vectors
-// and each output's 8 terms are contiguous, so a corner costs 2 multiply-adds per output.
-// (The weights are built in registers: storing 8 scalars and reloading them as a vector stalls
-// store-to-load forwarding, which cost more than the arithmetic.)
+// The built cell containing grid point (gx, gy) (clamped), and the local coordinates in it.
+// Returns false if no built cell contains the point.
+[[gnu::always_inline]] inline bool find_cell(const TableData& t, double gx, double gy, int& i,
+                                             int& j, double& tx, double& ty) {
+  i = locate(gx, t.ax_r.n, tx);
+  j = locate(gy, t.ax_u.n, ty);
+  if (t.cell_built[static_cast<std::size_t>(i) * (t.ax_u.n - 1) + j]) [[likely]]
+    return true;
+  return edge_neighbour(t, i, j, tx, ty);
+}
+
+// The 8 corners of an (x, y, s) cell and the Hermite bases of the point in it. Corner (a, b)
+// (a along r, b along u*) of the (r, u*) cell has its two s-corners (c = 0, 1) adjacent in
+// memory: h[a*2+b] and h[a*2+b] + kNodeStride. The weight of term d = dx*4 + dy*2 + dz at
+// corner (a, b, c) is bx[a][dx] * by[b][dy] * bz[c][dz].
+struct Corners {
+  const double* h[4];
+  Basis bx, by, bz;
+};
+
+// Cell of (gx, gy), its bases and the four column indices (a*2+b order). False if no cell.
+[[gnu::always_inline]] inline bool cell_xy(const TableData& t, double gx, double gy, Corners& c,
+                                           std::size_t cols[4]) {
+  double tx, ty;
+  int i, j;
+  if (!find_cell(t, gx, gy, i, j, tx, ty)) return false;
+  c.bx = Basis(tx);
+  c.by = Basis(ty);
+  const std::size_t c00 = t.col(i, j), nu = static_cast<std::size_t>(t.ax_u.n);
+  cols[0] = c00;
+  cols[1] = c00 + 1;
+  cols[2] = c00 + nu;
+  cols[3] = c00 + nu + 1;
+  return true;
+}
+
+// The s-cell of s in [0, 1] and the corner pointers.
+[[gnu::always_inline]] inline void cell_s(const TableData& t, double s, const std::size_t cols[4],
+                                          Corners& c) {
+  const double u = s * t.inv_hs;  // in [0, ns - 1]
+  const int k = std::min(static_cast<int>(u), t.ns - 2);
+  c.bz = Basis(u - k);
+  for (int ab = 0; ab < 4; ++ab)
+    c.h[ab] = &t.herm[(cols[ab] * t.ns + static_cast<std::size_t>(k)) * kNodeStride];
+}
+
+// The interpolated 1/d*_rupt in the cell (bicubic of g, then g^4 or exp(-g)). Scalar, and the
+// project compiles without FP contraction, so the value is the same in every kernel.
+[[gnu::always_inline]] inline double inv_rupture(const TableData& t, const std::size_t cols[4],
+                                                 const Corners& c) {
+  double part[4];
+  for (int ab = 0; ab < 4; ++ab) {
+    const auto& h = t.rupt_herm[cols[ab]];
+    const double* X = c.bx.b[ab >> 1];
+    const double* Y = c.by.b[ab & 1];
+    part[ab] = X[0] * (Y[0] * h[0] + Y[1] * h[2]) + X[1] * (Y[0] * h[1] + Y[1] * h[3]);
+  }
+  const double g = (part[0] + part[1]) + (part[2] + part[3]);
+  if (t.rupt_root4) [[likely]] {
+    const double g2 = g * g;
+    return g2 * g2;
+  }
+  return std::exp(-g);
+}
+
+// The lookup's dependent chain: cell -> d*_rupt -> s -> s-cell. Returns -1 if (gx, gy) is in no
+// built cell, 0 beyond rupture, 1 with c set. *dr is set unless -1. The rupture test compares
+// with the returned d*_rupt itself, so lookup(rupture_distance()) is a bridge.
+[[gnu::always_inline]] inline int front(const TableData& t, double gx, double gy, double dstar,
+                                        Corners& c, double* dr) {
+  std::size_t cols[4];
+  if (!cell_xy(t, gx, gy, c, cols)) return -1;
+  const double inv_dr = inv_rupture(t, cols, c);
+  *dr = 1.0 / inv_dr;  // off the chain to s
+  if (dstar > *dr) return 0;
+  cell_s(t, std::sqrt(std::max(0.0, 1.0 - std::max(dstar, 0.0) * inv_dr)), cols, c);
+  return 1;
+}
+
 static_assert(kOutputs == 6 && kDerivs == 8, "the kernels below are written for 6 x 8 terms");
 
-// Portable kernel (2-wide vectors: SSE2 on x86-64 without any -march flag). The weights are
-// built in registers: storing 8 scalars and reloading them as vectors stalls store forwarding.
-void accumulate_generic(const double* const h[4], const double wxy[4][4], const Basis& bz,
-                        double* acc) {
-  typedef double v2 __attribute__((vector_size(16)));
-  v2 a[kOutputs] = {};
-  for (int ab = 0; ab < 4; ++ab)
-    for (int c = 0; c < 2; ++c) {
-      const v2 bzv = {bz.b[c][0], bz.b[c][1]};
-      v2 wv[4];
-      for (int q = 0; q < 4; ++q) wv[q] = wxy[ab][q] * bzv;
-      const double* hc = h[ab] + c * kNodeStride;
+// Portable kernels (2-wide vectors: SSE2 on x86-64 without any -march flag). The weights are
+// built in registers from the bases (storing scalars and reloading them as vectors would stall
+// store-to-load forwarding).
+typedef double v2 __attribute__((vector_size(16)));
+
+[[gnu::always_inline]] inline void sum6_generic(const Corners& c, double* out) {
+  v2 acc[kOutputs] = {};
+  for (int ab = 0; ab < 4; ++ab) {
+    const double* X = c.bx.b[ab >> 1];
+    const double* Y = c.by.b[ab & 1];
+    const double xy[4] = {X[0] * Y[0], X[0] * Y[1], X[1] * Y[0], X[1] * Y[1]};
+    for (int k = 0; k < 2; ++k) {
+      const v2 z = {c.bz.b[k][0], c.bz.b[k][1]};
+      v2 w[4];
+      for (int q = 0; q < 4; ++q) w[q] = xy[q] * z;
+      const double* p = c.h[ab] + k * kNodeStride;
       for (int o = 0; o < kOutputs; ++o) {
         v2 hv[4];
-        std::memcpy(hv, hc + o * kDerivs, sizeof hv);
-        a[o] += (wv[0] * hv[0] + wv[1] * hv[1]) + (wv[2] * hv[2] + wv[3] * hv[3]);
+        std::memcpy(hv, p + o * kDerivs, sizeof hv);
+        acc[o] += (w[0] * hv[0] + w[1] * hv[1]) + (w[2] * hv[2] + w[3] * hv[3]);
       }
     }
-  for (int o = 0; o < kOutputs; ++o) acc[o] = a[o][0] + a[o][1];
+  }
+  for (int o = 0; o < kOutputs; ++o) out[o] = acc[o][0] + acc[o][1];
+}
+
+[[gnu::always_inline]] inline double sum1_generic(const Corners& c, int o) {
+  v2 acc0 = {}, acc1 = {};
+  for (int ab = 0; ab < 4; ++ab) {
+    const double* X = c.bx.b[ab >> 1];
+    const double* Y = c.by.b[ab & 1];
+    const double xy[4] = {X[0] * Y[0], X[0] * Y[1], X[1] * Y[0], X[1] * Y[1]};
+    for (int k = 0; k < 2; ++k) {
+      const v2 z = {c.bz.b[k][0], c.bz.b[k][1]};
+      v2 hv[4];
+      std::memcpy(hv, c.h[ab] + k * kNodeStride + o * kDerivs, sizeof hv);
+      acc0 += (xy[0] * z) * hv[0] + (xy[1] * z) * hv[1];
+      acc1 += (xy[2] * z) * hv[2] + (xy[3] * z) * hv[3];
+    }
+  }
+  const v2 a = acc0 + acc1;
+  return a[0] + a[1];
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
-// Same sum with AVX2 + FMA, compiled for this one function (no global -march flag) and chosen
-// at run time only on CPUs that have both. Loop order: weights of all 8 corners first (in
-// registers / full-width stack slots), then per output two independent chains of 8 fused
-// multiply-adds: the 6 outputs' 12 chains overlap, instead of 6 chains of 16 in a row.
-__attribute__((target("avx2,fma"))) void accumulate_avx2(const double* const h[4],
-                                                          const double wxy[4][4], const Basis& bz,
-                                                          double* acc) {
-  __m256d w0[8], w1[8];
-  const double* hn[8];
-  for (int ab = 0; ab < 4; ++ab)
-    for (int c = 0; c < 2; ++c) {
-      // (wxy0 bz0, wxy0 bz1, wxy1 bz0, wxy1 bz1) and the same for wxy2, wxy3.
-      const __m256d bzv = _mm256_setr_pd(bz.b[c][0], bz.b[c][1], bz.b[c][0], bz.b[c][1]);
-      const int n = ab * 2 + c;
-      w0[n] = _mm256_mul_pd(_mm256_setr_pd(wxy[ab][0], wxy[ab][0], wxy[ab][1], wxy[ab][1]), bzv);
-      w1[n] = _mm256_mul_pd(_mm256_setr_pd(wxy[ab][2], wxy[ab][2], wxy[ab][3], wxy[ab][3]), bzv);
-      hn[n] = h[ab] + c * kNodeStride;
-    }
-  __m256d sums[kOutputs];
-  for (int o = 0; o < kOutputs; ++o) {
-    __m256d x = _mm256_setzero_pd(), y = _mm256_setzero_pd();
-    for (int n = 0; n < 8; ++n) {
-      x = _mm256_fmadd_pd(w0[n], _mm256_loadu_pd(hn[n] + o * kDerivs), x);
-      y = _mm256_fmadd_pd(w1[n], _mm256_loadu_pd(hn[n] + o * kDerivs + 4), y);
-    }
-    sums[o] = _mm256_add_pd(x, y);
+#define PENDULAR_AVX2 __attribute__((target("avx2,fma")))
+
+// AVX2 + FMA kernels, compiled for these functions only (no global -march flag) and chosen at
+// run time on CPUs that have both. Term vectors: d = 0..3 (dx = 0) and d = 4..7 (dx = 1), each
+// (dy, dz) = (0,0), (0,1), (1,0), (1,1); weights bx[a][dx] * (by[b][dy] * bz[c][dz]). Per
+// corner and output two independent fused multiply-adds: 12 chains of 8 for the 6 outputs.
+PENDULAR_AVX2 [[gnu::always_inline]] inline void yz_vectors(const Corners& c, __m256d yz[2][2]) {
+  for (int b = 0; b < 2; ++b) {
+    const __m256d y = _mm256_setr_pd(c.by.b[b][0], c.by.b[b][0], c.by.b[b][1], c.by.b[b][1]);
+    for (int k = 0; k < 2; ++k)
+      yz[b][k] = _mm256_mul_pd(
+          y, _mm256_setr_pd(c.bz.b[k][0], c.bz.b[k][1], c.bz.b[k][0], c.bz.b[k][1]));
   }
+}
+
+PENDULAR_AVX2 [[gnu::always_inline]] inline void sum6_avx2(const Corners& c, double* out) {
+  __m256d yz[2][2];
+  yz_vectors(c, yz);
+  __m256d lo[kOutputs], hi[kOutputs];
+  for (int o = 0; o < kOutputs; ++o) lo[o] = hi[o] = _mm256_setzero_pd();
+  for (int ab = 0; ab < 4; ++ab)
+    for (int k = 0; k < 2; ++k) {
+      const __m256d w0 = _mm256_mul_pd(_mm256_set1_pd(c.bx.b[ab >> 1][0]), yz[ab & 1][k]);
+      const __m256d w1 = _mm256_mul_pd(_mm256_set1_pd(c.bx.b[ab >> 1][1]), yz[ab & 1][k]);
+      const double* p = c.h[ab] + k * kNodeStride;
+      for (int o = 0; o < kOutputs; ++o) {
+        lo[o] = _mm256_fmadd_pd(w0, _mm256_load_pd(p + o * kDerivs), lo[o]);
+        hi[o] = _mm256_fmadd_pd(w1, _mm256_load_pd(p + o * kDerivs + 4), hi[o]);
+      }
+    }
   // Horizontal sums, two outputs per step.
   for (int o = 0; o < kOutputs; o += 2) {
-    const __m256d hs = _mm256_hadd_pd(sums[o], sums[o + 1]);  // (o0+o1, p0+p1, o2+o3, p2+p3)
-    _mm_storeu_pd(acc + o, _mm_add_pd(_mm256_castpd256_pd128(hs), _mm256_extractf128_pd(hs, 1)));
+    const __m256d hs =
+        _mm256_hadd_pd(_mm256_add_pd(lo[o], hi[o]), _mm256_add_pd(lo[o + 1], hi[o + 1]));
+    _mm_storeu_pd(out + o, _mm_add_pd(_mm256_castpd256_pd128(hs), _mm256_extractf128_pd(hs, 1)));
   }
+}
+
+PENDULAR_AVX2 [[gnu::always_inline]] inline double sum1_avx2(const Corners& c, int o) {
+  __m256d yz[2][2];
+  yz_vectors(c, yz);
+  __m256d acc[2][2];
+  for (auto& a : acc) a[0] = a[1] = _mm256_setzero_pd();
+  for (int ab = 0; ab < 4; ++ab)
+    for (int k = 0; k < 2; ++k) {
+      const __m256d w0 = _mm256_mul_pd(_mm256_set1_pd(c.bx.b[ab >> 1][0]), yz[ab & 1][k]);
+      const __m256d w1 = _mm256_mul_pd(_mm256_set1_pd(c.bx.b[ab >> 1][1]), yz[ab & 1][k]);
+      const double* p = c.h[ab] + k * kNodeStride + o * kDerivs;
+      acc[k][0] = _mm256_fmadd_pd(w0, _mm256_load_pd(p), acc[k][0]);
+      acc[k][1] = _mm256_fmadd_pd(w1, _mm256_load_pd(p + 4), acc[k][1]);
+    }
+  const __m256d a =
+      _mm256_add_pd(_mm256_add_pd(acc[0][0], acc[0][1]), _mm256_add_pd(acc[1][0], acc[1][1]));
+  const __m128d h = _mm_add_pd(_mm256_castpd256_pd128(a), _mm256_extractf128_pd(a, 1));
+  return _mm_cvtsd_f64(_mm_add_sd(h, _mm_unpackhi_pd(h, h)));
 }
 const bool kUseAvx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 #else
 constexpr bool kUseAvx2 = false;
 #endif
 
-inline void accumulate(const double* const h[4], const double wxy[4][4], const Basis& bz,
-                       double* acc) {
+// Whole lookups per kernel (everything inlined into one function each).
+inline BridgeValues no_bridge(const TableData& t, double dr) noexcept {
+  BridgeValues v;
+  v.status = LookupStatus::no_bridge;
+  v.dstar_rupture = dr;
+  v.error_bound = t.stats.max_rel_err;
+  return v;
+}
+
+BridgeValues to_values_of(const TableData& t, const double* o, double dstar_rupture) noexcept;
+
+#define PENDULAR_LOOKUP_BODY(SUM6)                                                     \
+  BridgeValues v;                                                                      \
+  if (!domain_contains(t, r, ustar, kDomainTol) || std::isnan(dstar)) return v;        \
+  Corners c;                                                                           \
+  double dr = 0;                                                                       \
+  const int st = front(t, t.ax_r.grid(r), t.ax_u.grid(ustar), dstar, c, &dr);          \
+  if (st < 0) return v;                                                                \
+  if (st == 0) return no_bridge(t, dr);                                                \
+  double o[kOutputs];                                                                  \
+  SUM6(c, o);                                                                          \
+  return to_values_of(t, o, dr);
+
+#define PENDULAR_FORCE_BODY(SUM1)                                                      \
+  BridgeTable::Force f;                                                                \
+  if (!domain_contains(t, r, ustar, kDomainTol) || std::isnan(dstar)) return f;        \
+  Corners c;                                                                           \
+  const int st = front(t, t.ax_r.grid(r), t.ax_u.grid(ustar), dstar, c, &f.dstar_rupture);  \
+  if (st < 0) return f;                                                                \
+  if (st == 0) {                                                                       \
+    f.status = LookupStatus::no_bridge;                                                \
+    return f;                                                                          \
+  }                                                                                    \
+  f.status = LookupStatus::bridge;                                                     \
+  f.fstar = fv_of_interpolated(t, SUM1(c, kLogF));                                     \
+  return f;
+
+BridgeValues lookup_generic(const TableData& t, double r, double ustar, double dstar) noexcept {
+  PENDULAR_LOOKUP_BODY(sum6_generic)
+}
+BridgeTable::Force force_generic(const TableData& t, double r, double ustar,
+                                 double dstar) noexcept {
+  PENDULAR_FORCE_BODY(sum1_generic)
+}
+// rupture_at per kernel: the same compiled front as the lookup, so bit-identical d*_rupt.
+bool rupture_generic(const TableData& t, double r, double ustar, double* dr) noexcept {
+  Corners c;
+  return front(t, t.ax_r.grid(r), t.ax_u.grid(ustar), 0.0, c, dr) >= 0;
+}
 #if defined(__x86_64__) && defined(__GNUC__)
-  if (kUseAvx2) return accumulate_avx2(h, wxy, bz, acc);
+PENDULAR_AVX2 bool rupture_avx2(const TableData& t, double r, double ustar, double* dr) noexcept {
+  Corners c;
+  return front(t, t.ax_r.grid(r), t.ax_u.grid(ustar), 0.0, c, dr) >= 0;
+}
+PENDULAR_AVX2 BridgeValues lookup_avx2(const TableData& t, double r, double ustar,
+                                       double dstar) noexcept {
+  PENDULAR_LOOKUP_BODY(sum6_avx2)
+}
+PENDULAR_AVX2 BridgeTable::Force force_avx2(const TableData& t, double r, double ustar,
+                                            double dstar) noexcept {
+  PENDULAR_FORCE_BODY(sum1_avx2)
+}
 #endif
-  accumulate_generic(h, wxy, bz, acc);
+
+#undef PENDULAR_LOOKUP_BODY
+#undef PENDULAR_FORCE_BODY
+
+#if defined(__x86_64__) && defined(__GNUC__)
+PENDULAR_AVX2 void sum6_avx2_call(const Corners& c, double* out) { sum6_avx2(c, out); }
+#endif
+
+// The corner sum through the run-time chosen kernel (for eval_outputs).
+void sum6(const Corners& c, double* out) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (kUseAvx2) return sum6_avx2_call(c, out);
+#endif
+  sum6_generic(c, out);
+}
+
+BridgeValues to_values_of(const TableData& t, const double* o, double dstar_rupture) noexcept {
+  BridgeValues v;
+  v.status = LookupStatus::bridge;
+  v.exists = true;
+  v.fstar = fv_of_interpolated(t, o[kLogF]);
+  v.vstar = fv_of_interpolated(t, o[kLogV]);
+  v.delta1_rad = o[kDelta1];
+  v.delta2_rad = o[kDelta2];
+  v.pi_rr = o[kPiRR];
+  v.pi_zz = o[kPiZZ];
+  v.sstar = 2 * v.pi_rr + v.pi_zz;
+  v.dstar_rupture = dstar_rupture;
+  v.error_bound = t.stats.max_rel_err;
+  return v;
 }
 
 }  // namespace
 
 void finalize(TableData& t) {
   const int nr = t.ax_r.n, nu = t.ax_u.n, ns = t.ns;
-  t.inv_hx = 1.0 / t.ax_r.h();
-  t.inv_hy = 1.0 / t.ax_u.h();
+  t.ax_r.prepare();
+  t.ax_u.prepare();
   t.inv_hs = ns - 1.0;
   t.log_fv = t.spec.blanket;
+  t.rupt_root4 = !t.spec.blanket;
   t.cell_built.assign(static_cast<std::size_t>(nr - 1) * (nu - 1), 0);
   for (int i = 0; i + 1 < nr; ++i)
     for (int j = 0; j + 1 < nu; ++j)
@@ -212,11 +415,13 @@ void finalize(TableData& t) {
           t.column_built[t.col(i, j + 1)] && t.column_built[t.col(i + 1, j + 1)];
 
   auto cb = [&](int i, int j) { return t.column_built[t.col(i, j)] != 0; };
-  // log d*_rupt: f, fx, fy, fxy (fxy = D_y of fx). (Interpolating 1/d*_rupt instead would save
-  // the lookup an exp but needs 2.4x the nodes for the paper's scene at 1e-4: measured.)
+  // g(d*_rupt): f, fx, fy, fxy (fxy = D_y of fx). g = d*_rupt^(-1/4) (scene) is nearly as
+  // smooth as log d*_rupt and 1/d*_rupt = g^4 needs no exp in the lookup. (Interpolating
+  // 1/d*_rupt itself needs 2.4x the nodes for the paper's scene at 1e-4: measured.)
   const std::size_t ncol = static_cast<std::size_t>(nr) * nu;
   t.rupt_herm.assign(ncol, {0, 0, 0, 0});
-  for (std::size_t c = 0; c < ncol; ++c) t.rupt_herm[c][0] = t.log_rupture[c];
+  for (std::size_t c = 0; c < ncol; ++c)
+    t.rupt_herm[c][0] = t.rupt_root4 ? std::exp(-0.25 * t.log_rupture[c]) : t.log_rupture[c];
   for (int j = 0; j < nu; ++j)
     slopes_along(
         nr, [&](int i) { return t.rupt_herm[t.col(i, j)][0]; },
@@ -275,162 +480,63 @@ void finalize(TableData& t) {
   along_z(6, 7);  // fxyz
 }
 
+// Mapped coordinates -> grid coordinates (validation and tests use mapped coordinates).
 bool eval_rupture(const TableData& t, double x, double y, double* dstar_rupture) noexcept {
-  NodeValues unused;
-  return eval_at_distance(t, x, y, 0.0, dstar_rupture, unused) >= 0;
-}
-
-bool eval_outputs(const TableData& t, double x, double y, double s, NodeValues& out) noexcept {
-  double tx, ty, tz;
-  int i, j;
-  if (!find_cell(t, x, y, i, j, tx, ty)) return false;
-  const int k = locate(s, 0.0, t.inv_hs, t.ns, tz);
-  const Basis bx(tx), by(ty), bz(tz);
-  double acc[kOutputs] = {};
-  for (int a = 0; a < 2; ++a)
-    for (int b = 0; b < 2; ++b)
-      for (int c = 0; c < 2; ++c) {
-        const double* h = &t.herm[t.node(i + a, j + b, k + c) * kNodeStride];
-        for (int d = 0; d < kDerivs; ++d) {
-          const double w = bx.b[a][(d >> 2) & 1] * by.b[b][(d >> 1) & 1] * bz.b[c][d & 1];
-          for (int o = 0; o < kOutputs; ++o) acc[o] += w * h[o * kDerivs + d];
-        }
-      }
-  for (int o = 0; o < kOutputs; ++o) out[o] = acc[o];
+  Corners c;
+  std::size_t cols[4];
+  if (!cell_xy(t, (x - t.ax_r.lo) * t.ax_r.inv_h, (y - t.ax_u.lo) * t.ax_u.inv_h, c, cols))
+    return false;
+  *dstar_rupture = 1.0 / inv_rupture(t, cols, c);
   return true;
 }
 
-namespace {
-
-// A lookup in two phases: prepare runs the dependent chain cell -> log d*_rupt -> exp -> s ->
-// cell in s, accumulate the corner sum. (Interleaving the phases of 8 independent lookups was
-// measured: no gain, the lookup is throughput-bound.)
-struct Prepared {
-  int status = -1;  // -1 no cell, 0 beyond rupture, 1 bridge
-  double dr = 0;
-  const double* h[4];
-  double wxy[4][4];
-  Basis bz{0.0};
-};
-
-inline void prepare(const TableData& t, double x, double y, double dstar, Prepared& p) noexcept {
-  double tx, ty;
-  int i, j;
-  if (!find_cell(t, x, y, i, j, tx, ty)) {
-    p.status = -1;
-    return;
-  }
-  const Basis bx(tx), by(ty);
-  // log d*_rupt: bicubic in the same cell.
-  double lr = 0;
-  for (int a = 0; a < 2; ++a)
-    for (int b = 0; b < 2; ++b) {
-      const auto& h = t.rupt_herm[t.col(i + a, j + b)];
-      lr += bx.b[a][0] * (by.b[b][0] * h[0] + by.b[b][1] * h[2]) +
-            bx.b[a][1] * (by.b[b][0] * h[1] + by.b[b][1] * h[3]);
-    }
-  // exp(-lr) keeps the division off the critical path to s. The rupture test uses the returned
-  // d*_rupt itself, so lookup(rupture_distance()) is a bridge.
-  const double inv_dr = std::exp(-lr);
-  const double frac = std::max(dstar, 0.0) * inv_dr;
-  p.dr = 1.0 / inv_dr;
-  if (dstar > p.dr) {
-    p.status = 0;
-    return;
-  }
-  const double s = std::sqrt(std::max(0.0, 1.0 - frac));
-  double tz;
-  const int k = locate(s, 0.0, t.inv_hs, t.ns, tz);
-  p.bz = Basis(tz);
-  for (int a = 0; a < 2; ++a)
-    for (int b = 0; b < 2; ++b) {
-      p.h[a * 2 + b] = &t.herm[t.node(i + a, j + b, k) * kNodeStride];
-      for (int m = 0; m < 4; ++m) p.wxy[a * 2 + b][m] = bx.b[a][m >> 1] * by.b[b][m & 1];
-    }
-  p.status = 1;
+bool eval_outputs(const TableData& t, double x, double y, double s, NodeValues& out) noexcept {
+  Corners c;
+  std::size_t cols[4];
+  if (!cell_xy(t, (x - t.ax_r.lo) * t.ax_r.inv_h, (y - t.ax_u.lo) * t.ax_u.inv_h, c, cols))
+    return false;
+  cell_s(t, std::clamp(s, 0.0, 1.0), cols, c);
+  sum6(c, out.data());
+  return true;
 }
 
-}  // namespace
-
-int eval_at_distance(const TableData& t, double x, double y, double dstar, double* dstar_rupture,
-                     NodeValues& out) noexcept {
-  Prepared p;
-  prepare(t, x, y, dstar, p);
-  if (p.status < 0) return -1;
-  *dstar_rupture = p.dr;
-  if (p.status == 0) return 0;
-  accumulate(p.h, p.wxy, p.bz, out.data());
-  return 1;
-}
-
-// One output's corner sum: the same terms as accumulate() for output o (summed in another order,
-// so equal to rounding).
-double accumulate_one(const double* const h[4], const double wxy[4][4], const Basis& bz, int o) noexcept {
-  double a0 = 0, a1 = 0;
-  for (int ab = 0; ab < 4; ++ab)
-    for (int c = 0; c < 2; ++c) {
-      const double* hc = h[ab] + c * kNodeStride + o * kDerivs;
-      for (int q = 0; q < 4; ++q) {
-        a0 += wxy[ab][q] * bz.b[c][0] * hc[2 * q];
-        a1 += wxy[ab][q] * bz.b[c][1] * hc[2 * q + 1];
-      }
-    }
-  return a0 + a1;
+bool rupture_at(const TableData& t, double r, double ustar, double* dstar_rupture) noexcept {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (kUseAvx2) return rupture_avx2(t, r, ustar, dstar_rupture);
+#endif
+  return rupture_generic(t, r, ustar, dstar_rupture);
 }
 
 BridgeValues to_values(const TableData& t, const NodeValues& o, double dstar_rupture) noexcept {
-  BridgeValues v;
-  v.status = LookupStatus::bridge;
-  v.exists = true;
-  v.fstar = fv_of_interpolated(t, o[kLogF]);
-  v.vstar = fv_of_interpolated(t, o[kLogV]);
-  v.delta1_rad = o[kDelta1];
-  v.delta2_rad = o[kDelta2];
-  v.pi_rr = o[kPiRR];
-  v.pi_zz = o[kPiZZ];
-  v.sstar = 2 * v.pi_rr + v.pi_zz;
-  v.dstar_rupture = dstar_rupture;
-  v.error_bound = t.stats.max_rel_err;
-  return v;
+  return to_values_of(t, o.data(), dstar_rupture);
 }
+
+BridgeValues lookup_portable(const TableData& t, double r, double ustar, double dstar) noexcept {
+  return lookup_generic(t, r, ustar, dstar);
+}
+bool lookup_uses_avx2() noexcept { return kUseAvx2; }
 
 }  // namespace pendular::tables::detail
 
 namespace pendular::tables {
 
-// The hot path, in the same translation unit as the kernels so that everything inlines.
+// The hot paths, in the same translation unit as the kernels so that everything inlines.
 BridgeValues BridgeTable::lookup(double r, double ustar, double dstar) const noexcept {
-  BridgeValues v;
   const detail::TableData* t = data_.get();
-  if (!t || !detail::domain_contains(*t, r, ustar, detail::kDomainTol) || std::isnan(dstar)) return v;
-  detail::NodeValues o;
-  double dr = 0;
-  const int st = detail::eval_at_distance(*t, t->ax_r.map(r), t->ax_u.map(ustar), dstar, &dr, o);
-  if (st < 0) return v;
-  if (st == 0) {
-    v.status = LookupStatus::no_bridge;
-    v.dstar_rupture = dr;
-    v.error_bound = t->stats.max_rel_err;
-    return v;
-  }
-  return detail::to_values(*t, o, dr);
+  if (!t) return {};
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (detail::kUseAvx2) return detail::lookup_avx2(*t, r, ustar, dstar);
+#endif
+  return detail::lookup_generic(*t, r, ustar, dstar);
 }
 
 BridgeTable::Force BridgeTable::lookup_force(double r, double ustar, double dstar) const noexcept {
-  Force f;
   const detail::TableData* t = data_.get();
-  if (!t || !detail::domain_contains(*t, r, ustar, detail::kDomainTol) || std::isnan(dstar)) return f;
-  detail::Prepared p;
-  detail::prepare(*t, t->ax_r.map(r), t->ax_u.map(ustar), dstar, p);
-  if (p.status < 0) return f;
-  f.dstar_rupture = p.dr;
-  if (p.status == 0) {
-    f.status = LookupStatus::no_bridge;
-    return f;
-  }
-  f.status = LookupStatus::bridge;
-  f.fstar = detail::fv_of_interpolated(*t, detail::accumulate_one(p.h, p.wxy, p.bz, detail::kLogF));
-  return f;
+  if (!t) return {};
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (detail::kUseAvx2) return detail::force_avx2(*t, r, ustar, dstar);
+#endif
+  return detail::force_generic(*t, r, ustar, dstar);
 }
 
 }  // namespace pendular::tables

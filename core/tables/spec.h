@@ -14,8 +14,10 @@ namespace pendular::tables {
 // Field-naming input error, shared with the bridge API: {"rmax_m", "rmax_m must be ..."}.
 using InputError = bridge::InputError;
 
-// Binary layout version of BridgeTable::serialize(); bumped on any layout change.
-inline constexpr std::uint32_t kTableFormatVersion = 1;
+// Binary layout version of BridgeTable::serialize(); bumped on any layout or meaning change.
+// 2: scene tables interpolate d*_rupt^(-1/4) instead of log d*_rupt (same layout, but the same
+// node data means another interpolant, and the refinement picks other grids).
+inline constexpr std::uint32_t kTableFormatVersion = 2;
 // Version of the bridge solver the nodes were computed with (owned by core/bridge).
 inline constexpr const char* kBridgeSolverVersion = bridge::kSolverVersion;
 

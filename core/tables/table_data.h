@@ -3,8 +3,11 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 #include "tables/bridge_table.h"
@@ -12,16 +15,70 @@
 
 namespace pendular::tables::detail {
 
-// A uniform grid in a mapped coordinate c: c = v (linear) or c = log(v) (log).
+// Natural log for finite v > 0 (normal numbers), inline and branch-free: v = 2^k m with m in
+// [sqrt(1/2), sqrt(2)); m = c (1 + q) with c the centre of one of 256 subintervals (table of
+// 1/c and log c), log m = log c + log1p(q), |q| < 0.0039, by its series to q^6 (truncation
+// < 2e-18). Absolute error a few 1e-16 (the same map as std::log to rounding), and fewer
+// instructions than a libm call: the lookup is throughput-bound.
+struct LogTable {
+  double inv_c[256], log_c[256];
+  LogTable() {
+    for (int i = 0; i < 256; ++i) {
+      // Index i = e * 128 + j: m = 2^(e-1) (1 + f), f in [j/128, (j+1)/128).
+      const double c = std::ldexp(1 + (i % 128 + 0.5) / 128, i / 128 - 1);
+      inv_c[i] = 1 / c;
+      log_c[i] = std::log(c);
+    }
+  }
+};
+// (Dynamically initialised: not for use during static initialisation of other objects.)
+inline const LogTable kLogTable;
+
+inline double log_pos(double v) noexcept {
+  const std::uint64_t b = std::bit_cast<std::uint64_t>(v);
+  const std::uint64_t tmp = b - 0x3fe6a09e667f3bcdull;  // bits of sqrt(1/2)
+  const std::int64_t k = static_cast<std::int64_t>(tmp) >> 52;
+  const std::uint64_t mb = b - (static_cast<std::uint64_t>(k) << 52);  // m, exponent -1 or 0
+  const double m = std::bit_cast<double>(mb);
+  const std::size_t i = static_cast<std::size_t>(((mb >> 52) & 1) << 7 | ((mb >> 45) & 127));
+  const double q = m * kLogTable.inv_c[i] - 1, q2 = q * q;
+  // log1p(q) = q - q^2/2 + q^3/3 - q^4/4 + q^5/5 - q^6/6, evaluated in pairs (short chain).
+  const double p = (-0.5 + q * (1.0 / 3)) + q2 * ((-0.25 + q * 0.2) + q2 * (-1.0 / 6));
+  const double kd = static_cast<double>(k);
+  constexpr double kLn2Hi = 0x1.62e42fefa3800p-1, kLn2Lo = 0x1.ef35793c76730p-45;
+  return (kd * kLn2Hi + kLogTable.log_c[i]) + (q + (q2 * p + kd * kLn2Lo));
+}
+
+// A uniform grid in a mapped coordinate c: c = v (linear) or c = log(v) (log, by log_pos at build
+// and lookup alike).
 struct Axis {
   bool log_map = false;
   double lo = 0, hi = 1;  // range of c
   int n = 2;              // nodes, >= 2
+  double inv_h = 1;       // derived by prepare() (not serialised): no division in the lookup
   double h() const { return (hi - lo) / (n - 1); }
-  double map(double v) const { return log_map ? std::log(v) : v; }
+  double map(double v) const { return log_map ? log_pos(v) : v; }
   double unmap(double c) const { return log_map ? std::exp(c) : c; }
   double node(int i) const { return i == n - 1 ? hi : lo + i * h(); }
   double value(int i) const { return unmap(node(i)); }
+  void prepare() { inv_h = 1.0 / h(); }
+  // Grid coordinate (map(v) - lo) / h of a value.
+  double grid(double v) const { return (map(v) - lo) * inv_h; }
+};
+
+// 64-byte aligned storage for the Hermite data: a node's 48 doubles then span whole cache lines
+// and no vector load straddles two.
+template <class T>
+struct AlignedAlloc {
+  using value_type = T;
+  static constexpr std::align_val_t kAlign{64};
+  AlignedAlloc() = default;
+  template <class U>
+  AlignedAlloc(const AlignedAlloc<U>&) noexcept {}
+  T* allocate(std::size_t k) { return static_cast<T*>(::operator new(k * sizeof(T), kAlign)); }
+  void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, kAlign); }
+  template <class U>
+  bool operator==(const AlignedAlloc<U>&) const noexcept { return true; }
 };
 
 // Hermite data per node: kOutputs blocks of 8 derivative terms (term index dx*4 + dy*2 + dz,
@@ -53,10 +110,14 @@ struct TableData {
   // Blanket tables interpolate log F*, log V* (V* spans decades up to u*max); scene tables F*
   // and V* themselves (narrow ranges: as accurate, and the lookup saves two exp calls).
   bool log_fv = false;
-  double inv_hx = 1, inv_hy = 1, inv_hs = 1;  // inverse cell widths: no division in the lookup
-  std::vector<std::uint8_t> cell_built;        // (nr - 1) * (nu - 1)
-  std::vector<std::array<double, 4>> rupt_herm; // per column: f, fx, fy, fxy of 1/d*_rupt
-  std::vector<double> herm;                     // per node: kNodeStride doubles, [o][d]
+  // d*_rupt is interpolated as g = d*_rupt^(-1/4) in scene tables (1/d*_rupt = (g^2)^2: two
+  // multiplications in the lookup instead of an exp) and as g = log d*_rupt in blanket tables
+  // (d*_rupt spans decades there).
+  bool rupt_root4 = false;
+  double inv_hs = 1;                            // s cells per unit s (no division in the lookup)
+  std::vector<std::uint8_t> cell_built;         // (nr - 1) * (nu - 1)
+  std::vector<std::array<double, 4>> rupt_herm; // per column: g, gx, gy, gxy (g of d*_rupt)
+  std::vector<double, AlignedAlloc<double>> herm;  // per node: kNodeStride doubles, [o][d]
 
   std::size_t col(int i, int j) const { return static_cast<std::size_t>(i) * ax_u.n + j; }
   std::size_t node(int i, int j, int k) const { return col(i, j) * ns + k; }
@@ -86,11 +147,15 @@ bool cell_intersects_domain(const TableData& t, int i, int j, double tol) noexce
 bool eval_rupture(const TableData& t, double x, double y, double* dstar_rupture) noexcept;
 bool eval_outputs(const TableData& t, double x, double y, double s, NodeValues& out) noexcept;
 
-// The lookup's fused path: rupture distance and, if dstar <= d*_rupt, the outputs at dstar
-// (dstar < 0 taken as 0). Returns -1 if (x, y) is in no built cell, 0 beyond rupture, 1 if out
-// holds the outputs. *dstar_rupture is set unless -1.
-int eval_at_distance(const TableData& t, double x, double y, double dstar, double* dstar_rupture,
-                     NodeValues& out) noexcept;
+// lookup() through the portable (SSE2) kernel whatever the CPU, for tests: lookup() itself uses
+// the AVX2 + FMA kernel where the CPU has it.
+BridgeValues lookup_portable(const TableData& t, double r, double ustar, double dstar) noexcept;
+// True if lookup() runs the AVX2 + FMA kernel on this CPU.
+bool lookup_uses_avx2() noexcept;
+
+// The interpolated d*_rupt at (r, u*) through the lookup's own code (bit-identical to the
+// rupture test of lookup()); false if (r, u*) is in no built cell. No domain check.
+bool rupture_at(const TableData& t, double r, double ustar, double* dstar_rupture) noexcept;
 
 // The quantity interpolated for output o from a stored node value (log F*, log V* are stored).
 inline double interpolated_of_stored(const TableData& t, int o, double v) noexcept {

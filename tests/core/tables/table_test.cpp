@@ -148,6 +148,55 @@ TEST(BridgeTable, ForceLookupAgreesWithFullLookup) {
   EXPECT_EQ(t.lookup_force(1.5, 8.0, std::nan("")).status, LookupStatus::out_of_domain);
 }
 
+// The portable kernel (CPUs without AVX2 + FMA) and the one lookup() runs here agree (they sum
+// in other orders and with or without fused multiply-adds), statuses included.
+TEST(BridgeTable, PortableKernelAgreesWithLookup) {
+  const BridgeTable& t = scene_table();
+  const detail::TableData& d = *t.data();
+  if (!detail::lookup_uses_avx2()) GTEST_LOG_(INFO) << "this CPU runs the portable kernel itself";
+  for (auto [r, u] : domain_points(t, 300, 12)) {
+    const double dr = t.rupture_distance(r, u);
+    for (double f : {-0.01, 0.0, 0.25, 0.5, 0.9, 0.999, 1.01}) {
+      const BridgeValues a = t.lookup(r, u, f * dr), b = detail::lookup_portable(d, r, u, f * dr);
+      ASSERT_EQ(a.status, b.status) << r << " " << u << " " << f;
+      EXPECT_LT(rel(b.dstar_rupture, a.dstar_rupture), 1e-14);
+      if (!a.exists) continue;
+      EXPECT_LT(rel(b.fstar, a.fstar), 1e-13);
+      EXPECT_LT(rel(b.vstar, a.vstar), 1e-13);
+      EXPECT_LT(rel(b.delta1_rad, a.delta1_rad), 1e-13);
+      EXPECT_LT(rel(b.delta2_rad, a.delta2_rad), 1e-13);
+      EXPECT_LT(rel(b.pi_rr, a.pi_rr), 1e-13);
+      EXPECT_LT(rel(b.pi_zz, a.pi_zz), 1e-13);
+    }
+  }
+  EXPECT_EQ(detail::lookup_portable(d, 0.5, 8.0, 0.0).status, LookupStatus::out_of_domain);
+}
+
+// log_pos (the axes' log, at build and lookup) is std::log to rounding, and monotone.
+TEST(BridgeTable, InlineLogIsLog) {
+  std::mt19937_64 g(8);
+  std::uniform_real_distribution<double> U(-20, 20);
+  for (int n = 0; n < 200000; ++n) {
+    const double v = std::exp(U(g)), want = std::log(v);
+    ASSERT_LE(std::abs(detail::log_pos(v) - want), 4.5e-16 * std::max(1.0, std::abs(want))) << v;
+  }
+  for (double v : {1.0, 2.0, 0.5, std::sqrt(2.0), std::sqrt(0.5), 1e-300, 1e300, 3.0, 20.0, 2e4})
+    EXPECT_NEAR(detail::log_pos(v), std::log(v), 4.5e-16 * std::max(1.0, std::abs(std::log(v))))
+        << v;
+  // Across the reduction's seams (powers of 2 times sqrt(1/2), subinterval edges) it never
+  // decreases.
+  for (double v0 :
+       {std::sqrt(0.5), std::sqrt(2.0), 1.0, 1.0 + 1.0 / 128, 4 * std::sqrt(2.0), 0.75}) {
+    double v = v0 * (1 - 1e-14), last = detail::log_pos(v);
+    for (int k = 0; k < 400; ++k) {
+      v = std::nextafter(v, 2 * v);
+      const double l = detail::log_pos(v);
+      EXPECT_GE(l, last) << v;
+      last = l;
+    }
+  }
+}
+
 TEST(BridgeTable, OverlapIsTreatedAsContact) {
   const BridgeTable& t = scene_table();
   const BridgeValues c = t.lookup(1.5, 8.0, 0.0), o = t.lookup(1.5, 8.0, -1e-3);
