@@ -3,8 +3,10 @@
 #include <google/protobuf/util/json_util.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -14,6 +16,7 @@
 
 #include "pendular/v1/experiments.grpc.pb.h"
 #include "plot.h"
+#include "plot_wet.h"
 #include "units.h"
 
 namespace pendular::client {
@@ -148,6 +151,41 @@ std::vector<v1::SeriesRow> fetch_series(const Connection& conn, const std::strin
   return rows;
 }
 
+// Rows of a suction path (swcc) carry their suction; triaxial rows never do.
+bool is_suction_path(const std::vector<v1::SeriesRow>& series) {
+  return std::any_of(series.begin(), series.end(), [](const v1::SeriesRow& r) { return r.suction_pa() > 0; });
+}
+
+// One row per suction: the SWCC (S_r against u_c) and the capillary stresses (Eq. 17, 18).
+// csv: SI columns as pendular-run's swcc.csv; table: kPa and % with the units in the header.
+void print_swcc_rows(const std::vector<v1::SeriesRow>& series, Format fmt, const v1::ResultSummary& summary,
+                     std::ostream& out) {
+  char buf[512];
+  if (fmt == Format::csv) {
+    out << "suction_pa,saturation,menisci,porosity,coordination,p_pa,q_pa,p_cap_pa,q_cap_pa,p_chi_pa,p_gamma_pa,"
+           "p_cap_forces_pa,overlapping_menisci_fraction,step\n";
+    for (const auto& r : series) {
+      std::snprintf(buf, sizeof buf, "%.9g,%.9g,%lld,%.6f,%.5f,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.6f,%lld\n",
+                    r.suction_pa(), r.saturation(), static_cast<long long>(r.menisci()), r.porosity(),
+                    r.coordination(), r.p_pa(), r.q_pa(), r.p_cap_pa(), r.q_cap_pa(), r.p_chi_pa(), r.p_gamma_pa(),
+                    r.p_cap_forces_pa(), r.overlapping_menisci_fraction(), static_cast<long long>(r.step()));
+      out << buf;
+    }
+    return;
+  }
+  print_message(summary, Format::table, out);
+  std::snprintf(buf, sizeof buf, "%10s %10s %8s %9s %7s %9s %11s %11s %13s %10s\n", "u_c[kPa]", "S_r[%]", "menisci",
+                "porosity", "Z[-]", "p[kPa]", "p_cap[kPa]", "p_chi[kPa]", "p_gamma[kPa]", "overlap[-]");
+  out << buf;
+  for (const auto& r : series) {
+    std::snprintf(buf, sizeof buf, "%10.4g %10.4g %8lld %9.4f %7.3f %9.4f %11.4f %11.4f %13.4f %10.4f\n",
+                  r.suction_pa() / 1e3, 100 * r.saturation(), static_cast<long long>(r.menisci()), r.porosity(),
+                  r.coordination(), r.p_pa() / 1e3, r.p_cap_pa() / 1e3, r.p_chi_pa() / 1e3, r.p_gamma_pa() / 1e3,
+                  r.overlapping_menisci_fraction());
+    out << buf;
+  }
+}
+
 std::string bar(double f, int width) {
   const int n = static_cast<int>(std::round(std::clamp(f, 0.0, 1.0) * width));
   return "[" + std::string(static_cast<std::size_t>(n), '#') + std::string(static_cast<std::size_t>(width - n), '.') + "]";
@@ -180,9 +218,10 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
     });
   }
   {
-    auto* c = submit_cmd->add_subcommand("isotropic", "Isotropic compaction to a mean stress");
+    auto* c = submit_cmd->add_subcommand("isotropic", "Isotropic compaction to a mean stress (and suction)");
     auto f = std::make_shared<SpecFlags>();
     f->add(c, false, true);
+    c->add_option("--suction", f->suction, "Suction u_c with unit, e.g. 20kPa (wet compaction with --menisci)");
     c->callback([&ctx, &action, f] {
       action = [&ctx, f] {
         auto s = f->spec();
@@ -374,6 +413,8 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
           *ctx.out << "{\"summary\": " << to_json(summary) << ", \"series\": [";
           for (std::size_t i = 0; i < series.size(); ++i) *ctx.out << (i ? "," : "") << to_json(series[i]);
           *ctx.out << "]}\n";
+        } else if (is_suction_path(series)) {
+          print_swcc_rows(series, ctx.format(), summary, *ctx.out);
         } else if (ctx.format() == Format::csv) {
           std::vector<const google::protobuf::Message*> rows;
           for (const auto& r : series) rows.push_back(&r);
@@ -390,13 +431,20 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
   // summary
   {
     auto* c = app.add_subcommand("summary", "A campaign's Mohr–Coulomb cohesion c, friction angle φ and Sr by θ and suction");
-    auto id = std::make_shared<std::string>();
-    c->add_option("CAMPAIGN", *id, "Campaign id")->required();
-    c->callback([&ctx, &action, id] {
-      action = [&ctx, id] {
+    auto ids = std::make_shared<std::vector<std::string>>();
+    auto points = std::make_shared<bool>(false);
+    c->add_option("CAMPAIGN", *ids,
+                  "Campaign id; more ids are fitted together with the first (e.g. other seeds, the dry reference)")
+        ->required();
+    c->add_flag("--points", *points,
+                "Print one row per job instead: peak p, q (total stresses) and p_cont, q_cont at the largest "
+                "q_cont/p_cont (contact stresses), Pa");
+    c->callback([&ctx, &action, ids, points] {
+      action = [&ctx, ids, points] {
         auto conn = ctx.connection();
         v1::GetCampaignSummaryRequest req;
-        req.set_campaign_id(*id);
+        req.set_campaign_id(ids->front());
+        for (std::size_t i = 1; i < ids->size(); ++i) req.add_merge_campaign_ids((*ids)[i]);
         v1::CampaignSummary s;
         auto cc = conn.context();
         check(stub(conn)->GetCampaignSummary(cc.get(), req, &s), conn);
@@ -404,7 +452,10 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
           print_message(s, ctx.format(), *ctx.out);
         } else {
           std::vector<const google::protobuf::Message*> rows;
-          for (const auto& r : s.rows()) rows.push_back(&r);
+          if (*points)
+            for (const auto& r : s.points()) rows.push_back(&r);
+          else
+            for (const auto& r : s.rows()) rows.push_back(&r);
           print_rows(rows, ctx.format(), *ctx.out);
           if (ctx.format() == Format::table)
             *ctx.out << s.jobs_succeeded() << " of " << s.jobs_total() << " jobs succeeded\n";
@@ -416,23 +467,55 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
 
   // plot
   {
-    auto* c = app.add_subcommand("plot", "Plot a job (q–εa, εv–εa) or a campaign (c and φ against θ) with gnuplot");
-    auto id = std::make_shared<std::string>(), out = std::make_shared<std::string>();
-    c->add_option("ID", *id, "Job id (j-…) or campaign id (c-…)")->required();
+    auto* c = app.add_subcommand(
+        "plot",
+        "Plot a job (triaxial: q–εa, εv–εa; swcc: Sr–u_c and p_cap, p_χ, p_γ–Sr) or a campaign (strength: c and φ "
+        "against θ; capillary: p_cap, q_cap, η_cap against εa; failure: q–p in total and contact stresses) with gnuplot");
+    auto ids = std::make_shared<std::vector<std::string>>();
+    auto out = std::make_shared<std::string>(), figure = std::make_shared<std::string>("strength");
+    auto suction = std::make_shared<std::string>("20kPa"), confining = std::make_shared<std::string>("20kPa");
+    c->add_option("ID", *ids,
+                  "Job id (j-…) or campaign id (c-…); more campaign ids are merged with the first (other seeds, "
+                  "the dry reference)")
+        ->required();
     c->add_option("--out", *out, "Output file, .png or .svg")->required();
-    c->callback([&ctx, &action, id, out] {
-      action = [&ctx, id, out] {
+    c->add_option("--figure", *figure, "Campaign figure: strength (Fig. 10), capillary (Figs. 17, 18) or failure (Fig. 19)")
+        ->check(CLI::IsMember({"strength", "capillary", "failure"}))
+        ->capture_default_str();
+    c->add_option("--suction", *suction, "capillary figure: the campaign's suction to draw, with unit")->capture_default_str();
+    c->add_option("--confining", *confining, "capillary figure: the campaign's σ3 to draw, with unit")->capture_default_str();
+    c->callback([&ctx, &action, ids, out, figure, suction, confining] {
+      action = [&ctx, ids, out, figure, suction, confining] {
+        const std::string& id = ids->front();
+        const bool campaign = id.rfind("c-", 0) == 0;
+        if (!campaign && ids->size() > 1) throw CliError(kUsage, "plot: only campaign ids (c-…) can be merged, got " + id);
+        if (!campaign && *figure != "strength")
+          throw CliError(kUsage, "plot: --figure is for campaigns; " + id + " is a job (its figure depends on its kind)");
         auto conn = ctx.connection();
-        if (id->rfind("c-", 0) == 0) {
+        if (campaign) {
           v1::GetCampaignSummaryRequest req;
-          req.set_campaign_id(*id);
+          req.set_campaign_id(id);
+          for (std::size_t i = 1; i < ids->size(); ++i) req.add_merge_campaign_ids((*ids)[i]);
           v1::CampaignSummary s;
           auto cc = conn.context();
           check(stub(conn)->GetCampaignSummary(cc.get(), req, &s), conn);
-          plot_campaign(s, *out);
+          if (*figure == "strength") {
+            plot_campaign(s, *out);
+          } else if (*figure == "failure") {
+            plot_campaign_failure(s, *out);
+          } else {
+            const double su = units::parse_pressure_pa(*suction, "--suction");
+            const double s3 = units::parse_pressure_pa(*confining, "--confining");
+            std::vector<CampaignJobSeries> jobs;
+            for (const auto& p : s.points()) {
+              if (std::abs(p.suction_pa() - su) > 1e-9 * su || std::abs(p.confining_pa() - s3) > 1e-9 * s3) continue;
+              jobs.push_back({p, fetch_series(conn, p.job_id(), nullptr)});
+            }
+            plot_campaign_capillary(s.campaign_id(), su, s3, jobs, *out);
+          }
         } else {
-          auto series = fetch_series(conn, *id, nullptr);
-          plot_job(*id, series, *out);
+          auto series = fetch_series(conn, id, nullptr);
+          plot_job(id, series, *out);
         }
         *ctx.out << *out << "\n";
         return int{kOk};

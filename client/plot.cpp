@@ -1,79 +1,65 @@
 #include "plot.h"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <fcntl.h>
-
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <stdexcept>
 
+#include "gnuplot.h"
 #include "rpc.h"
 
 namespace pendular::client {
 
+using gnuplot::quote;
+using gnuplot::TempDir;
+
 namespace {
 
-// The gnuplot terminal for the output's extension.
-std::string terminal_for(const std::string& out) {
-  const auto ext = std::filesystem::path(out).extension().string();
-  if (ext == ".png") return "pngcairo size 1200,500 enhanced font 'sans,10'";
-  if (ext == ".svg") return "svg size 1200,500 enhanced font 'sans,10'";
-  throw CliError(kUsage, "--out must end in .png or .svg, got '" + out + "'");
-}
+std::string terminal_for(const std::string& out) { return gnuplot::terminal_for(out); }
+void run_gnuplot(const std::string& script, const std::string& dir) { gnuplot::run(script, dir); }
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += (c == '\'') ? std::string("''") : std::string(1, c);
-  return q + "'";
+// A suction path (rows carry suction_pa): Fig. 9, S_r against u_c, and Fig. 16, p_cap, p_chi and
+// p_gamma against S_r.
+void plot_swcc(const std::string& job_id, const std::vector<pendular::v1::SeriesRow>& series, const std::string& term,
+               const std::string& out) {
+  TempDir tmp;
+  const std::string data = tmp.path + "/swcc.dat";
+  bool sr_positive = true;
+  {
+    std::ofstream d(data);
+    d << "# suction_kpa saturation_percent p_cap_kpa p_chi_kpa p_gamma_kpa\n";
+    for (const auto& r : series) {
+      if (!(r.suction_pa() > 0)) continue;
+      sr_positive = sr_positive && r.saturation() > 0;
+      d << r.suction_pa() / 1e3 << " " << r.saturation() * 100 << " " << r.p_cap_pa() / 1e3 << " "
+        << r.p_chi_pa() / 1e3 << " " << r.p_gamma_pa() / 1e3 << "\n";
+    }
+  }
+  std::string s;
+  s += "set terminal " + term + "\nset output " + quote(std::filesystem::absolute(out).string()) + "\n";
+  s += "set multiplot layout 1,2 title " + quote("Suction path at constant p, job " + job_id) + "\n";
+  s += "set grid\n";
+  s += "set key off\nset logscale x\nset xlabel 'suction u_c (kPa)'\nset ylabel 'degree of saturation S_r (%)'\n";
+  s += "plot " + quote(data) + " using 1:2 with linespoints lw 2 pt 7\n";
+  s += "unset logscale x\n";
+  if (sr_positive) s += "set logscale x\n";  // S_r spans decades; a zero cannot go on a log axis
+  s += "set key top right\nset xlabel 'degree of saturation S_r (%)'\nset ylabel 'capillary stress (kPa)'\n";
+  s += "plot " + quote(data) + " using 2:3 with linespoints lw 2 pt 7 title 'p_{cap}', " + quote(data) +
+       " using 2:4 with linespoints lw 2 pt 5 title 'p_{/Symbol c}', " + quote(data) +
+       " using 2:5 with linespoints lw 2 pt 9 title 'p_{/Symbol g}'\n";
+  s += "unset multiplot\n";
+  run_gnuplot(s, tmp.path);
 }
-
-void run_gnuplot(const std::string& script_text, const std::string& dir) {
-  const std::string script = dir + "/plot.gp";
-  std::ofstream(script) << script_text;
-  const std::string log = dir + "/gnuplot.log";
-  pid_t pid = ::fork();
-  if (pid == 0) {
-    int devnull = ::open("/dev/null", O_WRONLY);
-    int logfd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(devnull, 1);
-    ::dup2(logfd, 2);  // gnuplot's warnings (e.g. a flat range) are not the user's business
-    execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) == 127)
-    throw CliError(kFailure, "gnuplot is not installed (deploy/install-deps.sh installs gnuplot-nox)");
-  if (WEXITSTATUS(status) != 0) {
-    std::ifstream in(log);
-    std::string first;
-    std::getline(in, first);
-    throw CliError(kFailure, "gnuplot failed: " + first);
-  }
-}
-
-struct TempDir {
-  std::string path;
-  TempDir() {
-    char tmpl[] = "/tmp/pendular-plot-XXXXXX";
-    if (!::mkdtemp(tmpl)) throw CliError(kFailure, "cannot create a temporary directory");
-    path = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-};
 
 }  // namespace
 
 void plot_job(const std::string& job_id, const std::vector<pendular::v1::SeriesRow>& series, const std::string& out) {
   const std::string term = terminal_for(out);
   if (series.empty()) throw CliError(kFailure, "job " + job_id + " recorded no time series to plot");
+  if (std::any_of(series.begin(), series.end(), [](const auto& r) { return r.suction_pa() > 0; }))
+    return plot_swcc(job_id, series, term, out);
   TempDir tmp;
   const std::string data = tmp.path + "/series.dat";
   {

@@ -1,6 +1,8 @@
 #include "experiment_service.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <random>
 
@@ -265,11 +267,18 @@ MohrCoulomb fit_mohr_coulomb(const std::vector<std::pair<double, double>>& pts) 
 grpc::Status ExperimentServiceImpl::GetCampaignSummary(grpc::ServerContext*,
                                                        const v1::GetCampaignSummaryRequest* req,
                                                        v1::CampaignSummary* resp) {
-  JobFilter f;
-  f.campaign_id = req->campaign_id();
-  f.limit = 1000000;
-  auto jobs = store_.list_jobs(f);
-  if (jobs.empty()) return {grpc::StatusCode::NOT_FOUND, "no campaign " + req->campaign_id()};
+  std::vector<std::string> ids{req->campaign_id()};
+  for (const auto& m : req->merge_campaign_ids())
+    if (std::find(ids.begin(), ids.end(), m) == ids.end()) ids.push_back(m);
+  std::vector<JobRow> jobs;
+  for (const auto& id : ids) {
+    JobFilter f;
+    f.campaign_id = id;
+    f.limit = 1000000;
+    auto some = store_.list_jobs(f);
+    if (some.empty()) return {grpc::StatusCode::NOT_FOUND, "no campaign " + id};
+    jobs.insert(jobs.end(), std::make_move_iterator(some.begin()), std::make_move_iterator(some.end()));
+  }
   resp->set_campaign_id(req->campaign_id());
   resp->set_jobs_total(static_cast<int>(jobs.size()));
   struct Group {
@@ -286,6 +295,17 @@ grpc::Status ExperimentServiceImpl::GetCampaignSummary(grpc::ServerContext*,
     v1::ResultSummary s;
     if (!bytes || !s.ParseFromString(*bytes)) continue;
     ++ok;
+    auto* pt = resp->add_points();
+    pt->set_job_id(j.id);
+    pt->set_theta_deg(j.theta_deg);
+    pt->set_suction_pa(j.suction_pa);
+    pt->set_confining_pa(j.confining_pa);
+    pt->set_seed(static_cast<std::uint64_t>(j.seed));
+    pt->set_saturation(s.saturation());
+    pt->set_peak_p_pa(s.peak_p_pa());
+    pt->set_peak_q_pa(s.peak_q_pa());
+    pt->set_p_cont_at_peak_pa(s.p_cont_at_peak_pa());
+    pt->set_q_cont_at_peak_pa(s.q_cont_at_peak_pa());
     // Peak q = sigma1 - sigma3 at constant lateral sigma3.
     g.peaks.emplace_back(j.confining_pa, j.confining_pa + s.peak_q_pa());
     g.saturation += s.saturation();

@@ -3,8 +3,10 @@
 #include "wet/meniscus_mode.h"
 #include "format.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 namespace pendular::server {
 
@@ -105,7 +107,8 @@ std::optional<SpecError> validate(const v1::ExperimentSpec& s, const ExperimentL
     return SpecError{false, "fluid.menisci",
                      "fluid.menisci must be one of dry, contacts_only, contacts_then_stretched, all_admissible, got '" +
                          f.menisci() + "'"};
-  if (f.menisci() != "dry" && !(f.suction_pa() > 0))
+  // A suction path takes its suctions from swcc.suctions_pa, not fluid.suction_pa.
+  if (f.menisci() != "dry" && !(f.suction_pa() > 0) && s.protocol_case() != v1::ExperimentSpec::kSwcc)
     return SpecError{false, "fluid.suction_pa",
                      "fluid.suction_pa must be > 0 Pa with fluid.menisci " + f.menisci() + ", got " +
                          format_number(f.suction_pa())};
@@ -137,9 +140,32 @@ std::optional<SpecError> validate(const v1::ExperimentSpec& s, const ExperimentL
                              " rows (pendulard --max-series-rows)"};
       break;
     }
-    case v1::ExperimentSpec::kSwcc:
-      return SpecError{false, "swcc",
-                       "swcc (suction path) experiments need the wet DEM, which this pendulard does not have yet"};
+    case v1::ExperimentSpec::kSwcc: {
+      const auto& w = s.swcc();
+      if (w.suctions_pa_size() == 0)
+        return SpecError{false, "swcc.suctions_pa", "swcc.suctions_pa must hold 1 to 64 distinct suctions, got none"};
+      if (w.suctions_pa_size() > limits.max_series_rows)
+        return SpecError{true, "swcc.suctions_pa",
+                         "swcc.suctions_pa holds " + std::to_string(w.suctions_pa_size()) +
+                             " suctions, over this daemon's result limit of " + std::to_string(limits.max_series_rows) +
+                             " rows (pendulard --max-series-rows)"};
+      for (int i = 0; i < w.suctions_pa_size(); ++i)
+        if (auto e = range("swcc.suctions_pa[" + std::to_string(i) + "]", w.suctions_pa(i), 0, 1e8, true, "Pa"))
+          return e;
+      std::vector<double> distinct(w.suctions_pa().begin(), w.suctions_pa().end());
+      std::sort(distinct.begin(), distinct.end());
+      distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+      if (distinct.size() > 64)
+        return SpecError{false, "swcc.suctions_pa",
+                         "swcc.suctions_pa must hold at most 64 distinct suctions (one bridge table), got " +
+                             std::to_string(distinct.size())};
+      if (auto e = range("swcc.pressure_pa", w.pressure_pa(), 100, 1e7, false, "Pa")) return e;
+      if (f.menisci() == "dry")
+        return SpecError{false, "fluid.menisci",
+                         "fluid.menisci must be contacts_only (pseudo-wetting), all_admissible (pseudo-drying) or "
+                         "contacts_then_stretched for swcc, got 'dry'"};
+      break;
+    }
     case v1::ExperimentSpec::PROTOCOL_NOT_SET:
       return SpecError{false, "protocol", "protocol must be one of isotropic, triaxial, swcc"};
   }
@@ -182,6 +208,20 @@ experiments::TriaxialSpec to_triaxial(const v1::ExperimentSpec& s) {
   out.record_strain_interval = s.outputs().record_strain_interval();
   out.threads = s.threads();
   out.fluid = out.preparation.fluid;
+  return out;
+}
+
+experiments::SwccSpec to_swcc(const v1::ExperimentSpec& s) {
+  experiments::SwccSpec out;
+  out.preparation = to_isotropic(s);
+  out.fluid = out.preparation.fluid;
+  out.fluid.enabled = true;
+  out.fluid.suction_pa = 0;  // unused: the path's suctions
+  out.preparation.fluid = experiments::FluidSpec{};  // the sample is prepared dry
+  out.suctions_pa.assign(s.swcc().suctions_pa().begin(), s.swcc().suctions_pa().end());
+  out.pressure_pa = s.swcc().pressure_pa();
+  out.preparation.pressure_pa = out.pressure_pa;
+  out.threads = s.threads();
   return out;
 }
 

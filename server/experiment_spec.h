@@ -7,6 +7,7 @@
 #include <string>
 
 #include "experiments/isotropic.h"
+#include "experiments/swcc.h"
 #include "experiments/triaxial.h"
 #include "pendular/v1/experiments.pb.h"
 
@@ -34,5 +35,8 @@ std::string kind_of(const pendular::v1::ExperimentSpec& spec);
 
 experiments::IsotropicSpec to_isotropic(const pendular::v1::ExperimentSpec& spec);
 experiments::TriaxialSpec to_triaxial(const pendular::v1::ExperimentSpec& spec);
+// Suction path: the dry preparation (scene, material, preparation tolerances), the liquid
+// (fluid.theta_deg, gamma, menisci; fluid.suction_pa unused) and swcc.suctions_pa at swcc.pressure_pa.
+experiments::SwccSpec to_swcc(const pendular::v1::ExperimentSpec& spec);
 
 }  // namespace pendular::server

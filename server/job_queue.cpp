@@ -8,6 +8,8 @@
 
 #include "experiments/isotropic.h"
 #include "experiments/observer.h"
+#include "experiments/swcc.h"
+#include "format.h"
 #include "experiments/triaxial.h"
 
 namespace pendular::server {
@@ -70,7 +72,7 @@ class JobObserver final : public ex::Observer {
   std::chrono::steady_clock::time_point last_persist_ = t0_;
 };
 
-JobQueue::JobQueue(Store& store, int workers) : store_(store), workers_(workers) {}
+JobQueue::JobQueue(Store& store, int workers, TableCache* tables) : store_(store), workers_(workers), tables_(tables) {}
 
 JobQueue::~JobQueue() { stop(); }
 
@@ -184,12 +186,23 @@ void JobQueue::run_job(const JobRow& job) {
   };
   JobObserver obs(store_, job.id, job.kind == "triaxial", should_stop,
                   [this](const v1::JobProgress& p) { publish(p); });
+  // Wet jobs: the scene table from the daemon's cache (one build per (r, u*) domain, reused).
+  ex::TableProvider provider;
+  if (tables_)
+    provider = [this, id = job.id](const tables::TableSpec& ts) {
+      CachedTable c = tables_->get_or_build(ts);
+      spdlog::info("job {}: bridge table {} ({})", id, c.id, to_string(c.source));
+      return c.table;
+    };
   v1::ResultSummary summary;
   std::vector<std::string> series;
   bool cancelled = false;
   try {
     if (job.kind == "triaxial") {
-      auto r = ex::run_triaxial(to_triaxial(spec), obs);
+      ex::TriaxialSpec ts = to_triaxial(spec);
+      ts.fluid.table_provider = provider;
+      ts.preparation.fluid.table_provider = provider;
+      auto r = ex::run_triaxial(ts, obs);
       cancelled = r.cancelled;
       summary.set_particles(spec.scene().particles());
       summary.set_porosity_initial(r.porosity_initial);
@@ -205,6 +218,9 @@ void JobQueue::run_job(const JobRow& job) {
       summary.set_p_pa(r.preparation.p_pa);
       summary.set_coordination(r.contacts_per_particle);
       summary.set_saturation(r.wet_initial.saturation);  // at the start of loading, as in Table 2
+      summary.set_eta_cont_peak(r.summary.eta_cont_peak);
+      summary.set_p_cont_at_peak_pa(r.summary.p_cont_at_peak_pa);
+      summary.set_q_cont_at_peak_pa(r.summary.q_cont_at_peak_pa);
       for (const auto& rec : r.records) {
         v1::SeriesRow row;
         row.set_step(rec.step);
@@ -216,10 +232,21 @@ void JobQueue::run_job(const JobRow& job) {
         row.set_coordination(rec.coordination);
         row.set_sigma_axial_pa(rec.sigma_axial_pa);
         row.set_sigma_lateral_pa(0.5 * (rec.sigma_lateral_x_pa + rec.sigma_lateral_y_pa));
+        row.set_p_cont_pa(rec.p_cont_pa);
+        row.set_q_cont_pa(rec.q_cont_pa);
+        row.set_saturation(rec.saturation);
+        row.set_menisci(static_cast<std::int64_t>(rec.menisci));
+        row.set_p_cap_pa(rec.p_cap_pa);
+        row.set_q_cap_pa(rec.q_cap_pa);
+        row.set_p_chi_pa(rec.p_chi_pa);
+        row.set_p_gamma_pa(rec.p_gamma_pa);
+        row.set_p_cap_forces_pa(rec.p_cap_forces_pa);
         series.push_back(row.SerializeAsString());
       }
     } else if (job.kind == "isotropic") {
-      auto r = ex::run_isotropic(to_isotropic(spec), obs);
+      ex::IsotropicSpec is = to_isotropic(spec);
+      is.fluid.table_provider = provider;
+      auto r = ex::run_isotropic(is, obs);
       cancelled = r.cancelled;
       summary.set_particles(spec.scene().particles());
       summary.set_porosity(r.porosity);
@@ -232,6 +259,49 @@ void JobQueue::run_job(const JobRow& job) {
       summary.set_wall_s(r.wall_s);
       if (r.wall_s > 0) summary.set_particle_steps_per_s(static_cast<double>(r.steps) * spec.scene().particles() / r.wall_s);
       if (!r.converged && !r.cancelled) throw std::runtime_error("isotropic compaction did not converge");
+    } else if (job.kind == "swcc") {
+      ex::SwccSpec ws = to_swcc(spec);
+      ws.fluid.table_provider = provider;
+      auto r = ex::run_swcc(ws, obs);
+      cancelled = r.cancelled;
+      summary.set_particles(spec.scene().particles());
+      summary.set_porosity_initial(r.preparation.porosity);  // the dry prepared sample
+      summary.set_contacts_per_particle(r.preparation.coordination);
+      if (!r.records.empty()) {  // the state at the path's last suction
+        const auto& last = r.records.back();
+        summary.set_porosity(last.porosity);
+        summary.set_p_pa(last.p_pa);
+        summary.set_coordination(last.coordination);
+        summary.set_saturation(last.saturation);
+      }
+      summary.set_steps(r.steps);
+      summary.set_wall_s(r.wall_s);
+      if (r.wall_s > 0) summary.set_particle_steps_per_s(static_cast<double>(r.steps) * spec.scene().particles() / r.wall_s);
+      std::int64_t step = r.preparation.steps;
+      std::string unconverged;
+      for (const auto& rec : r.records) {
+        step += rec.steps;
+        v1::SeriesRow row;
+        row.set_step(step);
+        row.set_suction_pa(rec.suction_pa);
+        row.set_saturation(rec.saturation);
+        row.set_menisci(static_cast<std::int64_t>(rec.menisci));
+        row.set_porosity(rec.porosity);
+        row.set_coordination(rec.coordination);
+        row.set_p_pa(rec.p_pa);
+        row.set_q_pa(rec.q_pa);
+        row.set_p_cap_pa(rec.p_cap_pa);
+        row.set_q_cap_pa(rec.q_cap_pa);
+        row.set_p_chi_pa(rec.p_chi_pa);
+        row.set_p_gamma_pa(rec.p_gamma_pa);
+        row.set_p_cap_forces_pa(rec.p_cap_forces_pa);
+        row.set_overlapping_menisci_fraction(rec.overlapping_menisci_fraction);
+        series.push_back(row.SerializeAsString());
+        if (!rec.converged) unconverged += (unconverged.empty() ? "" : ", ") + format_number(rec.suction_pa) + " Pa";
+      }
+      if (!cancelled && !r.preparation.converged) throw std::runtime_error("swcc: the dry compaction did not converge");
+      if (!cancelled && !unconverged.empty())
+        throw std::runtime_error("swcc: the stress servo did not converge at suction " + unconverged);
     } else {
       throw std::runtime_error("unknown job kind '" + job.kind + "'");
     }

@@ -17,12 +17,15 @@
 #include "experiment_spec.h"
 #include "pendular/v1/experiments.pb.h"
 #include "store.h"
+#include "table_cache.h"
 
 namespace pendular::server {
 
 class JobQueue {
  public:
-  JobQueue(Store& store, int workers);
+  // `tables` (optional, must outlive the queue): wet jobs take their scene bridge table from this
+  // cache (memory, then the store, else built once and stored) instead of building their own.
+  JobQueue(Store& store, int workers, TableCache* tables = nullptr);
   ~JobQueue();
   JobQueue(const JobQueue&) = delete;
   JobQueue& operator=(const JobQueue&) = delete;
@@ -58,6 +61,7 @@ class JobQueue {
 
   Store& store_;
   const int workers_;
+  TableCache* tables_;
   std::vector<std::thread> threads_;
   std::mutex mu_;
   std::condition_variable wake_;

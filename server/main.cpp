@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
     const int build_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     pendular::server::TableCache table_cache(*store, static_cast<std::size_t>(table_cache_mb) << 20, build_threads);
     pendular::server::TableServiceImpl table_service(table_cache, *store, data_dir);
-    pendular::server::JobQueue job_queue(*store, workers);
+    pendular::server::JobQueue job_queue(*store, workers, &table_cache);
     pendular::server::ExperimentServiceImpl experiment_service(*store, job_queue, limits);
 
     grpc::EnableDefaultHealthCheckService(true);

@@ -2,9 +2,13 @@
 //   pendular-run triaxial --particles N --confining 20kPa --max-strain 0.2 --seed S [--threads T] [--out DIR]
 //   pendular-run isotropic --particles N --pressure 10kPa --seed S [--save FILE]
 //   wet: add --suction 20kPa [--theta 20] [--gamma 0.073] [--menisci contacts_then_stretched]
+//   pendular-run swcc --theta DEG --pressure 10kPa --suctions 1kPa,2kPa,... --menisci MODE [--gamma 0.073]
+//                     --particles N --seed S [--threads T] [--out DIR] [--table]
+//     one JSON object per suction on stdout (--table: an aligned table with units), swcc.csv in DIR
 //   pendular-run bench --packing FILE --steps K [--threads T] [--law peer|paper]
 // Bad input: exit code 2 and one line on stderr naming the field and its allowed range.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -16,6 +20,7 @@
 #include "experiments/bench_run.h"
 #include "experiments/csv.h"
 #include "experiments/isotropic.h"
+#include "experiments/swcc.h"
 #include "experiments/triaxial.h"
 #include "experiments/units.h"
 
@@ -51,6 +56,8 @@ struct Common {
   double theta_deg = 0.0;
   double gamma_n_per_m = 0.073;
   std::string menisci = "contacts_then_stretched";
+  double table_accuracy = 1e-4;
+  double timestep_safety = 0.5;
 };
 
 void add_common(CLI::App* c, Common& o) {
@@ -66,6 +73,20 @@ void add_common(CLI::App* c, Common& o) {
   c->add_option("--gamma", o.gamma_n_per_m, "surface tension, N/m (wet)")->check(CLI::Range(1e-6, 1.0));
   c->add_option("--menisci", o.menisci, "meniscus mode (wet)")
       ->check(CLI::IsMember({"contacts_only", "contacts_then_stretched", "all_admissible"}));
+  c->add_option("--table-accuracy", o.table_accuracy, "relative accuracy of the scene bridge table (wet)")
+      ->check(CLI::Range(1e-6, 0.1))
+      ->capture_default_str();
+  c->add_option("--timestep-safety", o.timestep_safety, "time step as a fraction of the critical step")
+      ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
+}
+
+pendular::wet::MeniscusMode meniscus_mode(const std::string& name) {
+  using pendular::wet::MeniscusMode;  // (header-only here: the dry-only build links no core/wet)
+  if (name == "contacts_only") return MeniscusMode::contacts_only;
+  if (name == "contacts_then_stretched") return MeniscusMode::contacts_then_stretched;
+  if (name == "all_admissible") return MeniscusMode::all_admissible;
+  throw std::invalid_argument("--menisci: unknown mode " + name);
 }
 
 ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
@@ -73,6 +94,7 @@ ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
   s.sample.particles = o.particles;
   s.sample.seed = o.seed;
   s.material.friction_deg = o.friction_deg;
+  s.material.timestep_safety = o.timestep_safety;
   s.compaction_friction_deg = o.compaction_friction_deg;
   s.pressure_pa = pressure_pa;
   s.threads = o.threads;
@@ -81,16 +103,8 @@ ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
     s.fluid.suction_pa = ex::parse_pressure_pa(o.suction, "--suction", 1.0, 1e8);
     s.fluid.contact_angle_deg = o.theta_deg;
     s.fluid.surface_tension_n_per_m = o.gamma_n_per_m;
-    using pendular::wet::MeniscusMode;  // (header-only here: the dry-only build links no core/wet)
-    if (o.menisci == "contacts_only") {
-      s.fluid.menisci = MeniscusMode::contacts_only;
-    } else if (o.menisci == "contacts_then_stretched") {
-      s.fluid.menisci = MeniscusMode::contacts_then_stretched;
-    } else if (o.menisci == "all_admissible") {
-      s.fluid.menisci = MeniscusMode::all_admissible;
-    } else {
-      throw std::invalid_argument("--menisci: unknown mode " + o.menisci);
-    }
+    s.fluid.menisci = meniscus_mode(o.menisci);
+    s.fluid.table_accuracy = o.table_accuracy;
   }
   return s;
 }
@@ -146,14 +160,93 @@ int run_triaxial_cmd(const Common& o, const std::string& confining, double max_s
       "\"phi_residual_deg\": %.3f, \"max_lateral_error\": %.5f, \"axial_strain_rate_per_s\": %.4g, "
       "\"inertial_number\": %.3g, \"timestep_s\": %.4e, \"critical_timestep_s\": %.4e, \"preparation_steps\": %lld, \"loading_steps\": %lld, "
       "\"steps\": %lld, \"wall_s\": %.3f, \"particle_steps_per_s\": %.4g, \"contacts_per_particle\": %.4f, "
+      "\"eta_cont_peak\": %.5f, \"p_cont_at_peak_pa\": %.2f, \"q_cont_at_peak_pa\": %.2f, "
       "\"preparation_converged\": %s, \"completed\": %s, \"csv\": \"%s\"%s}\n",
       o.particles, r.porosity_initial, s.peak_q_pa, s.peak_p_pa, s.phi_peak_deg, s.strain_at_peak, s.residual_q_pa,
       s.residual_p_pa, s.phi_residual_deg, s.max_lateral_error, r.axial_strain_rate_per_s, r.inertial_number,
       r.timestep_s, r.preparation.critical_timestep_s, static_cast<long long>(r.preparation.steps + r.stabilisation_steps),
       static_cast<long long>(r.loading_steps), static_cast<long long>(r.steps), r.wall_s, r.particle_steps_per_s,
-      r.contacts_per_particle, r.preparation.converged ? "true" : "false", r.completed ? "true" : "false", csv.c_str(),
+      r.contacts_per_particle, s.eta_cont_peak, s.p_cont_at_peak_pa, s.q_cont_at_peak_pa,
+      r.preparation.converged ? "true" : "false", r.completed ? "true" : "false", csv.c_str(),
       wet_fields(r.wet_initial).c_str());
   return r.completed ? 0 : 1;
+}
+
+// "1kPa,2kPa,5kPa" -> Pa, in order; each entry named "--suctions[i]" in errors.
+std::vector<double> parse_suctions(const std::string& list) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = list.find(',', start);
+    const std::string item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::string field = "--suctions[" + std::to_string(out.size()) + "]";
+    if (item.find_first_not_of(" \t") == std::string::npos)
+      throw std::invalid_argument(field + ": empty entry (give e.g. --suctions 1kPa,2kPa,5kPa)");
+    out.push_back(ex::parse_pressure_pa(item, field, 1.0, 1e8));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+// A finite number as printf would print it, or JSON null (never "nan").
+std::string jnum(const char* fmt, double v) {
+  if (!std::isfinite(v)) return "null";
+  char b[64];
+  std::snprintf(b, sizeof b, fmt, v);
+  return b;
+}
+
+int run_swcc_cmd(const Common& o, const std::string& pressure, const std::string& suctions, const std::string& out_dir,
+                 bool table) {
+  ex::SwccSpec spec;
+  spec.pressure_pa = ex::parse_pressure_pa(pressure, "--pressure", 100.0, 10e6);
+  spec.suctions_pa = parse_suctions(suctions);
+  spec.preparation = isotropic_spec(o, spec.pressure_pa);  // dry: no --suction on this subcommand
+  spec.threads = o.threads;
+  spec.fluid.enabled = true;
+  spec.fluid.contact_angle_deg = o.theta_deg;
+  spec.fluid.surface_tension_n_per_m = o.gamma_n_per_m;
+  spec.fluid.menisci = meniscus_mode(o.menisci);
+  ex::validate(spec);
+  if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
+  StderrProgress obs;
+  const ex::SwccResult r = ex::run_swcc(spec, obs);
+  if (table) {
+    std::printf("%10s %10s %8s %9s %7s %9s %11s %11s %11s %13s %13s %10s %8s %s\n", "u_c[kPa]", "S_r[%]", "menisci",
+                "porosity", "Z[-]", "p[kPa]", "p_cap[kPa]", "q_cap[kPa]", "p_chi[kPa]", "p_gamma[kPa]", "p_capF[kPa]",
+                "overlap[-]", "steps", "converged");
+    for (const auto& x : r.records)
+      std::printf("%10.4g %10.4g %8zu %9.4f %7.3f %9.4f %11.4f %11.4f %11.4f %13.4f %13.4f %10.4f %8lld %s\n",
+                  x.suction_pa / 1e3, 100 * x.saturation, x.menisci, x.porosity, x.coordination, x.p_pa / 1e3,
+                  x.p_cap_pa / 1e3, x.q_cap_pa / 1e3, x.p_chi_pa / 1e3, x.p_gamma_pa / 1e3, x.p_cap_forces_pa / 1e3,
+                  x.overlapping_menisci_fraction, static_cast<long long>(x.steps), x.converged ? "yes" : "no");
+  } else {
+    for (const auto& x : r.records)
+      std::printf(
+          "{\"suction_pa\": %s, \"theta_deg\": %s, \"menisci_mode\": \"%s\", \"saturation\": %s, \"menisci\": %zu, "
+          "\"porosity\": %s, \"coordination\": %s, \"p_pa\": %s, \"q_pa\": %s, \"p_cap_pa\": %s, \"q_cap_pa\": %s, "
+          "\"p_chi_pa\": %s, \"p_gamma_pa\": %s, \"p_cap_forces_pa\": %s, \"overlapping_menisci_fraction\": %s, "
+          "\"unbalanced\": %s, \"steps\": %lld, \"converged\": %s}\n",
+          jnum("%.6g", x.suction_pa).c_str(), jnum("%.6g", o.theta_deg).c_str(), o.menisci.c_str(),
+          jnum("%.6g", x.saturation).c_str(), x.menisci, jnum("%.5f", x.porosity).c_str(),
+          jnum("%.4f", x.coordination).c_str(), jnum("%.2f", x.p_pa).c_str(), jnum("%.2f", x.q_pa).c_str(),
+          jnum("%.4f", x.p_cap_pa).c_str(), jnum("%.4f", x.q_cap_pa).c_str(), jnum("%.4f", x.p_chi_pa).c_str(),
+          jnum("%.4f", x.p_gamma_pa).c_str(), jnum("%.4f", x.p_cap_forces_pa).c_str(),
+          jnum("%.5f", x.overlapping_menisci_fraction).c_str(), jnum("%.5f", x.unbalanced).c_str(),
+          static_cast<long long>(x.steps), x.converged ? "true" : "false");
+  }
+  std::fflush(stdout);
+  std::string csv;
+  if (!out_dir.empty()) {
+    csv = (std::filesystem::path(out_dir) / "swcc.csv").string();
+    ex::write_swcc_csv(csv, r.records);
+  }
+  std::fprintf(stderr,
+               "swcc: %zu of %zu suctions, preparation porosity %.4f, %lld steps, %.1f s%s%s%s\n", r.records.size(),
+               spec.suctions_pa.size(), r.preparation.porosity, static_cast<long long>(r.steps), r.wall_s,
+               r.converged ? "" : ", NOT all converged", csv.empty() ? "" : ", csv ", csv.c_str());
+  return r.converged ? 0 : 1;
 }
 
 int run_bench_cmd(ex::BenchSpec spec, const std::string& law) {
@@ -178,6 +271,8 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  pendular-run triaxial --particles 2000 --confining 20kPa --max-strain 0.2 --seed 1 --out run1\n"
       "  pendular-run isotropic --particles 2000 --pressure 10kPa --seed 1 --save sample.xyzr\n"
+      "  pendular-run swcc --particles 2000 --pressure 10kPa --theta 20 --suctions 2kPa,5kPa,20kPa,100kPa "
+      "--menisci all_admissible --out swcc1\n"
       "  pendular-run bench --packing dense_20000.xyzr --steps 2000 --threads 2 --law peer\n"
       "Exit codes: 0 done, 1 did not converge/complete or runtime error, 2 bad input.");
 
@@ -197,6 +292,33 @@ int main(int argc, char** argv) {
   add_common(iso, iso_o);
   iso->add_option("--pressure", pressure, "target mean stress with unit, e.g. 10kPa (100 Pa to 10 MPa)");
   iso->add_option("--save", save, "write the packing (# cell Lx Ly Lz, then x y z r)");
+
+  Common swcc_o;
+  swcc_o.menisci.clear();
+  std::string swcc_pressure = "10kPa", suctions, swcc_out;
+  bool swcc_table = false;
+  CLI::App* swcc = app.add_subcommand(
+      "swcc", "soil-water characteristic curve: dry compaction to p, then one equilibrium per suction at constant p");
+  swcc->add_option("--particles", swcc_o.particles, "number of spheres")->check(CLI::Range(50, 2000000));
+  swcc->add_option("--seed", swcc_o.seed, "RNG seed of the loose cloud (same seed, same sample)");
+  swcc->add_option("--threads", swcc_o.threads, "OpenMP threads")->check(CLI::Range(1, 256));
+  swcc->add_option("--compaction-friction", swcc_o.compaction_friction_deg,
+                   "contact friction angle during compaction, deg")
+      ->check(CLI::Range(0.0, 89.0));
+  swcc->add_option("--friction", swcc_o.friction_deg, "contact friction angle along the suction path, deg")
+      ->check(CLI::Range(0.0, 89.0));
+  swcc->add_option("--pressure", swcc_pressure, "constant mean total stress with unit, e.g. 10kPa (100 Pa to 10 MPa)");
+  swcc->add_option("--suctions", suctions, "the suction path, in order, with units: e.g. 1kPa,2kPa,5kPa (1 Pa to 100 MPa, "
+                                           "at most 64 distinct)")
+      ->required();
+  swcc->add_option("--theta", swcc_o.theta_deg, "liquid contact angle, deg")->check(CLI::Range(0.0, 85.0));
+  swcc->add_option("--gamma", swcc_o.gamma_n_per_m, "surface tension, N/m")->check(CLI::Range(1e-6, 1.0));
+  swcc->add_option("--menisci", swcc_o.menisci,
+                   "contacts_only (pseudo-wetting), all_admissible (pseudo-drying) or contacts_then_stretched")
+      ->required()
+      ->check(CLI::IsMember({"contacts_only", "contacts_then_stretched", "all_admissible"}));
+  swcc->add_option("--out", swcc_out, "directory for swcc.csv");
+  swcc->add_flag("--table", swcc_table, "print an aligned table with units instead of one JSON object per suction");
 
   ex::BenchSpec bs;
   std::string law = "peer";
@@ -225,6 +347,7 @@ int main(int argc, char** argv) {
   try {
     if (*tri) return run_triaxial_cmd(tri_o, confining, max_strain, inertial, out_dir);
     if (*iso) return run_isotropic_cmd(iso_o, pressure, save);
+    if (*swcc) return run_swcc_cmd(swcc_o, swcc_pressure, suctions, swcc_out, swcc_table);
     bs.sort_particles = !no_sort;
     return run_bench_cmd(bs, law);
   } catch (const std::invalid_argument& e) {

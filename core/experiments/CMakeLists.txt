@@ -4,6 +4,7 @@ add_library(pendular_experiments STATIC
   stress_servo.cpp
   isotropic.cpp
   triaxial.cpp
+  swcc.cpp
   bench_run.cpp
   csv.cpp
   units.cpp

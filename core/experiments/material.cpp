@@ -59,24 +59,49 @@ void validate(const FluidSpec& f) {
               f.surface_tension_n_per_m <= 10,
           "fluid.surface_tension_n_per_m must be in (0, 10] N/m");
   require(f.contact_angle_deg >= 0 && f.contact_angle_deg < 90, "fluid.contact_angle_deg must be in [0, 90) deg");
+  require(std::isfinite(f.table_accuracy) && f.table_accuracy >= 1e-6 && f.table_accuracy <= 0.1,
+          "fluid.table_accuracy must be in [1e-6, 0.1] (relative)");
+}
+
+tables::TableSpec fluid_table_spec(const FluidSpec& f, const std::vector<double>& suctions_pa, double rmin_m,
+                                   double rmax_m) {
+  tables::TableSpec ts;
+  ts.theta_deg = f.contact_angle_deg;
+  ts.rmin_m = rmin_m;
+  ts.rmax_m = rmax_m;
+  ts.suctions_pa = suctions_pa;
+  std::sort(ts.suctions_pa.begin(), ts.suctions_pa.end());
+  ts.suctions_pa.erase(std::unique(ts.suctions_pa.begin(), ts.suctions_pa.end()), ts.suctions_pa.end());
+  ts.gamma_n_per_m = f.surface_tension_n_per_m;
+  ts.rel_accuracy = f.table_accuracy;
+  return ts;
 }
 
 std::shared_ptr<const tables::BridgeTable> build_fluid_table(const FluidSpec& f, double rmin_m, double rmax_m,
                                                              int threads) {
+  return build_fluid_table(f, std::vector<double>{f.suction_pa}, rmin_m, rmax_m, threads);
+}
+
+std::shared_ptr<const tables::BridgeTable> build_fluid_table(const FluidSpec& f, const std::vector<double>& suctions_pa,
+                                                             double rmin_m, double rmax_m, int threads) {
   require(f.enabled, "build_fluid_table: the fluid is not enabled");
-  validate(f);
+  require(!suctions_pa.empty(), "build_fluid_table: suctions_pa must hold at least one suction");
+  FluidSpec checked = f;  // f.suction_pa is not used here: check the other fields with the path's first
+  checked.suction_pa = suctions_pa.front();
+  validate(checked);
   require(rmin_m > 0 && rmin_m <= rmax_m, "build_fluid_table: radii must satisfy 0 < rmin <= rmax");
 #if !PENDULAR_EXPERIMENTS_WET
   (void)threads;
   throw std::invalid_argument("fluid.enabled: this build has no core/wet (PENDULAR_CORE_PARTS)");
 #else
-  tables::TableSpec ts;
-  ts.theta_deg = f.contact_angle_deg;
-  ts.rmin_m = rmin_m;
-  ts.rmax_m = rmax_m;
-  ts.suctions_pa = {f.suction_pa};
-  ts.gamma_n_per_m = f.surface_tension_n_per_m;
-  ts.rel_accuracy = 1e-4;
+  const tables::TableSpec ts = fluid_table_spec(f, suctions_pa, rmin_m, rmax_m);
+  if (const auto e = tables::validate(ts))
+    throw std::invalid_argument("fluid: bridge table spec: " + e->field + ": " + e->message);
+  if (f.table_provider) {
+    std::shared_ptr<const tables::BridgeTable> t = f.table_provider(ts);
+    if (!t || t->empty()) throw std::runtime_error("fluid: the table provider returned no table");
+    return t;
+  }
   tables::InputError err;
   std::optional<tables::BridgeTable> t = tables::BridgeTable::build(ts, std::max(1, threads), {}, &err);
   if (!t) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,6 +31,11 @@ struct SampleSpec {
   double cloud_solid_fraction = 0.25;  // of the random loose cloud before compaction
 };
 
+// Supplies the bridge table for a spec that tables::validate accepted (a daemon passes one backed by
+// its table cache). Must return a non-null table built for exactly that spec, or throw
+// std::runtime_error naming the cause. The protocol keeps the returned pointer while its scene lives.
+using TableProvider = std::function<std::shared_ptr<const tables::BridgeTable>(const tables::TableSpec&)>;
+
 // The wet capillary law (core/wet, pendular regime). Enabled: the protocol builds a scene bridge
 // table for this fluid over the sample's radii (tables::BridgeTable::build, theta, suction, gamma,
 // relative accuracy 1e-4) and passes it to the scene (dem::SceneSettings::capillary); the
@@ -42,6 +48,11 @@ struct FluidSpec {
   double surface_tension_n_per_m = 0.073;
   double range_factor = 0.4;  // unused: the scene derives the range from the bridge table
   wet::MeniscusMode menisci = wet::kDefaultMeniscusMode;
+  // Relative accuracy target of the scene table (F*, V*; tables::TableSpec::rel_accuracy). The
+  // default comes from the macroscale speed-against-error study in docs/wet.md.
+  double table_accuracy = 1e-4;
+  // Where the scene table comes from; empty = tables::BridgeTable::build in the calling thread(s).
+  TableProvider table_provider;
 };
 
 dem::ParticleSizeDistribution make_psd(const SampleSpec& s);
@@ -58,6 +69,13 @@ void validate(const FluidSpec& f);
 // std::runtime_error (the table build failed), naming the cause.
 std::shared_ptr<const tables::BridgeTable> build_fluid_table(const FluidSpec& f, double rmin_m, double rmax_m,
                                                              int threads);
+// The same for a suction path: one scene table covering every suction of `suctions_pa` (sorted and
+// de-duplicated here; f.suction_pa is not used). Uses f.table_provider when set.
+std::shared_ptr<const tables::BridgeTable> build_fluid_table(const FluidSpec& f, const std::vector<double>& suctions_pa,
+                                                             double rmin_m, double rmax_m, int threads);
+// The table spec build_fluid_table asks for (theta, radii, sorted unique suctions, gamma, 1e-4).
+tables::TableSpec fluid_table_spec(const FluidSpec& f, const std::vector<double>& suctions_pa, double rmin_m,
+                                   double rmax_m);
 // The scene's capillary block for an enabled fluid and its table (the table must outlive the scene).
 wet::CapillaryParams capillary_params(const FluidSpec& f, const tables::BridgeTable& table);
 

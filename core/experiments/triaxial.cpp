@@ -72,6 +72,16 @@ TriaxialSummary summarise(const std::vector<TriaxialRecord>& records, double con
   s.residual_q_pa = q / n;
   s.residual_p_pa = p / n;
   s.phi_residual_deg = phi_deg(s1 / n, s3 / n);
+  for (const auto& r : records) {
+    if (r.p_cont_pa <= 0) continue;
+    const double eta = r.q_cont_pa / r.p_cont_pa;
+    if (eta > s.eta_cont_peak) {
+      s.eta_cont_peak = eta;
+      s.p_cont_at_peak_pa = r.p_cont_pa;
+      s.q_cont_at_peak_pa = r.q_cont_pa;
+      s.strain_at_cont_peak = r.axial_strain;
+    }
+  }
   return s;
 }
 
@@ -100,7 +110,7 @@ TriaxialResult load_triaxial(dem::Scene& scene, const TriaxialSpec& spec, Observ
   res.contacts_per_particle = dem::coordination_number(scene);
   std::int64_t steps = 1;
   double next_record = 0.0;
-  Eigen::Matrix3d acc = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d acc = Eigen::Matrix3d::Zero(), acc_cont = Eigen::Matrix3d::Zero();
   std::int64_t acc_n = 0;
   double unb_acc = 0.0;
   const double total_steps_est = spec.max_axial_strain / (rate * scene.timestep_s());
@@ -108,6 +118,7 @@ TriaxialResult load_triaxial(dem::Scene& scene, const TriaxialSpec& spec, Observ
     servo.update(scene);
     const double ea = 1.0 - scene.cell().h()(2, 2) / hzz0;
     acc += dem::total_stress_pa(scene);
+    acc_cont += dem::stress_pa(scene, dem::ForceType::kContact);
     unb_acc += dem::unbalanced_force_ratio(scene);
     ++acc_n;
     const bool done = ea >= spec.max_axial_strain;
@@ -126,8 +137,20 @@ TriaxialResult load_triaxial(dem::Scene& scene, const TriaxialSpec& spec, Observ
       r.porosity = dem::porosity(scene);
       r.coordination = dem::coordination_number(scene);
       r.unbalanced = unb_acc / static_cast<double>(acc_n);
+      const Eigen::Matrix3d sc = acc_cont / static_cast<double>(acc_n);
+      r.p_cont_pa = sc.trace() / 3.0;
+      r.q_cont_pa = sc(2, 2) - 0.5 * (sc(0, 0) + sc(1, 1));
+      const WetSummary w = wet_summary(scene);  // cost O(menisci), at record steps only
+      r.saturation = w.saturation;
+      r.menisci = w.menisci;
+      r.p_cap_pa = w.p_cap_pa;
+      r.q_cap_pa = w.q_cap_pa;
+      r.p_chi_pa = w.p_chi_pa;
+      r.p_gamma_pa = w.p_gamma_pa;
+      r.p_cap_forces_pa = w.p_cap_forces_pa;
       res.records.push_back(r);
       acc.setZero();
+      acc_cont.setZero();
       acc_n = 0;
       unb_acc = 0.0;
       next_record += spec.record_strain_interval;

@@ -39,6 +39,15 @@ struct TriaxialRecord {
   double porosity = 0.0;
   double coordination = 0.0;
   double unbalanced = 0.0;
+  // Love–Weber over contact forces only (Eq. 15), averaged like the total stress. In a dry test it
+  // equals the total; in a wet one total = contact + capillary (force-based).
+  double p_cont_pa = 0.0;
+  double q_cont_pa = 0.0;
+  // Wet state at the record step itself (all zero when dry): Sr, menisci, Eq. 17 capillary stresses
+  // and Eq. 18's split, and the force-based capillary mean stress (see WetSummary).
+  double saturation = 0.0;
+  std::size_t menisci = 0;
+  double p_cap_pa = 0.0, q_cap_pa = 0.0, p_chi_pa = 0.0, p_gamma_pa = 0.0, p_cap_forces_pa = 0.0;
 };
 
 struct TriaxialSummary {
@@ -50,6 +59,11 @@ struct TriaxialSummary {
   double residual_p_pa = 0.0;
   double phi_residual_deg = 0.0;
   double max_lateral_error = 0.0;  // max |sigma_lat - sigma3| / sigma3 over records (averaged)
+  // Failure in contact stresses (paper Section 4.4, Fig. 19): the record of largest q_cont/p_cont.
+  double eta_cont_peak = 0.0;
+  double p_cont_at_peak_pa = 0.0;
+  double q_cont_at_peak_pa = 0.0;
+  double strain_at_cont_peak = 0.0;
 };
 
 struct TriaxialResult {

@@ -6,6 +6,7 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <fstream>
 #include <functional>
@@ -14,6 +15,7 @@
 #include <thread>
 
 #include "pendular/v1/experiments.grpc.pb.h"
+#include "pendular/v1/tables.grpc.pb.h"
 #include "process.h"
 
 namespace {
@@ -268,7 +270,10 @@ TEST(Jobs, BadSpecsAreRejectedNamingTheField) {
       {{"submit", "triaxial", "--menisci", "contacts_only", "--theta", "20"}, "fluid.suction_pa"},
       {{"submit", "triaxial", "--menisci", "soggy"}, "fluid.menisci"},
       {{"submit", "isotropic", "--pressure", "1Pa"}, "isotropic.pressure_pa"},
-      {{"submit", "swcc", "--suctions", "1kPa,2kPa"}, "swcc"},
+      {{"submit", "swcc", "--suctions", "1kPa,2kPa"}, "fluid.menisci"},  // a path needs a liquid
+      {{"submit", "swcc", "--menisci", "all_admissible"}, "swcc.suctions_pa"},
+      {{"submit", "swcc", "--suctions", "1kPa,2kPa", "--menisci", "all_admissible", "--pressure", "50Pa"},
+       "swcc.pressure_pa"},
       {{"submit", "triaxial", "--confining", "20 bars"}, "--confining"},
   };
   for (const auto& k : cases) {
@@ -307,6 +312,87 @@ TEST(Jobs, WetTriaxialRunsAndReportsSaturation) {
   EXPECT_EQ(results(d, dry).summary().saturation(), 0.0);
 }
 
+// Wet jobs take their scene table from the daemon's table cache: the first builds and stores it,
+// a second job on the same scene (same radii, theta, suction, gamma) is served from memory.
+TEST(Jobs, WetJobsShareTheDaemonsTableCache) {
+  Daemon d;
+  auto tables = [&] {
+    auto t = pendular::v1::TableService::NewStub(grpc::CreateChannel(d.address(), grpc::InsecureChannelCredentials()));
+    pendular::v1::ListTablesResponse resp;
+    auto c = ctx();
+    EXPECT_TRUE(t->ListTables(c.get(), pendular::v1::ListTablesRequest{}, &resp).ok());
+    return resp;
+  };
+  EXPECT_EQ(tables().tables_size(), 0);
+  const std::vector<std::string> wet = {pendular_path(), "--server", d.address(), "-o", "json", "submit", "isotropic",
+                                        "--particles", "120", "--pressure", "10kPa", "--suction", "20kPa", "--theta",
+                                        "20", "--menisci", "contacts_only"};
+  std::vector<std::string> ids;
+  for (int k = 0; k < 2; ++k) {
+    auto sub = run(wet);
+    ASSERT_EQ(sub.exit_code, 0) << sub.err;
+    v1::SubmitExperimentResponse id;
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(sub.out, &id).ok()) << sub.out;
+    ASSERT_EQ(watch(d, id.id()), "succeeded") << job(d, id.id()).error();
+    EXPECT_GT(results(d, id.id()).summary().saturation(), 0.0);
+    ids.push_back(id.id());
+    const auto listed = tables();
+    ASSERT_EQ(listed.tables_size(), 1) << "after job " << k + 1;
+    EXPECT_NE(listed.tables(0).spec().find("suctions_pa=20000"), std::string::npos) << listed.tables(0).spec();
+  }
+  ASSERT_EQ(d.stop(SIGTERM, 30), 0);
+  const std::string log = d.stderr_text();
+  EXPECT_NE(log.find("job " + ids[0] + ": bridge table"), std::string::npos) << log;
+  EXPECT_NE(log.find("(built)"), std::string::npos) << log;
+  EXPECT_NE(log.find("job " + ids[1] + ": bridge table"), std::string::npos) << log;
+  EXPECT_NE(log.find("(memory)"), std::string::npos) << log;
+}
+
+// A suction path through the daemon: one row per suction in path order, p held, the Eq. 18 split,
+// the rows through `pendular results` (-o csv, table) and Fig. 9 / Fig. 16 through `pendular plot`.
+TEST(Jobs, SwccJobRecordsOneRowPerSuctionAndPlots) {
+  Daemon d;
+  auto sub = run({pendular_path(), "--server", d.address(), "-o", "json", "submit", "swcc", "--particles", "200",
+                  "--pressure", "10kPa", "--suctions", "20kPa,5kPa,2kPa", "--theta", "20", "--menisci",
+                  "contacts_only"});
+  ASSERT_EQ(sub.exit_code, 0) << sub.err;
+  v1::SubmitExperimentResponse id;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(sub.out, &id).ok()) << sub.out;
+  ASSERT_EQ(watch(d, id.id()), "succeeded") << job(d, id.id()).error();
+  EXPECT_EQ(job(d, id.id()).kind(), "swcc");
+  auto r = results(d, id.id());
+  ASSERT_EQ(r.series_size(), 3);
+  const double path[] = {20e3, 5e3, 2e3};
+  for (int i = 0; i < 3; ++i) {
+    const auto& row = r.series(i);
+    EXPECT_EQ(row.suction_pa(), path[i]);
+    EXPECT_NEAR(row.p_pa(), 10e3, 0.015 * 10e3);
+    EXPECT_GT(row.menisci(), 0);
+    EXPECT_LT(row.p_cap_pa(), 0.0);
+    EXPECT_NEAR(row.p_chi_pa() + row.p_gamma_pa(), row.p_cap_pa(), 1e-9 * std::abs(row.p_cap_pa()));
+    if (i > 0) {
+      EXPECT_GT(row.saturation(), r.series(i - 1).saturation()) << "wetting: S_r rises as u_c falls";
+      EXPECT_GT(row.step(), r.series(i - 1).step());
+    }
+  }
+  EXPECT_EQ(r.summary().particles(), 200);
+  EXPECT_EQ(r.summary().saturation(), r.series(2).saturation());  // at the path's end
+  auto csv = run({pendular_path(), "--server", d.address(), "-o", "csv", "results", id.id()});
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  EXPECT_EQ(csv.out.rfind("suction_pa,saturation,menisci,", 0), 0u) << csv.out;
+  EXPECT_EQ(std::count(csv.out.begin(), csv.out.end(), '\n'), 4) << csv.out;
+  EXPECT_NE(csv.out.find("\n20000,"), std::string::npos) << csv.out;
+  auto table = run({pendular_path(), "--server", d.address(), "results", id.id()});
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("u_c[kPa]"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("S_r[%]"), std::string::npos) << table.out;
+  EXPECT_EQ(table.out.find("nan"), std::string::npos) << table.out;
+  const std::string png = d.data_dir() + "/swcc.png";
+  auto p = run({pendular_path(), "--server", d.address(), "plot", id.id(), "--out", png});
+  EXPECT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_TRUE(std::filesystem::exists(png));
+}
+
 TEST(Jobs, JsonSpecFileThroughProtobufMapping) {
   Daemon d;
   const std::string path = d.data_dir() + "/spec.json";
@@ -342,6 +428,68 @@ TEST(Jobs, CampaignRunsToASummaryTableAndPlot) {
   auto p = run({pendular_path(), "--server", d.address(), "plot", c.campaign_id(), "--out", svg});
   EXPECT_EQ(p.exit_code, 0) << p.err;
   EXPECT_TRUE(std::filesystem::exists(svg));
+}
+
+// A wet campaign and its dry reference, summarised together: per-job failure points in total and
+// contact stresses, the merged Mohr–Coulomb rows, and the capillary and failure figures.
+TEST(Jobs, WetCampaignMergesWithItsDryReferenceAndPlotsCapillaryAndFailureFigures) {
+  Daemon d({"--workers", "2"});
+  auto submit_campaign = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args{pendular_path(), "--server", d.address(), "-o", "json", "submit", "campaign",
+                                  "--theta", "0,40", "--confining", "10kPa,20kPa", "--particles", "100",
+                                  "--max-strain", "0.01"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    auto r = run(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    v1::SubmitCampaignResponse c;
+    EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &c).ok()) << r.out;
+    for (const auto& id : c.job_ids()) EXPECT_EQ(watch(d, id), "succeeded") << job(d, id).error();
+    return c;
+  };
+  const auto wet = submit_campaign({"--suction", "20kPa", "--menisci", "contacts_then_stretched"});
+  const auto dry = submit_campaign({});
+  ASSERT_EQ(wet.job_ids_size(), 4);
+  auto s = run({pendular_path(), "--server", d.address(), "-o", "json", "summary", wet.campaign_id(), dry.campaign_id()});
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  v1::CampaignSummary sum;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(s.out, &sum).ok()) << s.out;
+  EXPECT_EQ(sum.jobs_total(), 8);
+  EXPECT_EQ(sum.jobs_succeeded(), 8);
+  ASSERT_EQ(sum.points_size(), 8);
+  int wet_points = 0;
+  for (const auto& p : sum.points()) {
+    EXPECT_GT(p.peak_q_pa(), 0.0);
+    if (p.suction_pa() > 0) {
+      ++wet_points;
+      EXPECT_GT(p.saturation(), 0.0);
+      EXPECT_GT(p.p_cont_at_peak_pa(), p.peak_p_pa()) << "menisci pull: contacts carry more than the total";
+    } else {
+      EXPECT_EQ(p.saturation(), 0.0);
+      EXPECT_NEAR(p.p_cont_at_peak_pa(), p.peak_p_pa(), 1e-6 * p.peak_p_pa()) << "dry: contact = total";
+    }
+  }
+  EXPECT_EQ(wet_points, 4);
+  // Rows: one per (theta, suction) of the wet campaign plus the dry ones (theta 0 and 40, suction 0).
+  EXPECT_EQ(sum.rows_size(), 4);
+  // A merged id that does not exist is NOT_FOUND (exit 1 with the id), not silently ignored.
+  auto missing = run({pendular_path(), "--server", d.address(), "summary", wet.campaign_id(), "c-000000000000"});
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.err.find("c-000000000000"), std::string::npos) << missing.err;
+  for (const std::string fig : {"capillary", "failure"}) {
+    const std::string svg = d.data_dir() + "/" + fig + ".svg";
+    auto p = run({pendular_path(), "--server", d.address(), "plot", wet.campaign_id(), dry.campaign_id(), "--figure",
+                  fig, "--suction", "20kPa", "--confining", "20kPa", "--out", svg});
+    EXPECT_EQ(p.exit_code, 0) << p.err;
+    EXPECT_TRUE(std::filesystem::exists(svg)) << fig;
+  }
+  // The capillary figure of a suction the campaign does not hold says so.
+  auto none = run({pendular_path(), "--server", d.address(), "plot", wet.campaign_id(), "--figure", "capillary",
+                   "--suction", "300kPa", "--out", d.data_dir() + "/none.svg"});
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_NE(none.err.find("300 kPa"), std::string::npos) << none.err;
+  auto bad = run({pendular_path(), "--server", d.address(), "plot", wet.campaign_id(), "--figure", "nope", "--out",
+                  d.data_dir() + "/x.svg"});
+  EXPECT_EQ(bad.exit_code, 2);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -75,6 +77,70 @@ TEST(ExperimentSpec, ValidationNamesTheFieldAndItsRange) {
     EXPECT_NE(e->message.find(k.field), std::string::npos) << e->message;
     EXPECT_EQ(e->resource, k.resource) << k.field;
   }
+}
+
+v1::ExperimentSpec swcc(std::vector<double> suctions = {1e3, 5e3, 20e3}) {
+  v1::ExperimentSpec s;
+  s.mutable_fluid()->set_menisci("all_admissible");
+  s.mutable_fluid()->set_theta_deg(20);
+  for (double u : suctions) s.mutable_swcc()->add_suctions_pa(u);
+  return s;
+}
+
+TEST(ExperimentSpec, SwccValidationNamesTheFieldAndItsRange) {
+  struct Case {
+    std::function<void(v1::ExperimentSpec&)> edit;
+    std::string field;
+    std::string range;
+    bool resource;
+  } cases[] = {
+      {[](auto& s) { s.mutable_swcc()->clear_suctions_pa(); }, "swcc.suctions_pa", "1 to 64", false},
+      {[](auto& s) { s.mutable_swcc()->set_suctions_pa(1, -2e3); }, "swcc.suctions_pa[1]", "(0, 1e+08] Pa", false},
+      {[](auto& s) { s.mutable_swcc()->set_suctions_pa(2, std::nan("")); }, "swcc.suctions_pa[2]", "(0, 1e+08] Pa",
+       false},
+      {[](auto& s) { s.mutable_swcc()->set_suctions_pa(0, 0); }, "swcc.suctions_pa[0]", "(0, 1e+08] Pa", false},
+      {[](auto& s) { s.mutable_swcc()->set_suctions_pa(0, 2e8); }, "swcc.suctions_pa[0]", "(0, 1e+08] Pa", false},
+      {[](auto& s) {
+         for (int i = 0; i < 70; ++i) s.mutable_swcc()->add_suctions_pa(1e3 * (i + 30));
+       },
+       "swcc.suctions_pa", "at most 64 distinct", false},
+      {[](auto& s) {
+         for (int i = 0; i < 2000; ++i) s.mutable_swcc()->add_suctions_pa(1e3);
+       },
+       "swcc.suctions_pa", "result limit", true},
+      {[](auto& s) { s.mutable_swcc()->set_pressure_pa(50); }, "swcc.pressure_pa", "[100, 1e+07] Pa", false},
+      {[](auto& s) { s.mutable_fluid()->set_menisci("dry"); }, "fluid.menisci", "contacts_only", false},
+      {[](auto& s) { s.mutable_fluid()->set_theta_deg(95); }, "fluid.theta_deg", "[0, 90", false},
+  };
+  ExperimentLimits limits;
+  limits.max_series_rows = 1000;
+  for (const auto& k : cases) {
+    auto s = with_defaults(swcc());
+    k.edit(s);
+    auto e = validate(s, limits);
+    ASSERT_TRUE(e.has_value()) << k.field;
+    EXPECT_EQ(e->field, k.field) << e->message;
+    EXPECT_NE(e->message.find(k.field), std::string::npos) << e->message;
+    EXPECT_NE(e->message.find(k.range), std::string::npos) << e->message;
+    EXPECT_EQ(e->resource, k.resource) << k.field;
+  }
+}
+
+TEST(ExperimentSpec, SwccNeedsNoFluidSuctionAndConvertsToADryPreparedPath) {
+  auto s = with_defaults(swcc({20e3, 5e3, 5e3, 1e3}));
+  EXPECT_DOUBLE_EQ(s.swcc().pressure_pa(), 10e3);  // the p = 10 kPa
+  // fluid.suction_pa is not required for a path.
+  EXPECT_FALSE(validate(s, ExperimentLimits{}).has_value());
+  const auto w = pendular::server::to_swcc(s);
+  EXPECT_EQ(w.suctions_pa, (std::vector<double>{20e3, 5e3, 5e3, 1e3}));  // path order kept
+  EXPECT_DOUBLE_EQ(w.pressure_pa, 10e3);
+  EXPECT_TRUE(w.fluid.enabled);
+  EXPECT_EQ(w.fluid.menisci, pendular::wet::MeniscusMode::all_admissible);
+  EXPECT_DOUBLE_EQ(w.fluid.contact_angle_deg, 20);
+  EXPECT_DOUBLE_EQ(w.fluid.surface_tension_n_per_m, 0.073);
+  EXPECT_FALSE(w.preparation.fluid.enabled);
+  EXPECT_EQ(w.preparation.sample.particles, 2000u);
+  EXPECT_NO_THROW(pendular::experiments::validate(w));  // what run_swcc checks first
 }
 
 TEST(MohrCoulomb, RecoversCohesionAndFrictionFromExactPeaks) {

@@ -6,3 +6,10 @@ add_executable(experiments_tests
 target_link_libraries(experiments_tests PRIVATE pendular_experiments GTest::gtest_main)
 target_compile_options(experiments_tests PRIVATE ${PENDULAR_WARNINGS})
 gtest_discover_tests(experiments_tests)
+# Suction paths (SWCC) need the wet DEM.
+if("wet" IN_LIST PENDULAR_CORE_PARTS)
+  add_executable(swcc_tests swcc_test.cpp)
+  target_link_libraries(swcc_tests PRIVATE pendular_experiments GTest::gtest_main)
+  target_compile_options(swcc_tests PRIVATE ${PENDULAR_WARNINGS})
+  gtest_discover_tests(swcc_tests DISCOVERY_TIMEOUT 60)
+endif()

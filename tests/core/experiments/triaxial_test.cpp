@@ -26,6 +26,15 @@ TEST(Triaxial, ServoHoldsConfiningStressWithinOnePercent) {
     EXPECT_NEAR(rec.sigma_lateral_y_pa, 20e3, 0.01 * 20e3) << "at strain " << rec.axial_strain;
   }
   EXPECT_LT(r.summary.max_lateral_error, 0.01);
+  // Dry: the contact stress is the whole stress, and no wet column is filled.
+  for (const TriaxialRecord& rec : r.records) {
+    EXPECT_NEAR(rec.p_cont_pa, rec.p_pa, 1e-9 * rec.p_pa);
+    EXPECT_NEAR(rec.q_cont_pa, rec.q_pa, 1e-9 * rec.p_pa);
+    EXPECT_EQ(rec.menisci, 0u);
+    EXPECT_EQ(rec.saturation, 0.0);
+  }
+  EXPECT_GT(r.summary.eta_cont_peak, 0.2);
+  EXPECT_NEAR(r.summary.eta_cont_peak, r.summary.q_cont_at_peak_pa / r.summary.p_cont_at_peak_pa, 1e-12);
   // Loading did happen: the axial stress rose well above sigma3 and the strain target was reached.
   EXPECT_GE(r.records.back().axial_strain, 0.02);
   EXPECT_GT(r.summary.peak_q_pa, 0.2 * 20e3);
@@ -45,6 +54,10 @@ TEST(Triaxial, SummaryPeakResidualAndFrictionAngle) {
     r.sigma_axial_pa = 20e3 + q;
     r.q_pa = q;
     r.p_pa = 20e3 + q / 3.0;
+    // Contact stresses: the total plus a tension the liquid carries (p_cap = -2 kPa, q_cap = 0), so
+    // the contact stress ratio peaks at the same strain but lower than q/p would.
+    r.p_cont_pa = r.p_pa + 2e3;
+    r.q_cont_pa = r.q_pa;
     recs.push_back(r);
   }
   const TriaxialSummary s = summarise(recs, 20e3, 0.1);
@@ -54,6 +67,11 @@ TEST(Triaxial, SummaryPeakResidualAndFrictionAngle) {
   EXPECT_NEAR(s.residual_q_pa, 30e3, 1.0);
   EXPECT_NEAR(s.phi_residual_deg, std::asin(30.0 / 70.0) * 180.0 / std::numbers::pi, 1e-3);
   EXPECT_DOUBLE_EQ(s.max_lateral_error, 0.0);
+  // q/(p + 2 kPa) with p = 20 kPa + q/3 rises with q: its maximum is at the q peak.
+  EXPECT_NEAR(s.strain_at_cont_peak, 0.05, 1e-12);
+  EXPECT_NEAR(s.p_cont_at_peak_pa, 20e3 + 40e3 / 3.0 + 2e3, 1e-6);
+  EXPECT_NEAR(s.q_cont_at_peak_pa, 40e3, 1e-6);
+  EXPECT_NEAR(s.eta_cont_peak, 40e3 / (22e3 + 40e3 / 3.0), 1e-12);
 }
 
 TEST(Triaxial, RejectsEnabledFluidAndBadStrain) {

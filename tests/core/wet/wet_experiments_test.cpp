@@ -82,6 +82,37 @@ TEST(WetExperiments, WetSummaryAtTheEndOfCompaction) {
   EXPECT_FALSE(run_isotropic(s, obs).wet.wet);
 }
 
+// A short wet triaxial records, at every record, the contact stress apart from the total and the
+// wet state: total = contact + force-based capillary (averaged alike, so to averaging noise), Eq. 18
+// holds per record, and, the liquid pulling the grains together, the contact mean stress exceeds
+// the total one.
+TEST(WetExperiments, TriaxialRecordsContactAndCapillaryStresses) {
+  TriaxialSpec t;
+  t.preparation.sample.particles = 300;
+  t.preparation.sample.seed = 7;
+  t.fluid = water_20kpa();
+  t.confining_pa = 10e3;
+  t.max_axial_strain = 0.01;
+  t.record_strain_interval = 0.001;
+  NullObserver obs;
+  const TriaxialResult r = run_triaxial(t, obs);
+  ASSERT_TRUE(r.completed);
+  ASSERT_GE(r.records.size(), 10u);
+  for (const TriaxialRecord& rec : r.records) {
+    EXPECT_GT(rec.menisci, 0u);
+    EXPECT_GT(rec.saturation, 0.0);
+    EXPECT_LT(rec.p_cap_pa, 0.0);
+    EXPECT_NEAR(rec.p_chi_pa + rec.p_gamma_pa, rec.p_cap_pa, 1e-9 * std::abs(rec.p_cap_pa));
+    EXPECT_GT(rec.p_cont_pa, rec.p_pa) << "menisci pull the grains together: contacts carry more";
+    // The force-based capillary stress is taken at the record step, the others are averages over
+    // the steps since the previous record: they agree to a few percent of the capillary part.
+    EXPECT_NEAR(rec.p_cont_pa + rec.p_cap_forces_pa, rec.p_pa, 0.05 * std::abs(rec.p_cap_forces_pa))
+        << "at strain " << rec.axial_strain;
+  }
+  EXPECT_GT(r.summary.eta_cont_peak, 0.0);
+  EXPECT_GT(r.summary.p_cont_at_peak_pa, 0.0);
+}
+
 TEST(WetExperiments, EnabledFluidIsValidated) {
   FluidSpec f = water_20kpa();
   EXPECT_NO_THROW(validate(f));
