@@ -476,7 +476,7 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
     auto suction = std::make_shared<std::string>("20kPa"), confining = std::make_shared<std::string>("20kPa");
     c->add_option("ID", *ids,
                   "Job id (j-…) or campaign id (c-…); more campaign ids are merged with the first (other seeds, "
-                  "the dry reference)")
+                  "the dry reference); several swcc job ids are drawn on one figure")
         ->required();
     c->add_option("--out", *out, "Output file, .png or .svg")->required();
     c->add_option("--figure", *figure, "Campaign figure: strength (Fig. 10), capillary (Figs. 17, 18) or failure (Fig. 19)")
@@ -488,7 +488,6 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
       action = [&ctx, ids, out, figure, suction, confining] {
         const std::string& id = ids->front();
         const bool campaign = id.rfind("c-", 0) == 0;
-        if (!campaign && ids->size() > 1) throw CliError(kUsage, "plot: only campaign ids (c-…) can be merged, got " + id);
         if (!campaign && *figure != "strength")
           throw CliError(kUsage, "plot: --figure is for campaigns; " + id + " is a job (its figure depends on its kind)");
         auto conn = ctx.connection();
@@ -513,9 +512,29 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
             }
             plot_campaign_capillary(s.campaign_id(), su, s3, jobs, *out);
           }
-        } else {
+        } else if (ids->size() == 1) {
           auto series = fetch_series(conn, id, nullptr);
           plot_job(id, series, *out);
+        } else {
+          // Several suction paths on one figure, labelled by their contact angle and meniscus mode.
+          std::vector<std::string> labels;
+          std::vector<std::vector<v1::SeriesRow>> all;
+          for (const auto& jid : *ids) {
+            if (jid.rfind("c-", 0) == 0) throw CliError(kUsage, "plot: mix of job and campaign ids (" + jid + ")");
+            v1::GetJobRequest req;
+            req.set_id(jid);
+            v1::Job j;
+            auto cc = conn.context();
+            check(stub(conn)->GetJob(cc.get(), req, &j), conn);
+            if (j.kind() != "swcc")
+              throw CliError(kUsage, "plot: several jobs go on one figure only for swcc jobs; " + jid + " is " + j.kind());
+            char label[128];
+            std::snprintf(label, sizeof label, "{/Symbol q} = %g deg, %s", j.spec().fluid().theta_deg(),
+                          j.spec().fluid().menisci().c_str());
+            labels.emplace_back(label);
+            all.push_back(fetch_series(conn, jid, nullptr));
+          }
+          plot_swcc_jobs(labels, all, *out);
         }
         *ctx.out << *out << "\n";
         return int{kOk};

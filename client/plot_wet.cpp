@@ -69,6 +69,46 @@ void plot_campaign_capillary(const std::string& campaign_id, double suction_pa, 
   gnuplot::run(s, tmp.path);
 }
 
+void plot_swcc_jobs(const std::vector<std::string>& labels, const std::vector<std::vector<pendular::v1::SeriesRow>>& series,
+                    const std::string& out) {
+  const std::string head = gnuplot::header(out, 1800, 460);
+  gnuplot::TempDir tmp;
+  const std::string data = tmp.path + "/swcc.dat";
+  {
+    std::ofstream d(data);
+    for (std::size_t i = 0; i < series.size(); ++i) {
+      d << "# " << labels[i] << "\n# suction_kpa saturation_percent p_cap_kpa p_chi_kpa p_gamma_kpa\n";
+      for (const auto& r : series[i])
+        if (r.suction_pa() > 0 && r.saturation() > 0)  // log axes: S_r = 0 (no menisci) is not drawn
+          d << r.suction_pa() / 1e3 << " " << r.saturation() * 100 << " " << r.p_cap_pa() / 1e3 << " "
+            << r.p_chi_pa() / 1e3 << " " << r.p_gamma_pa() / 1e3 << "\n";
+      d << "\n\n";
+    }
+  }
+  auto panel = [&](int xcol, int ycol) {
+    std::string p = "plot ";
+    for (std::size_t i = 0; i < series.size(); ++i) {
+      if (i) p += ", ";
+      p += gnuplot::quote(data) + " index " + std::to_string(i) + " using " + std::to_string(xcol) + ":" +
+           std::to_string(ycol) + " with linespoints lw 2 pt " + std::to_string(5 + 2 * (i % 6)) + " title " +
+           gnuplot::quote(labels[i]);
+    }
+    return p + "\n";
+  };
+  std::string s = head;
+  s += "set multiplot layout 1,4 title 'Suction paths at constant p: S_r against u_c (Fig. 9) and capillary stresses "
+       "(Eq. 18, Fig. 16)'\n";
+  s += "set grid\nset key bottom left font ',8'\n";
+  s += "set logscale x\nset xlabel 'suction u_c (kPa)'\nset ylabel 'degree of saturation S_r (%)'\nset logscale y\n" +
+       panel(1, 2);
+  s += "unset logscale y\nset xlabel 'degree of saturation S_r (%)'\n";
+  s += "set ylabel 'p_{cap} (kPa)'\n" + panel(2, 3);
+  s += "set ylabel 'p_{/Symbol c} (kPa)'\n" + panel(2, 4);
+  s += "set ylabel 'p_{/Symbol g} (kPa)'\n" + panel(2, 5);
+  s += "unset multiplot\n";
+  gnuplot::run(s, tmp.path);
+}
+
 void plot_campaign_failure(const pendular::v1::CampaignSummary& summary, const std::string& out) {
   const std::string head = gnuplot::header(out, 1200, 520);
   // One block per theta (dry jobs, suction 0, apart under theta = -1).

@@ -37,6 +37,7 @@ void to_proto(const JobRow& j, v1::Job* out) {
   out->set_created_at(j.created_at);
   out->set_started_at(j.started_at);
   out->set_finished_at(j.finished_at);
+  if (!out->mutable_spec()->ParseFromString(j.spec)) out->clear_spec();  // a row always holds a valid spec
 }
 
 bool terminal(JobState s) { return s == JobState::succeeded || s == JobState::failed || s == JobState::cancelled; }

@@ -19,6 +19,18 @@ namespace ex = pendular::experiments;
 
 namespace {
 
+// The wet columns of a series row from a protocol record (TriaxialRecord, SwccRecord).
+template <class Record>
+void set_wet_columns(v1::SeriesRow& row, const Record& rec) {
+  row.set_saturation(rec.saturation);
+  row.set_menisci(static_cast<std::int64_t>(rec.menisci));
+  row.set_p_cap_pa(rec.p_cap_pa);
+  row.set_q_cap_pa(rec.q_cap_pa);
+  row.set_p_chi_pa(rec.p_chi_pa);
+  row.set_p_gamma_pa(rec.p_gamma_pa);
+  row.set_p_cap_forces_pa(rec.p_cap_forces_pa);
+}
+
 // Share of a triaxial job's wall time spent preparing the sample: a rough
 // split, used only to turn phase fractions into one job fraction for ETAs.
 constexpr double kPreparationShare = 0.3;
@@ -234,13 +246,7 @@ void JobQueue::run_job(const JobRow& job) {
         row.set_sigma_lateral_pa(0.5 * (rec.sigma_lateral_x_pa + rec.sigma_lateral_y_pa));
         row.set_p_cont_pa(rec.p_cont_pa);
         row.set_q_cont_pa(rec.q_cont_pa);
-        row.set_saturation(rec.saturation);
-        row.set_menisci(static_cast<std::int64_t>(rec.menisci));
-        row.set_p_cap_pa(rec.p_cap_pa);
-        row.set_q_cap_pa(rec.q_cap_pa);
-        row.set_p_chi_pa(rec.p_chi_pa);
-        row.set_p_gamma_pa(rec.p_gamma_pa);
-        row.set_p_cap_forces_pa(rec.p_cap_forces_pa);
+        set_wet_columns(row, rec);
         series.push_back(row.SerializeAsString());
       }
     } else if (job.kind == "isotropic") {
@@ -284,17 +290,11 @@ void JobQueue::run_job(const JobRow& job) {
         v1::SeriesRow row;
         row.set_step(step);
         row.set_suction_pa(rec.suction_pa);
-        row.set_saturation(rec.saturation);
-        row.set_menisci(static_cast<std::int64_t>(rec.menisci));
+        set_wet_columns(row, rec);
         row.set_porosity(rec.porosity);
         row.set_coordination(rec.coordination);
         row.set_p_pa(rec.p_pa);
         row.set_q_pa(rec.q_pa);
-        row.set_p_cap_pa(rec.p_cap_pa);
-        row.set_q_cap_pa(rec.q_cap_pa);
-        row.set_p_chi_pa(rec.p_chi_pa);
-        row.set_p_gamma_pa(rec.p_gamma_pa);
-        row.set_p_cap_forces_pa(rec.p_cap_forces_pa);
         row.set_overlapping_menisci_fraction(rec.overlapping_menisci_fraction);
         series.push_back(row.SerializeAsString());
         if (!rec.converged) unconverged += (unconverged.empty() ? "" : ", ") + format_number(rec.suction_pa) + " Pa";

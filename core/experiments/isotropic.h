@@ -42,6 +42,17 @@ struct WetSummary {
 // The wet summary of a scene now (zero for a dry scene). Throws std::runtime_error naming the pair
 // if a meniscus lies outside the scene's table.
 WetSummary wet_summary(const dem::Scene& scene);
+// Copies the per-record wet fields of `w` into a record (TriaxialRecord, SwccRecord).
+template <class Record>
+void assign_wet(Record& r, const WetSummary& w) {
+  r.saturation = w.saturation;
+  r.menisci = w.menisci;
+  r.p_cap_pa = w.p_cap_pa;
+  r.q_cap_pa = w.q_cap_pa;
+  r.p_chi_pa = w.p_chi_pa;
+  r.p_gamma_pa = w.p_gamma_pa;
+  r.p_cap_forces_pa = w.p_cap_forces_pa;
+}
 
 struct IsotropicResult {
   std::unique_ptr<dem::Scene> scene;   // the prepared state, ready for loading

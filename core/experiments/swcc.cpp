@@ -161,13 +161,7 @@ SwccResult run_swcc(const SwccSpec& spec, Observer& observer) {
     r.coordination = dem::coordination_number(scene);
     r.unbalanced = dem::unbalanced_force_ratio(scene);
     const WetSummary w = wet_summary(scene);
-    r.saturation = w.saturation;
-    r.menisci = w.menisci;
-    r.p_cap_pa = w.p_cap_pa;
-    r.q_cap_pa = w.q_cap_pa;
-    r.p_chi_pa = w.p_chi_pa;
-    r.p_gamma_pa = w.p_gamma_pa;
-    r.p_cap_forces_pa = w.p_cap_forces_pa;
+    assign_wet(r, w);
     r.overlapping_menisci_fraction = w.overlapping_menisci_fraction;
     r.steps = h.steps + 1;
     r.converged = h.converged;

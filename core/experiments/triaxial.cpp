@@ -141,13 +141,7 @@ TriaxialResult load_triaxial(dem::Scene& scene, const TriaxialSpec& spec, Observ
       r.p_cont_pa = sc.trace() / 3.0;
       r.q_cont_pa = sc(2, 2) - 0.5 * (sc(0, 0) + sc(1, 1));
       const WetSummary w = wet_summary(scene);  // cost O(menisci), at record steps only
-      r.saturation = w.saturation;
-      r.menisci = w.menisci;
-      r.p_cap_pa = w.p_cap_pa;
-      r.q_cap_pa = w.q_cap_pa;
-      r.p_chi_pa = w.p_chi_pa;
-      r.p_gamma_pa = w.p_gamma_pa;
-      r.p_cap_forces_pa = w.p_cap_forces_pa;
+      assign_wet(r, w);
       res.records.push_back(r);
       acc.setZero();
       acc_cont.setZero();
