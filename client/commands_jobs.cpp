@@ -529,7 +529,7 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
             if (j.kind() != "swcc")
               throw CliError(kUsage, "plot: several jobs go on one figure only for swcc jobs; " + jid + " is " + j.kind());
             char label[128];
-            std::snprintf(label, sizeof label, "{/Symbol q} = %g deg, %s", j.spec().fluid().theta_deg(),
+            std::snprintf(label, sizeof label, "θ = %g°, %s", j.spec().fluid().theta_deg(),
                           j.spec().fluid().menisci().c_str());
             labels.emplace_back(label);
             all.push_back(fetch_series(conn, jid, nullptr));

@@ -91,7 +91,7 @@ void plot_swcc_jobs(const std::vector<std::string>& labels, const std::vector<st
       if (i) p += ", ";
       p += gnuplot::quote(data) + " index " + std::to_string(i) + " using " + std::to_string(xcol) + ":" +
            std::to_string(ycol) + " with linespoints lw 2 pt " + std::to_string(5 + 2 * (i % 6)) + " title " +
-           gnuplot::quote(labels[i]);
+           gnuplot::quote(labels[i]) + " noenhanced";  // mode names hold underscores
     }
     return p + "\n";
   };

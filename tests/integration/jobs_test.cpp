@@ -10,6 +10,7 @@
 #include <atomic>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <filesystem>
 #include <set>
 #include <thread>
@@ -391,6 +392,29 @@ TEST(Jobs, SwccJobRecordsOneRowPerSuctionAndPlots) {
   auto p = run({pendular_path(), "--server", d.address(), "plot", id.id(), "--out", png});
   EXPECT_EQ(p.exit_code, 0) << p.err;
   EXPECT_TRUE(std::filesystem::exists(png));
+  // The job carries its spec (defaults applied), and a second path goes on the same figure.
+  const auto j = job(d, id.id());
+  EXPECT_EQ(j.spec().fluid().theta_deg(), 20.0);
+  EXPECT_EQ(j.spec().swcc().suctions_pa_size(), 3);
+  auto sub2 = run({pendular_path(), "--server", d.address(), "-o", "json", "submit", "swcc", "--particles", "200",
+                   "--pressure", "10kPa", "--suctions", "20kPa,5kPa", "--theta", "60", "--menisci", "all_admissible"});
+  ASSERT_EQ(sub2.exit_code, 0) << sub2.err;
+  v1::SubmitExperimentResponse id2;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(sub2.out, &id2).ok()) << sub2.out;
+  ASSERT_EQ(watch(d, id2.id()), "succeeded") << job(d, id2.id()).error();
+  const std::string both = d.data_dir() + "/swcc-both.svg";
+  auto p2 = run({pendular_path(), "--server", d.address(), "plot", id.id(), id2.id(), "--out", both});
+  EXPECT_EQ(p2.exit_code, 0) << p2.err;
+  std::ifstream in(both);
+  const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(svg.find("all_admissible"), std::string::npos) << "each curve is labelled by theta and mode";
+  EXPECT_NE(svg.find("contacts_only"), std::string::npos);
+  // Only swcc jobs share a figure.
+  auto tri = submit(d, small_triaxial(100, 0.005));
+  ASSERT_EQ(watch(d, tri), "succeeded");
+  auto mixed = run({pendular_path(), "--server", d.address(), "plot", id.id(), tri, "--out", d.data_dir() + "/m.svg"});
+  EXPECT_EQ(mixed.exit_code, 2);
+  EXPECT_NE(mixed.err.find("swcc"), std::string::npos) << mixed.err;
 }
 
 TEST(Jobs, JsonSpecFileThroughProtobufMapping) {
