@@ -1,17 +1,22 @@
-// dem_bench [--steps K] [--repeats R] PACKING...
-// For each packing, 1 and 2 threads, peer-deck law and paper law: best and median particle-steps/s
-// over R repeats of K timed steps (after the decks' 200 warm-up steps), with contacts per particle.
+// dem_bench [--steps K] [--repeats R] [--threads T] [--kernels automatic|scalar|blocked|all] PACKING...
+// For each packing, kernel, law (peer deck, paper) and 1 and 2 threads (or only T): best and median
+// particle-steps/s over R repeats of K timed steps after the decks' 200 warm-up steps, with contacts
+// per particle (the same set-up as pendular-run bench / experiments::run_bench). --kernels picks the
+// dry kernel of the unmeasured steps (SceneSettings::dry_kernel; all give the same bits): "all" runs
+// scalar and blocked side by side, repeats interleaved.
+// dem_bench --bandwidth: single-thread STREAM-style triad, DRAM-sized and cache-sized arrays.
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
-#include <chrono>
+#include "dem/measurements.h"
+#include "dem/packing_io.h"
+#include "dem/scene.h"
 
-#include "experiments/bench_run.h"
-
-namespace ex = pendular::experiments;
+namespace dem = pendular::dem;
 
 namespace {
 
@@ -32,11 +37,51 @@ double triad_gb_per_s(std::size_t bytes_per_array, int reps) {
   return best;
 }
 
+struct Run {
+  double rate = 0, contacts_per_particle = 0;
+  long long rebuilds = 0;
+};
+
+// As experiments::run_bench: dt 3e-8 s, skin 8.7 um, density 2650; peer law kn = 1450 N/m,
+// gamma_n/t = 2e6/1e6 1/s, no local damping; paper law with local damping 0.2.
+Run run(const dem::Packing& pk, dem::LawKind law, int threads, dem::DryKernel kernel, std::int64_t steps) {
+  dem::SceneSettings set;
+  set.law = law;
+  set.threads = threads;
+  set.timestep_s = 3e-8;
+  set.neighbor.skin_m = 8.7e-6;
+  set.dry_kernel = kernel;
+  if (law == dem::LawKind::kPeer) {
+    set.params.kn_n_per_m = 1450.0;
+    set.params.gamma_n_per_s = 2e6;
+    set.params.gamma_t_per_s = 1e6;
+    set.local_damping = 0.0;
+  }
+  dem::Scene scene(pk.particles, pk.cell, set);
+  scene.run(200);
+  const long long r0 = scene.pair_list().rebuild_count;
+  const auto t0 = std::chrono::steady_clock::now();
+  scene.run(steps);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Run r;
+  r.rate = static_cast<double>(scene.particles().size()) * static_cast<double>(steps) / wall;
+  r.rebuilds = scene.pair_list().rebuild_count - r0;
+  scene.step(true);
+  r.contacts_per_particle = dem::coordination_number(scene);
+  return r;
+}
+
+const char* name(dem::DryKernel k) {
+  return k == dem::DryKernel::scalar ? "scalar" : k == dem::DryKernel::blocked ? "blocked" : "automatic";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::int64_t steps = 2000;
   int repeats = 3;
+  std::vector<dem::DryKernel> kernels{dem::DryKernel::automatic};
+  std::vector<int> thread_counts{1, 2};
   std::vector<std::string> files;
   for (int a = 1; a < argc; ++a) {
     const std::string s = argv[a];
@@ -44,6 +89,20 @@ int main(int argc, char** argv) {
       steps = std::atoll(argv[++a]);
     } else if (s == "--repeats" && a + 1 < argc) {
       repeats = std::atoi(argv[++a]);
+    } else if (s == "--threads" && a + 1 < argc) {
+      thread_counts = {std::max(1, std::atoi(argv[++a]))};
+    } else if (s == "--kernels" && a + 1 < argc) {
+      const std::string k = argv[++a];
+      if (k == "all") {
+        kernels = {dem::DryKernel::scalar, dem::DryKernel::blocked};
+      } else if (k == "scalar" || k == "blocked" || k == "automatic") {
+        kernels = {k == "scalar" ? dem::DryKernel::scalar
+                   : k == "blocked" ? dem::DryKernel::blocked
+                                    : dem::DryKernel::automatic};
+      } else {
+        std::fprintf(stderr, "error: --kernels: automatic, scalar, blocked or all\n");
+        return 2;
+      }
     } else if (s == "--bandwidth") {
       // Memory-traffic ceiling: single-thread triad, DRAM-sized and cache-sized (the 20k working set
       // is a few MB).
@@ -51,7 +110,9 @@ int main(int argc, char** argv) {
       std::printf("triad   2 MB arrays: %.1f GB/s\n", triad_gb_per_s(std::size_t{2} << 20, 200));
       return 0;
     } else if (s == "--help" || s == "-h") {
-      std::printf("usage: dem_bench [--steps K] [--repeats R] PACKING.xyzr...\n       dem_bench --bandwidth\n");
+      std::printf(
+          "usage: dem_bench [--steps K] [--repeats R] [--threads T] [--kernels automatic|scalar|blocked|all] PACKING.xyzr...\n"
+          "       dem_bench --bandwidth\n");
       return 0;
     } else {
       files.push_back(s);
@@ -61,27 +122,26 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: give at least one packing file; --steps and --repeats must be >= 1\n");
     return 2;
   }
-  std::printf("| particles | law | threads | best Mps/s | median Mps/s | contacts/particle | rebuilds |\n");
-  std::printf("|---:|---|---:|---:|---:|---:|---:|\n");
-  ex::NullObserver obs;
+  std::printf("| particles | kernel | law | threads | best Mps/s | median Mps/s | contacts/particle | rebuilds |\n");
+  std::printf("|---:|---|---|---:|---:|---:|---:|---:|\n");
   for (const auto& f : files) {
-    for (auto law : {pendular::dem::LawKind::kPeer, pendular::dem::LawKind::kPaper}) {
-      for (int threads : {1, 2}) {
-        std::vector<double> rates;
-        ex::BenchResult last;
+    const dem::Packing pk = dem::load_packing(f, 2650.0);
+    for (auto law : {dem::LawKind::kPeer, dem::LawKind::kPaper}) {
+      for (int threads : thread_counts) {
+        std::vector<std::vector<double>> rates(kernels.size());
+        std::vector<Run> last(kernels.size());
         for (int r = 0; r < repeats; ++r) {
-          ex::BenchSpec spec;
-          spec.packing_path = f;
-          spec.steps = steps;
-          spec.threads = threads;
-          spec.law = law;
-          last = ex::run_bench(spec, obs);
-          rates.push_back(last.particle_steps_per_s);
+          for (std::size_t k = 0; k < kernels.size(); ++k) {
+            last[k] = run(pk, law, threads, kernels[k], steps);
+            rates[k].push_back(last[k].rate);
+          }
         }
-        std::sort(rates.begin(), rates.end());
-        std::printf("| %zu | %s | %d | %.2f | %.2f | %.2f | %lld |\n", last.particles,
-                    law == pendular::dem::LawKind::kPeer ? "peer" : "paper", threads, rates.back() / 1e6,
-                    rates[rates.size() / 2] / 1e6, last.contacts_per_particle, static_cast<long long>(last.rebuilds));
+        for (std::size_t k = 0; k < kernels.size(); ++k) {
+          std::sort(rates[k].begin(), rates[k].end());
+          std::printf("| %zu | %s | %s | %d | %.2f | %.2f | %.4f | %lld |\n", pk.particles.size(), name(kernels[k]),
+                      law == dem::LawKind::kPeer ? "peer" : "paper", threads, rates[k].back() / 1e6,
+                      rates[k][(rates[k].size() - 1) / 2] / 1e6, last[k].contacts_per_particle, last[k].rebuilds);
+        }
         std::fflush(stdout);
       }
     }

@@ -4,6 +4,10 @@
 # with ratios.
 #
 #   bench/dem/peer_compare.sh [-n "1000 5000 20000"] [-s STEPS] [-r REPEATS] [-b BUILD_DIR] [-p PEER_DIR]
+#                             [-a OTHER_PENDULAR_RUN]
+#
+# -a: a second pendular-run binary (e.g. a build of an earlier revision), run with the decks' law
+# in the same rounds and reported as "pendular (-a)": a before/after comparison in one run.
 #
 # Needs: lmp and liggghts (Debian packages lammps, liggghts), mpirun for the 2-process peer runs,
 # and a build of pendular-run (default: <repo>/build-dem/bin/pendular-run).
@@ -18,18 +22,21 @@ steps=2000
 repeats=3
 build="$repo/build-dem"
 peer="$repo/../shared/peer-bench"
-while getopts "n:s:r:b:p:h" opt; do
+alt=""
+while getopts "n:s:r:b:p:a:h" opt; do
   case $opt in
     n) sizes="$OPTARG" ;;
     s) steps="$OPTARG" ;;
     r) repeats="$OPTARG" ;;
     b) build="$OPTARG" ;;
     p) peer="$OPTARG" ;;
-    *) sed -n '2,12p' "$0"; exit 2 ;;
+    a) alt="$OPTARG" ;;
+    *) sed -n '2,16p' "$0"; exit 2 ;;
   esac
 done
 run="$build/bin/pendular-run"
 [[ -x "$run" ]] || { echo "error: $run not built" >&2; exit 2; }
+[[ -z "$alt" || -x "$alt" ]] || { echo "error: $alt is not an executable" >&2; exit 2; }
 [[ -d "$peer/packings" ]] || { echo "error: no peer-bench packings under $peer" >&2; exit 2; }
 have_lmp=$(command -v lmp >/dev/null && echo 1 || echo 0)
 have_lig=$(command -v liggghts >/dev/null && echo 1 || echo 0)
@@ -57,19 +64,20 @@ peer_rate() {
   awk -v n="$n" '/^Loop time of/ {c++; if (c == 2) printf "%.4f\n", n * $9 / $4 / 1e6}' "$dir/out.txt"
 }
 
-ours_json() {  # N THREADS LAW -> JSON line
-  "$run" bench --packing "$peer/packings/dense_$1.xyzr" --steps "$steps" --threads "$2" --law "$3" 2>/dev/null
+ours_json() {  # N THREADS LAW [BINARY] -> JSON line
+  "${4:-$run}" bench --packing "$peer/packings/dense_$1.xyzr" --steps "$steps" --threads "$2" --law "$3" 2>/dev/null
 }
 field() { sed -E "s/.*\"$1\": ([0-9.e+-]+).*/\1/"; }
 
-echo "Steps per run: $steps (+200 warm-up), repeats: $repeats, host: $(nproc) cores, $(date -u +%Y-%m-%dT%H:%MZ)"
+echo "Steps per run: $steps (+200 warm-up), repeats: $repeats, host: $(nproc) cores, $(date -u +%Y-%m-%dT%H:%MZ), load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
+[[ -n "$alt" ]] && echo "pendular (-a): $alt"
 echo
 echo "| N | code | law | procs/threads | best M p-steps/s | median | contacts/particle | ours(peer law)/this, best |"
 echo "|---:|---|---|---:|---:|---:|---:|---:|"
 for n in $sizes; do
   for np in 1 2; do
     declare -A vals=() best=()
-    cpp_peer=""; cpp_paper=""
+    cpp_peer=""; cpp_paper=""; cpp_alt=""
     # Repeats interleaved (one run of every code per round), so that a change in machine load hits
     # all codes alike instead of one block.
     for r in $(seq "$repeats"); do
@@ -84,18 +92,24 @@ for n in $sizes; do
         vals[pendular-$law]+="$(echo "$j" | field particle_steps_per_s | awk '{printf "%.4f", $1 / 1e6}')"$'\n'
         eval "cpp_$law=\$(echo \"\$j\" | field contacts_per_particle)"
       done
+      if [[ -n "$alt" ]]; then
+        j="$(ours_json "$n" "$np" peer "$alt")"
+        vals[pendular-alt]+="$(echo "$j" | field particle_steps_per_s | awk '{printf "%.4f", $1 / 1e6}')"$'\n'
+        cpp_alt="$(echo "$j" | field contacts_per_particle)"
+      fi
     done
     for code in "${!vals[@]}"; do
       best[$code]="$(printf '%s' "${vals[$code]}" | grep -v '^$' | stats)"
     done
     ours_best="$(echo "${best[pendular-peer]}" | cut -d' ' -f1)"
-    for code in lammps liggghts pendular-peer pendular-paper; do
+    for code in lammps liggghts pendular-alt pendular-peer pendular-paper; do
       [[ -z "${best[$code]:-}" ]] && continue
       read -r b m <<<"${best[$code]}"
       ratio="$(awk -v o="$ours_best" -v b="$b" 'BEGIN {printf "%.2f", o / b}')"
       case $code in
         pendular-peer) name=pendular; law="peer (kn=1450, viscous, dt=3e-8)"; c="$cpp_peer" ;;
         pendular-paper) name=pendular; law="paper (kn=2YR1R2/(R1+R2), local damping, dt=3e-8)"; c="$cpp_paper" ;;
+        pendular-alt) name="pendular (-a)"; law="peer (kn=1450, viscous, dt=3e-8)"; c="$cpp_alt" ;;
         *) name=$code; law="deck (hooke, history)"; c="-" ;;
       esac
       echo "| $n | $name | $law | $np | $b | $m | $c | $ratio |"
@@ -103,3 +117,5 @@ for n in $sizes; do
     unset best vals
   done
 done
+echo
+echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -7,6 +7,7 @@ add_library(pendular_dem STATIC
   pair_list.cpp
   scene.cpp
   force_kernel.cpp
+  force_kernel_avx2.cpp
   measurements.cpp
   loose_cloud.cpp
 )
@@ -15,6 +16,9 @@ target_link_libraries(pendular_dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # -O3 and -fno-math-errno let sqrt inline in the pair loop; no -march (CI hardware may differ).
 target_compile_options(pendular_dem PRIVATE ${PENDULAR_WARNINGS}
   $<$<CONFIG:Release>:-O3> -fno-math-errno)
+# The AVX2 lanes of the dry kernel's pair pass, used only on CPUs that have AVX2 (runtime check).
+# No FMA: a fused multiply-add would round differently from the portable build.
+set_source_files_properties(force_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off")
 # The capillary law (core/wet's pendular_wet_law: the inline per-pair law, its parameters and
 # setup checks) when core/wet is built; without it a scene refuses a capillary block.
 if("wet" IN_LIST PENDULAR_CORE_PARTS)

@@ -1,9 +1,14 @@
 #include "dem/force_kernel.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <cstring>
+#include <type_traits>
 
 #include "dem/contact_law.h"
 #include "dem/pair_list.h"
+#include "dem/pair_lanes.inc"
 // The inline law (header only); its wet instantiations below exist only with PENDULAR_DEM_WET,
 // so a dry-only build never references the table lookup.
 #include "wet/capillary_pair.h"
@@ -11,6 +16,45 @@
 namespace pendular::dem::detail {
 
 namespace {
+
+// One pair's capillary force on i (towards j); false when the pair holds no bridge, with the first
+// out-of-table pair (row order) recorded in sums. Used apart and in contact.
+// The law is wet::capillary_pair; the pair's BridgeCache only skips lookups whose result is
+// known bit for bit: a contact whose meniscus already holds the contact bridge (d* = 0 depends
+// on (r, u*) only, so the lookup would store the same values and return the same force), and a
+// pair apart beyond the table's rupture distance (the lookup would return no_bridge).
+// bridges_apart: the mode looks pairs apart up (not contacts_only).
+[[gnu::always_inline]] inline bool capillary_force(const wet::CapillaryParams& cap, bool bridges_apart, std::size_t i,
+                                                   std::uint32_t j, double ri, double rj, double dist, double rs,
+                                                   const V3& d, bool in_contact, wet::Meniscus& m, BridgeCache& bc,
+                                                   RowSums& sums, V3& fc) {
+  double force_n = bc.contact_force_n;
+  if (!in_contact || force_n < 0.0) {
+    if (!in_contact && bridges_apart) {
+      const wet::PairStar ps = wet::pair_star(cap, ri, rj, dist - rs);
+      if (bc.rupture_dstar < 0.0) bc.rupture_dstar = cap.table->rupture_distance(ps.r, ps.ustar);
+      if (bc.rupture_dstar > 0.0 && ps.dstar > bc.rupture_dstar) {  // capillary_pair: no_bridge
+        m = wet::Meniscus{};
+        bc.contact_force_n = -1.0;
+        return false;
+      }
+    }
+    const wet::CapillaryResult cr = wet::capillary_pair(cap, ri, rj, dist - rs, in_contact, m);
+    const bool bridge = cr.status == wet::CapillaryStatus::bridge;
+    bc.contact_force_n = in_contact && bridge ? cr.force_n : -1.0;
+    if (!bridge) {
+      if (cr.status == wet::CapillaryStatus::out_of_domain && !sums.domain_error) {
+        sums.domain_error = true;
+        sums.error_i = static_cast<std::uint32_t>(i);
+        sums.error_j = j;
+      }
+      return false;
+    }
+    force_n = cr.force_n;
+  }
+  fc = (force_n / dist) * d;
+  return true;
+}
 
 // kWet: the capillary law on top of Law (in.capillary non-null, mode != dry). kWet = false is the
 // dry kernel, unchanged: every wet statement is behind `if constexpr (kWet)`.
@@ -34,32 +78,25 @@ template <class Law, bool kMeasure, bool kWet>
   std::int64_t contacts = 0;
   [[maybe_unused]] const wet::CapillaryParams* cap = in.capillary;
   [[maybe_unused]] wet::Meniscus* menisc = in.meniscus;
+  [[maybe_unused]] BridgeCache* bcache = in.bridge;
   [[maybe_unused]] double c00 = 0, c01 = 0, c02 = 0, c10 = 0, c11 = 0, c12 = 0, c20 = 0, c21 = 0, c22 = 0;
   [[maybe_unused]] std::int64_t menisci = 0;
   // all_admissible looks every listed pair up; the history modes only pairs holding a meniscus.
   [[maybe_unused]] const bool lookup_apart = kWet && cap->mode == wet::MeniscusMode::all_admissible;
-  // One pair's capillary force on i (towards j), with its Love–Weber moment and the first
-  // out-of-table pair recorded; false when the pair holds no bridge. Used apart and in contact.
+  // Apart pairs are looked up only by the modes that keep (or form) menisci at a distance.
+  [[maybe_unused]] const bool bridges_apart = kWet && cap->mode != wet::MeniscusMode::contacts_only;
+  // One pair's capillary force on i (towards j) (capillary_force), with its Love–Weber moment.
   [[maybe_unused]] const auto capillary = [&](std::size_t i, std::uint32_t j, double ri, double rj, double dist,
                                               double rs, const V3& d, bool in_contact, wet::Meniscus& m,
-                                              V3& fc) [[gnu::always_inline]] {
-    const wet::CapillaryResult cr = wet::capillary_pair(*cap, ri, rj, dist - rs, in_contact, m);
-    if (cr.status == wet::CapillaryStatus::bridge) {
-      fc = (cr.force_n / dist) * d;
-      if constexpr (kMeasure) {
-        c00 -= fc.x * d.x; c01 -= fc.x * d.y; c02 -= fc.x * d.z;
-        c10 -= fc.y * d.x; c11 -= fc.y * d.y; c12 -= fc.y * d.z;
-        c20 -= fc.z * d.x; c21 -= fc.z * d.y; c22 -= fc.z * d.z;
-        ++menisci;
-      }
-      return true;
+                                              BridgeCache& bc, V3& fc) [[gnu::always_inline]] {
+    if (!capillary_force(*cap, bridges_apart, i, j, ri, rj, dist, rs, d, in_contact, m, bc, sums, fc)) return false;
+    if constexpr (kMeasure) {
+      c00 -= fc.x * d.x; c01 -= fc.x * d.y; c02 -= fc.x * d.z;
+      c10 -= fc.y * d.x; c11 -= fc.y * d.y; c12 -= fc.y * d.z;
+      c20 -= fc.z * d.x; c21 -= fc.z * d.y; c22 -= fc.z * d.z;
+      ++menisci;
     }
-    if (cr.status == wet::CapillaryStatus::out_of_domain && !sums.domain_error) {
-      sums.domain_error = true;
-      sums.error_i = static_cast<std::uint32_t>(i);
-      sums.error_j = j;
-    }
-    return false;
+    return true;
   };
   for (std::size_t i = ilo; i < ihi; ++i) {
     // Particle i stays in registers; only the partner j is gathered and scattered.
@@ -82,7 +119,7 @@ template <class Law, bool kMeasure, bool kWet>
           wet::Meniscus& mq = menisc[q];
           if (!mq.present && !lookup_apart) continue;  // capillary_pair would return none
           V3 fc;
-          if (capillary(i, j, ri, rj, std::sqrt(r2), rs, d, false, mq, fc)) {
+          if (capillary(i, j, ri, rj, std::sqrt(r2), rs, d, false, mq, bcache[q], fc)) {
             fxi += fc.x; fyi += fc.y; fzi += fc.z;
             if (j < own_hi) {
               fx[j] -= fc.x; fy[j] -= fc.y; fz[j] -= fc.z;
@@ -108,7 +145,7 @@ template <class Law, bool kMeasure, bool kWet>
       V3 ftot = f;  // contact plus (wet) capillary force on i
       if constexpr (kWet) {
         V3 fc;
-        if (capillary(i, j, ri, rj, dist, rs, d, true, menisc[q], fc)) ftot = f + fc;
+        if (capillary(i, j, ri, rj, dist, rs, d, true, menisc[q], bcache[q], fc)) ftot = f + fc;
       }
       fxi += ftot.x; fyi += ftot.y; fzi += ftot.z;
       txi += pf.n_cross_ft.x; tyi += pf.n_cross_ft.y; tzi += pf.n_cross_ft.z;
@@ -157,9 +194,128 @@ template <class Law, bool kMeasure, bool kWet>
   }
 }
 
+// The dry step without measurements, in blocks of whole rows of at most kBlock pairs, two passes
+// per block:
+//  1. every pair of the block, in one flat loop without branches (the contact test and the
+//     Coulomb cap are selects), in SIMD lanes (SSE2, or AVX2 where the CPU
+//     has it: use_avx2()): the pair's force and n x f_t go to a small
+//     buffer (zero for a pair apart), its spring to the state (zero apart). Computing a pair that
+//     turns out to be apart costs less than mispredicting the ~50/50 contact test.
+//  2. the rows in order: the buffered forces summed on i in registers and scattered to j, as the
+//     scalar kernel does, in the same order. The arithmetic per pair is the scalar kernel's, so
+//     the results are the same bit for bit (test Scene.UnmeasuredStepMatchesMeasuredKernel).
+template <class Law>
+[[gnu::always_inline]] inline void pair_pass(const ForceInputs& in, std::uint32_t q0, std::uint32_t q1,
+                                             PairBuffer& b) {
+  static_assert(sizeof(PairState) == 3 * sizeof(double));
+  double shx[27], shy[27], shz[27];
+  for (int c = 0; c < 27; ++c) {
+    shx[c] = in.shift[c].x;
+    shy[c] = in.shift[c].y;
+    shz[c] = in.shift[c].z;
+  }
+  std::uint32_t q = q0;
+  static const bool avx2 = use_avx2();
+  if (avx2) q += pair_pass_avx2(std::is_same_v<Law, PaperLaw> ? KernelLaw::kPaper : KernelLaw::kPeer, in, q0, q1, b);
+  for (; q + 2 <= q1; q += 2) pair_lanes<Law, D2>(in, shx, shy, shz, q, q - q0, b);
+  for (; q < q1; ++q) pair_lanes<Law, double>(in, shx, shy, shz, q, q - q0, b);
+}
+
+// Wet, unmeasured: the capillary force of each pair of the block added to its buffered contact
+// force (as the scalar kernel's f + fc; a pair apart: 0 + fc), pairs in row order (so the first
+// out-of-table pair is the scalar kernel's).
+[[gnu::always_inline]] inline void capillary_pass(const ForceInputs& in, std::uint32_t q0, std::uint32_t q1,
+                                                  PairBuffer& b, RowSums& sums) {
+  const wet::CapillaryParams& cap = *in.capillary;
+  const bool lookup_apart = cap.mode == wet::MeniscusMode::all_admissible;
+  const bool bridges_apart = cap.mode != wet::MeniscusMode::contacts_only;
+  const double *x = in.x, *y = in.y, *z = in.z, *rad = in.radius;
+  for (std::uint32_t q = q0; q < q1; ++q) {
+    const std::uint32_t pk = in.packed[q];
+    const std::uint32_t j = pk & PairList::kIndexMask, i = in.owner[q];
+    const V3 sh = in.shift[pk >> PairList::kIndexBits];
+    const V3 d{x[j] - x[i] + sh.x, y[j] - y[i] + sh.y, z[j] - z[i] + sh.z};
+    const double r2 = norm2(d);
+    const double ri = rad[i], rj = rad[j], rs = ri + rj;
+    const bool in_contact = !(r2 >= rs * rs);
+    wet::Meniscus& m = in.meniscus[q];
+    BridgeCache& bc = in.bridge[q];
+    const double cf = bc.contact_force_n;
+    const std::uint32_t k = q - q0;
+    // Rare: a contact whose bridge is not cached yet, a meniscus apart (or any pair apart in
+    // all_admissible). Common, without a branch: a contact with its cached bridge, or a pair
+    // apart without one (no force: adding a zero leaves the buffered value as it is).
+    // Bitwise & and | on purpose: no branch on the (unpredictable) contact test.
+    const bool slow = (in_contact & (cf < 0.0)) | ((!in_contact) & (m.present | lookup_apart));
+    if (slow) {
+      V3 fc;
+      if (capillary_force(cap, bridges_apart, i, j, ri, rj, std::sqrt(r2), rs, d, in_contact, m, bc, sums, fc)) {
+        b.fx[k] = b.fx[k] + fc.x;
+        b.fy[k] = b.fy[k] + fc.y;
+        b.fz[k] = b.fz[k] + fc.z;
+      }
+      continue;
+    }
+    const double s = (cf / std::sqrt(r2)) * static_cast<double>(in_contact);  // capillary_force's fc / d
+    b.fx[k] = b.fx[k] + s * d.x;
+    b.fy[k] = b.fy[k] + s * d.y;
+    b.fz[k] = b.fz[k] + s * d.z;
+  }
+}
+
+template <class Law, bool kWet>
+[[gnu::always_inline]] inline void rows_blocked(const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
+                                                 std::size_t ihi, std::size_t own_hi,
+                                                 std::vector<ForeignContribution>& foreign, RowSums& sums) {
+  const std::uint32_t* first = in.first;
+  const std::uint32_t* packed = in.packed;
+  const double* rad = in.radius;
+  double *fx = out.fx, *fy = out.fy, *fz = out.fz, *tx = out.tx, *ty = out.ty, *tz = out.tz;
+  PairBuffer b;
+  std::size_t i = ilo;
+  while (i < ihi) {
+    const std::uint32_t q0 = first[i];
+    std::size_t iend = i;
+    while (iend < ihi && first[iend + 1] - q0 <= kBlock) ++iend;
+    if (iend == i) {  // one row longer than a block: the scalar kernel
+      rows<Law, false, kWet>(in, out, i, i + 1, own_hi, foreign, sums);
+      ++i;
+      continue;
+    }
+    pair_pass<Law>(in, q0, first[iend], b);
+    if constexpr (kWet) capillary_pass(in, q0, first[iend], b, sums);
+    for (; i < iend; ++i) {
+      double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
+      for (std::uint32_t q = first[i]; q < first[i + 1]; ++q) {
+        const std::uint32_t k = q - q0;
+        const std::uint32_t j = packed[q] & PairList::kIndexMask;
+        const double rj = rad[j];
+        const double gx = b.fx[k], gy = b.fy[k], gz = b.fz[k], ux = b.tx[k], uy = b.ty[k], uz = b.tz[k];
+        fxi += gx; fyi += gy; fzi += gz;
+        txi += ux; tyi += uy; tzi += uz;
+        if (j < own_hi) {
+          fx[j] -= gx; fy[j] -= gy; fz[j] -= gz;
+          tx[j] += rj * ux; ty[j] += rj * uy; tz[j] += rj * uz;
+        } else if (gx != 0.0 || gy != 0.0 || gz != 0.0 || ux != 0.0 || uy != 0.0 || uz != 0.0) {
+          foreign.push_back({j, {-gx, -gy, -gz, rj * ux, rj * uy, rj * uz}});
+        }
+      }
+      const double ri = rad[i];
+      fx[i] += fxi; fy[i] += fyi; fz[i] += fzi;
+      tx[i] += ri * txi; ty[i] += ri * tyi; tz[i] += ri * tzi;
+    }
+  }
+}
+
 }  // namespace
 
-// One clone per instruction set, chosen at load time by the dynamic linker (ifunc).
+bool use_avx2() {
+  const char* e = std::getenv("PENDULAR_DEM_SIMD");
+  if (e != nullptr && std::strcmp(e, "sse2") == 0) return false;
+  return __builtin_cpu_supports("avx2");
+}
+
+// Dry unmeasured steps: the blocked kernel; measuring and wet steps: the scalar one.
 void accumulate_rows(KernelLaw law, bool measure, const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
                      std::size_t ihi, std::size_t own_hi, std::vector<ForeignContribution>& foreign,
                      RowSums& sums) {
@@ -167,20 +323,27 @@ void accumulate_rows(KernelLaw law, bool measure, const ForceInputs& in, const F
   if (in.capillary != nullptr) {
     if (law == KernelLaw::kPaper) {
       measure ? rows<PaperLaw, true, true>(in, out, ilo, ihi, own_hi, foreign, sums)
-              : rows<PaperLaw, false, true>(in, out, ilo, ihi, own_hi, foreign, sums);
+              : rows_blocked<PaperLaw, true>(in, out, ilo, ihi, own_hi, foreign, sums);
     } else {
       measure ? rows<PeerLaw, true, true>(in, out, ilo, ihi, own_hi, foreign, sums)
-              : rows<PeerLaw, false, true>(in, out, ilo, ihi, own_hi, foreign, sums);
+              : rows_blocked<PeerLaw, true>(in, out, ilo, ihi, own_hi, foreign, sums);
     }
     return;
   }
 #endif
+  // A small dry list (a few thousand pairs per thread) stays in the inner caches and its contact
+  // pattern is learnt by the branch predictor: there the scalar kernel is faster (measured, see
+  // docs/dem.md); both give the same bits.
+  const bool blocked = !measure && (in.dry_kernel == 2 ||
+                                    (in.dry_kernel == 0 && in.first[ihi] - in.first[ilo] >= kBlockedMinPairs));
   if (law == KernelLaw::kPaper) {
-    measure ? rows<PaperLaw, true, false>(in, out, ilo, ihi, own_hi, foreign, sums)
-            : rows<PaperLaw, false, false>(in, out, ilo, ihi, own_hi, foreign, sums);
+    blocked ? rows_blocked<PaperLaw, false>(in, out, ilo, ihi, own_hi, foreign, sums)
+    : measure ? rows<PaperLaw, true, false>(in, out, ilo, ihi, own_hi, foreign, sums)
+              : rows<PaperLaw, false, false>(in, out, ilo, ihi, own_hi, foreign, sums);
   } else {
-    measure ? rows<PeerLaw, true, false>(in, out, ilo, ihi, own_hi, foreign, sums)
-            : rows<PeerLaw, false, false>(in, out, ilo, ihi, own_hi, foreign, sums);
+    blocked ? rows_blocked<PeerLaw, false>(in, out, ilo, ihi, own_hi, foreign, sums)
+    : measure ? rows<PeerLaw, true, false>(in, out, ilo, ihi, own_hi, foreign, sums)
+              : rows<PeerLaw, false, false>(in, out, ilo, ihi, own_hi, foreign, sums);
   }
 }
 

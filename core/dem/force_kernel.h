@@ -9,8 +9,13 @@
 
 #include "dem/contact_physics.h"
 #include "dem/pair_state.h"
+#include "dem/particles.h"
 #include "dem/vec3.h"
 #include "wet/capillary_params.h"
+
+namespace pendular::dem {
+class PairList;
+}
 
 namespace pendular::dem::detail {
 
@@ -18,6 +23,7 @@ struct ForceInputs {
   const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *radius, *inv_mass;
   const std::uint32_t* first;   // CSR row starts
   const std::uint32_t* packed;  // j | image << 27
+  const std::uint32_t* owner;   // i of each pair (PairList::owner)
   PairState* state;
   V3 shift[27];                 // Cartesian image vectors of the current cell
   double l[9];                  // velocity gradient, row-major
@@ -26,6 +32,9 @@ struct ForceInputs {
   // Capillary law (validated by Scene, mode != dry), or nullptr for the dry kernel.
   const wet::CapillaryParams* capillary = nullptr;
   wet::Meniscus* meniscus = nullptr;  // parallel to packed (PairList::meniscus); wet only
+  BridgeCache* bridge = nullptr;      // parallel to packed (PairList::bridge); wet only
+  // Dry unmeasured steps: 0 automatic (kBlockedMinPairs), 1 always scalar, 2 always blocked.
+  int dry_kernel = 0;
 };
 
 struct ForceOutputs {
@@ -55,6 +64,40 @@ struct ForeignContribution {
 };
 
 enum class KernelLaw { kPaper, kPeer };
+
+// Per-pair results of one block of the blocked dry kernel (force_kernel.cpp): force on the first
+// particle and n x f_t, zero for a pair apart.
+inline constexpr std::uint32_t kBlock = 256;
+struct PairBuffer {
+  alignas(64) double fx[kBlock];
+  alignas(64) double fy[kBlock];
+  alignas(64) double fz[kBlock];
+  alignas(64) double tx[kBlock];
+  alignas(64) double ty[kBlock];
+  alignas(64) double tz[kBlock];
+};
+
+// Dry unmeasured steps use the blocked kernel when a thread's rows hold at least this many pairs.
+inline constexpr std::uint32_t kBlockedMinPairs = 8192;
+
+// Pass 1 over pairs [q0, q0 + 4 floor((q1 - q0) / 4)) in AVX2 lanes (force_kernel_avx2.cpp);
+// returns how many pairs it did (the caller does the rest). Only on a CPU with AVX2.
+std::uint32_t pair_pass_avx2(KernelLaw law, const ForceInputs& in, std::uint32_t q0, std::uint32_t q1,
+                             PairBuffer& b);
+// Constants of one integration step.
+struct StepConsts {
+  double dt, alpha;
+  double l[9];  // velocity gradient
+  double m[9];  // affine map from the list build to the end of this step
+};
+
+// Leapfrog update of particles [lo, hi) (integrate.inc) in AVX2 lanes; only with use_avx2().
+void integrate_range_avx2(Particles& P, const PairList& pl, const StepConsts& k, std::size_t lo, std::size_t hi,
+                          bool measure, double& max_u2, double& force_sum);
+
+// Whether the kernel uses pair_pass_avx2: the CPU has AVX2 and the environment variable
+// PENDULAR_DEM_SIMD is not "sse2" (a switch to compare both paths in one build).
+bool use_avx2();
 
 // Accumulates forces and torques of rows [ilo, ihi) into out (zeroed by the caller over
 // [ilo, own_hi)). Partners j >= own_hi belong to other threads: their share goes to `foreign`.

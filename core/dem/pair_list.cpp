@@ -148,15 +148,21 @@ void PairList::rebuild(Particles& p, const PeriodicCell& cell, const NeighborSet
   for (const Pair& pr : pairs) ++first[pr.i + 1];
   for (std::size_t i = 0; i < n; ++i) first[i + 1] += first[i];
   packed.resize(pairs.size());
-  for (std::size_t q = 0; q < pairs.size(); ++q) packed[q] = pairs[q].j | (pairs[q].image << kIndexBits);
+  owner.resize(pairs.size());
+  for (std::size_t q = 0; q < pairs.size(); ++q) {
+    packed[q] = pairs[q].j | (pairs[q].image << kIndexBits);
+    owner[q] = pairs[q].i;
+  }
 
   // 6. Carry state: map each old pair to new indices (permutation) and its new image shift (the
   // wraps of step 1), orient it as the new list does, and find it in its short CSR row.
   state.assign(pairs.size(), PairState{});
   if (s.menisci) {
     meniscus.assign(pairs.size(), wet::Meniscus{});
+    bridge.assign(pairs.size(), BridgeCache{});
   } else {
     meniscus.clear();
+    bridge.clear();
   }
   const bool carry_menisci = s.menisci && had_menisci;
   std::vector<std::uint32_t> new_index(n);

@@ -41,10 +41,14 @@ class PairList {
   std::vector<PairState> state;  // parallel to pairs
   // Parallel to pairs if the settings ask for menisci (wet scenes), else empty.
   std::vector<wet::Meniscus> meniscus;
+  // Parallel to meniscus (same size), the wet kernel's per-pair lookup cache; reset at rebuild.
+  std::vector<BridgeCache> bridge;
   // CSR view: pairs of particle i (as first particle) are [first[i], first[i+1]), sorted by j.
   std::vector<std::uint32_t> first;
   // Hot-loop copy of pairs: j in the low 27 bits, image code in the high 5 (4 bytes per pair).
   std::vector<std::uint32_t> packed;
+  // Hot-loop copy of pairs[q].i (the row of pair q), for the kernel's flat pass over pairs.
+  std::vector<std::uint32_t> owner;
   static constexpr std::uint32_t kIndexBits = 27;
   static constexpr std::uint32_t kIndexMask = (1u << kIndexBits) - 1;
 

@@ -16,6 +16,19 @@ struct PairState {
 
 // What a rebuild must carry for one pair: a spring or a present meniscus (a stretched meniscus has
 // no spring; dropping it would rupture it silently).
+// Wet kernel cache of one pair, parallel to PairList::meniscus, reset at every rebuild (and so on
+// set_capillary). Both values depend only on the pair's (r, u*), which a scene keeps between
+// rebuilds (radii are changed only with a rebuild). They spare the bridge-table lookup when its
+// result is already known, bit for bit: wet::capillary_pair is still the law.
+struct BridgeCache {
+  // >= 0: the pair's Meniscus holds the bridge at contact (d* = 0) and this is its force, N
+  // (2 pi gamma R2 F*(r, u*, 0) from the lookup that set it); -1: it does not (absent, stretched).
+  double contact_force_n = -1.0;
+  // d*_rupt(r, u*) as BridgeTable::rupture_distance returns it (bit-identical to the lookup's
+  // rupture test); -1 not yet asked; 0 not covered (the lookup then reports the error).
+  double rupture_dstar = -1.0;
+};
+
 inline bool carries_state(const PairState& s, const wet::Meniscus* m) { return !s.empty() || (m && m->present); }
 
 }  // namespace pendular::dem

@@ -23,6 +23,11 @@ enum class LawKind {
   kPeer,   // constant kn, viscous damping (the LAMMPS/LIGGGHTS benchmark decks)
 };
 
+// Which pair kernel dry steps without measurement use (all give the same bits; measuring and wet
+// steps choose their own): automatic = the blocked, vectorised kernel when a thread's rows hold at
+// least detail::kBlockedMinPairs pairs, else the scalar one (faster on small lists).
+enum class DryKernel { automatic, scalar, blocked };
+
 struct SceneSettings {
   LawKind law = LawKind::kPaper;
   LawParams params;
@@ -31,6 +36,7 @@ struct SceneSettings {
   double timestep_safety = 0.5;
   NeighborSettings neighbor;    // skin_m 0: the scene uses 0.4 times the smallest radius
   int threads = 1;
+  DryKernel dry_kernel = DryKernel::automatic;
   // Capillary bridges (core/wet): nullopt or mode dry = a dry scene (the dry kernel, unchanged).
   // Otherwise validated at construction (wet::validate, wet::check_radii on the radii); the
   // neighbour range_factor is raised to wet::interaction_range_factor. The table is not owned
@@ -84,6 +90,9 @@ class Scene {
   // The active capillary law, or nullptr for a dry scene.
   const wet::CapillaryParams* capillary() const { return capillary_ ? &*capillary_ : nullptr; }
 
+  // Drops the wet kernel's per-pair lookup caches (PairList::bridge): the next step looks every
+  // meniscus up again. Results are unchanged bit for bit (what the caches' test checks).
+  void forget_lookup_caches();
   // Forces an immediate neighbour rebuild (after external changes to positions or radii).
   void rebuild_neighbors();
   // Index of the particle with the given id (ids survive spatial sorting); linear search.

@@ -35,6 +35,58 @@ TEST(Scene, BitwiseDeterministicForAGivenThreadCount) {
   EXPECT_EQ(a.particles().id, b.particles().id);
 }
 
+// The unmeasured dry step runs the blocked, vectorised kernel; the measuring step the scalar one.
+// Same law arithmetic: the trajectories agree bit for bit, with a sheared, compressed cell,
+// rebuilds, both laws and 1 or 2 threads.
+void expect_blocked_kernel_matches_scalar(LawKind law, int threads, int steps = 2500) {
+  const auto make = [&] {
+    Scene s = compressed_cloud(threads);
+    s.settings().law = law;
+    s.settings().dry_kernel = DryKernel::blocked;  // the cloud's list is below the automatic threshold
+    if (law == LawKind::kPeer) {
+      s.settings().params.kn_n_per_m = 1450.0;
+      s.settings().params.gamma_n_per_s = 2e6;
+      s.settings().params.gamma_t_per_s = 1e6;
+    }
+    Eigen::Matrix3d l = -500.0 * Eigen::Matrix3d::Identity();
+    l(0, 1) = 300.0;
+    l(2, 0) = -200.0;
+    s.cell().set_velocity_gradient(l);
+    return s;
+  };
+  Scene a = make(), b = make();
+  for (int k = 0; k < steps; ++k) {
+    a.step(false);
+    b.step(true);
+  }
+  ASSERT_GT(b.last_measure().contacts, 0);
+  EXPECT_GT(a.pair_list().rebuild_count, 2);
+  EXPECT_EQ(a.particles().x, b.particles().x);
+  EXPECT_EQ(a.particles().vy, b.particles().vy);
+  EXPECT_EQ(a.particles().wz, b.particles().wz);
+  EXPECT_EQ(a.particles().fx, b.particles().fx);
+  EXPECT_EQ(a.particles().tz, b.particles().tz);
+}
+
+TEST(Scene, UnmeasuredStepMatchesMeasuredKernelPaperLaw) { expect_blocked_kernel_matches_scalar(LawKind::kPaper, 1); }
+TEST(Scene, UnmeasuredStepMatchesMeasuredKernelPeerLaw) { expect_blocked_kernel_matches_scalar(LawKind::kPeer, 1); }
+TEST(Scene, UnmeasuredStepMatchesMeasuredKernelTwoThreads) {
+  expect_blocked_kernel_matches_scalar(LawKind::kPaper, 2, 2000);
+  expect_blocked_kernel_matches_scalar(LawKind::kPeer, 2, 2000);
+}
+
+TEST(Scene, ScalarAndBlockedDryKernelsAgree) {
+  Scene a = compressed_cloud(1), b = compressed_cloud(1);
+  a.settings().dry_kernel = DryKernel::scalar;
+  b.settings().dry_kernel = DryKernel::blocked;
+  for (int k = 0; k < 2500; ++k) {
+    a.step(false);
+    b.step(false);
+  }
+  EXPECT_EQ(a.particles().x, b.particles().x);
+  EXPECT_EQ(a.particles().wy, b.particles().wy);
+}
+
 TEST(Scene, OneAndTwoThreadsAgreeOnForces) {
   Scene a = compressed_cloud(1), b = compressed_cloud(2);
   for (int k = 0; k < 1500; ++k) {

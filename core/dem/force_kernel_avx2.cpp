@@ -1,0 +1,34 @@
+// Pass 1 of the blocked dry kernel in AVX2 lanes (4 pairs). Compiled with -mavx2 (no FMA: the
+// products and sums round as in the portable build, so both paths give the same bits); called
+// only when use_avx2() (force_kernel.cpp).
+#include "dem/integrate.inc"
+#include "dem/pair_lanes.inc"
+
+namespace pendular::dem::detail {
+
+namespace {
+template <class Law>
+std::uint32_t pass(const ForceInputs& in, std::uint32_t q0, std::uint32_t q1, PairBuffer& b) {
+  double shx[27], shy[27], shz[27];
+  for (int c = 0; c < 27; ++c) {
+    shx[c] = in.shift[c].x;
+    shy[c] = in.shift[c].y;
+    shz[c] = in.shift[c].z;
+  }
+  std::uint32_t q = q0;
+  for (; q + 4 <= q1; q += 4) pair_lanes<Law, D4>(in, shx, shy, shz, q, q - q0, b);
+  return q - q0;
+}
+}  // namespace
+
+std::uint32_t pair_pass_avx2(KernelLaw law, const ForceInputs& in, std::uint32_t q0, std::uint32_t q1,
+                             PairBuffer& b) {
+  return law == KernelLaw::kPaper ? pass<PaperLaw>(in, q0, q1, b) : pass<PeerLaw>(in, q0, q1, b);
+}
+
+void integrate_range_avx2(Particles& P, const PairList& pl, const StepConsts& k, std::size_t lo, std::size_t hi,
+                          bool measure, double& max_u2, double& force_sum) {
+  integrate_range_impl(P, pl, k, lo, hi, measure, max_u2, force_sum);
+}
+
+}  // namespace pendular::dem::detail

@@ -1,0 +1,178 @@
+// Pass 1 of the blocked dry kernel (force_kernel.cpp): the law over lanes of pairs. Included by
+// force_kernel.cpp (SSE2 lanes, the portable build) and force_kernel_avx2.cpp (AVX2 lanes, chosen
+// at run time): everything here has internal linkage, so that no AVX2-compiled inline function
+// can stand in for the portable one at link time.
+#pragma once
+
+#include <immintrin.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+#include "dem/contact_law.h"
+#include "dem/force_kernel.h"
+#include "dem/pair_list.h"
+
+namespace pendular::dem::detail {
+namespace {
+
+// Lane types for pass 1: T = double (scalar tail) or a GCC vector of W doubles. The law's
+// arithmetic is written once over T, in the scalar kernel's exact order of operations.
+using D2 = double __attribute__((vector_size(16)));
+using M2 = long __attribute__((vector_size(16)));
+
+template <class T> struct Lanes;
+template <> struct Lanes<double> {
+  static constexpr int kWidth = 1;
+  using Mask = bool;
+  static double sqrt(double a) { return std::sqrt(a); }
+  static double select(bool m, double a, double b) { return m ? a : b; }
+  static double zero() { return 0.0; }
+  static double gather(const double* p, const std::uint32_t* idx) { return p[idx[0]]; }
+};
+template <> struct Lanes<D2> {
+  static constexpr int kWidth = 2;
+  using Mask = M2;
+  static D2 sqrt(D2 a) { return _mm_sqrt_pd(a); }
+  static D2 select(M2 m, D2 a, D2 b) { return m ? a : b; }
+  static D2 zero() { return D2{0.0, 0.0}; }
+  static D2 gather(const double* p, const std::uint32_t* idx) { return D2{p[idx[0]], p[idx[1]]}; }
+};
+
+#ifdef __AVX2__
+using D4 = double __attribute__((vector_size(32)));
+using M4 = long __attribute__((vector_size(32)));
+template <> struct Lanes<D4> {
+  static constexpr int kWidth = 4;
+  using Mask = M4;
+  static D4 sqrt(D4 a) { return _mm256_sqrt_pd(a); }
+  static D4 select(M4 m, D4 a, D4 b) { return m ? a : b; }
+  static D4 zero() { return D4{0.0, 0.0, 0.0, 0.0}; }
+  static D4 gather(const double* p, const std::uint32_t* idx) {
+    return D4{p[idx[0]], p[idx[1]], p[idx[2]], p[idx[3]]};
+  }
+};
+#endif
+
+template <class T>
+struct V3T {
+  T x, y, z;
+};
+template <class T> inline V3T<T> operator+(V3T<T> a, V3T<T> b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+template <class T> inline V3T<T> operator-(V3T<T> a, V3T<T> b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+template <class T, class S> inline V3T<T> operator*(S s, V3T<T> a) { return {s * a.x, s * a.y, s * a.z}; }
+template <class T> inline T dot(V3T<T> a, V3T<T> b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+template <class T> inline V3T<T> cross(V3T<T> a, V3T<T> b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <class T> inline V3T<T> select(typename Lanes<T>::Mask m, V3T<T> a, V3T<T> b) {
+  return {Lanes<T>::select(m, a.x, b.x), Lanes<T>::select(m, a.y, b.y), Lanes<T>::select(m, a.z, b.z)};
+}
+
+// Pairs [q, q + width) of the block, k = q - q0 their buffer slot. make_geometry,
+// FrictionalLaw::apply and CoulombSlider::update term for term; the contact test and the Coulomb
+// cap are selects (the cap's division runs for every lane; its result is used only when sliding).
+template <class Law, class T>
+[[gnu::always_inline]] inline void pair_lanes(const ForceInputs& in, const double* shx, const double* shy,
+                                              const double* shz, std::uint32_t q, std::uint32_t k, PairBuffer& b) {
+  using L = Lanes<T>;
+  constexpr int W = L::kWidth;
+  std::uint32_t jj[W], ii[W], cc[W];
+  for (int l = 0; l < W; ++l) {
+    const std::uint32_t pk = in.packed[q + l];
+    jj[l] = pk & PairList::kIndexMask;
+    cc[l] = pk >> PairList::kIndexBits;
+    ii[l] = in.owner[q + l];
+  }
+  const auto gi = [&](const double* p) { return L::gather(p, ii); };
+  const auto gj = [&](const double* p) { return L::gather(p, jj); };
+  const V3T<T> d{gj(in.x) - gi(in.x) + L::gather(shx, cc), gj(in.y) - gi(in.y) + L::gather(shy, cc),
+                 gj(in.z) - gi(in.z) + L::gather(shz, cc)};
+  const T r2 = dot(d, d);
+  const T ri = gi(in.radius), rj = gj(in.radius), rs = ri + rj;
+  const auto contact = r2 < rs * rs;
+  const T dist = L::sqrt(r2);
+  const double* l = in.l;
+  const V3T<T> affine{l[0] * d.x + l[1] * d.y + l[2] * d.z, l[3] * d.x + l[4] * d.y + l[5] * d.z,
+                      l[6] * d.x + l[7] * d.y + l[8] * d.z};
+  const V3T<T> dv{gj(in.vx) - gi(in.vx), gj(in.vy) - gi(in.vy), gj(in.vz) - gi(in.vz)};
+  const V3T<T> w1{gi(in.wx), gi(in.wy), gi(in.wz)}, w2{gj(in.wx), gj(in.wy), gj(in.wz)};
+  // make_geometry
+  const V3T<T> translational = dv + affine;
+  const T along = dot(translational, d);
+  const V3T<T> spin = cross(ri * w1 + rj * w2, d);
+  const T inv = 1.0 / dist;
+  const V3T<T> normal = inv * d;
+  const T overlap = ri + rj - dist;
+  const V3T<T> relative_velocity = translational - inv * spin;
+  const T normal_velocity = along * inv;
+  // FrictionalLaw::apply
+  const LawParams& p = in.params;
+  T kn, ks, meff;
+  if constexpr (std::is_same_v<Law, PaperLaw>) {
+    kn = 2.0 * p.young_pa * ri * rj / (ri + rj);
+    ks = p.stiffness_ratio * kn;
+  } else {
+    kn = L::zero() + p.kn_n_per_m;
+    ks = L::zero() + p.stiffness_ratio * p.kn_n_per_m;
+  }
+  T fn;
+  V3T<T> damping;
+  const V3T<T> vt = relative_velocity - normal_velocity * normal;
+  if constexpr (Law::DampingModel::kActive) {
+    meff = 1.0 / (gi(in.inv_mass) + gj(in.inv_mass));
+    fn = kn * overlap + -p.gamma_n_per_s * meff * normal_velocity;
+    damping = (p.gamma_t_per_s * meff) * vt;
+  } else {
+    fn = kn * overlap + 0.0;
+    damping = {L::zero(), L::zero(), L::zero()};
+  }
+  // CoulombSlider::update
+  double* st = &in.state[0].shear_force_n.x;  // PairState is exactly one V3
+  V3T<T> fs;
+  for (int m = 0; m < W; ++m) {
+    if constexpr (W == 1) {
+      fs = {st[3 * q], st[3 * q + 1], st[3 * q + 2]};
+    } else {
+      fs.x[m] = st[3 * (q + m)];
+      fs.y[m] = st[3 * (q + m) + 1];
+      fs.z[m] = st[3 * (q + m) + 2];
+    }
+  }
+  const T fsn = dot(fs, normal);
+  const T factor = 1.0 + 0.5 * fsn * fsn / (dot(fs, fs) + 1e-300);
+  fs = factor * (fs - fsn * normal);
+  fs = fs + (ks * in.dt_s) * vt;
+  V3T<T> ft = fs + damping;
+  const T limit = p.friction_coefficient * L::select(fn > 0.0, fn, L::zero());
+  const T ft2 = dot(ft, ft);
+  const auto slide = ft2 > limit * limit;
+  const T scale = limit / L::sqrt(ft2);
+  ft = select<T>(slide, scale * ft, ft);
+  fs = select<T>(slide, ft - damping, fs);
+  const V3T<T> f = ft - fn * normal;
+  const V3T<T> t = cross(normal, ft);
+  const V3T<T> zero{L::zero(), L::zero(), L::zero()};
+  fs = select<T>(contact, fs, zero);
+  const V3T<T> fo = select<T>(contact, f, zero), to = select<T>(contact, t, zero);
+  for (int m = 0; m < W; ++m) {
+    if constexpr (W == 1) {
+      st[3 * q] = fs.x; st[3 * q + 1] = fs.y; st[3 * q + 2] = fs.z;
+      b.fx[k] = fo.x; b.fy[k] = fo.y; b.fz[k] = fo.z;
+      b.tx[k] = to.x; b.ty[k] = to.y; b.tz[k] = to.z;
+    } else {
+      st[3 * (q + m)] = fs.x[m]; st[3 * (q + m) + 1] = fs.y[m]; st[3 * (q + m) + 2] = fs.z[m];
+    }
+  }
+  if constexpr (W > 1) {
+    std::memcpy(b.fx + k, &fo.x, sizeof(T)); std::memcpy(b.fy + k, &fo.y, sizeof(T));
+    std::memcpy(b.fz + k, &fo.z, sizeof(T)); std::memcpy(b.tx + k, &to.x, sizeof(T));
+    std::memcpy(b.ty + k, &to.y, sizeof(T)); std::memcpy(b.tz + k, &to.z, sizeof(T));
+  }
+}
+
+
+}  // namespace
+}  // namespace pendular::dem::detail

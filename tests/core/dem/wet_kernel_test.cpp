@@ -1,0 +1,114 @@
+// The wet kernel's per-pair lookup caches (PairList::bridge) skip only lookups whose result is
+// known bit for bit: a scene that forgets them before every step follows the same trajectory.
+#include <gtest/gtest.h>
+
+#include <optional>
+
+#include "dem/loose_cloud.h"
+#include "dem/psd.h"
+#include "dem/scene.h"
+#include "tables/bridge_table.h"
+#include "wet/capillary_params.h"
+
+namespace pendular::dem {
+namespace {
+
+// The paper's scene (theta = 20 deg, u_c = 20 kPa, gamma = 0.073 N/m) over its PSD's radii.
+const tables::BridgeTable& table() {
+  static const tables::BridgeTable t = [] {
+    tables::TableSpec s;
+    s.theta_deg = 20;
+    s.rmin_m = 0.0145e-3;
+    s.rmax_m = 0.0435e-3;
+    s.suctions_pa = {20e3};
+    s.gamma_n_per_m = 0.073;
+    s.rel_accuracy = 1e-4;
+    auto b = tables::BridgeTable::build(s, 2);
+    if (!b) throw std::runtime_error("test table: build failed");
+    return *b;
+  }();
+  return t;
+}
+
+Scene cloud(wet::MeniscusMode mode, int threads) {
+  CloudSpec spec;
+  spec.particles = 300;
+  spec.solid_fraction = 0.35;
+  spec.seed = 5;
+  Packing pk = make_loose_cloud(spec, ParticleSizeDistribution::paper_default());
+  SceneSettings set;
+  set.threads = threads;
+  set.capillary = wet::CapillaryParams{20e3, 0.073, 20, mode, &table()};
+  Scene s(std::move(pk.particles), pk.cell, set);
+  s.cell().set_velocity_gradient(-500.0 * Eigen::Matrix3d::Identity());
+  return s;
+}
+
+void expect_same_trajectory(wet::MeniscusMode mode, int threads) {
+  Scene a = cloud(mode, threads), b = cloud(mode, threads);
+  std::int64_t menisci = 0;
+  for (int k = 0; k < 1500; ++k) {
+    const bool measure = k % 100 == 99;
+    b.forget_lookup_caches();
+    a.step(measure);
+    b.step(measure);
+    if (measure) {
+      ASSERT_EQ(a.last_measure().menisci, b.last_measure().menisci) << "step " << k;
+      menisci += a.last_measure().menisci;
+    }
+  }
+  EXPECT_GT(menisci, 0);
+  EXPECT_GT(a.pair_list().rebuild_count, 1);
+  EXPECT_EQ(a.particles().x, b.particles().x);
+  EXPECT_EQ(a.particles().vy, b.particles().vy);
+  EXPECT_EQ(a.particles().wz, b.particles().wz);
+  ASSERT_EQ(a.pair_list().meniscus.size(), b.pair_list().meniscus.size());
+  for (std::size_t q = 0; q < a.pair_list().meniscus.size(); ++q) {
+    const wet::Meniscus &ma = a.pair_list().meniscus[q], &mb = b.pair_list().meniscus[q];
+    ASSERT_EQ(ma.present, mb.present) << q;
+    ASSERT_EQ(ma.fstar, mb.fstar) << q;
+    ASSERT_EQ(ma.vstar, mb.vstar) << q;
+    ASSERT_EQ(ma.delta1_rad, mb.delta1_rad) << q;
+  }
+}
+
+// Unmeasured wet steps run the blocked kernel (vectorised contact law, then a capillary pass),
+// measuring steps the scalar one: same trajectory bit for bit.
+void expect_blocked_matches_scalar(wet::MeniscusMode mode, int threads, int steps = 1500) {
+  Scene a = cloud(mode, threads), b = cloud(mode, threads);
+  for (int k = 0; k < steps; ++k) {
+    a.step(false);
+    b.step(true);
+  }
+  a.step(true);
+  b.step(true);
+  EXPECT_GT(a.last_measure().menisci, 0);
+  EXPECT_EQ(a.last_measure().menisci, b.last_measure().menisci);
+  EXPECT_EQ(a.particles().x, b.particles().x);
+  EXPECT_EQ(a.particles().vz, b.particles().vz);
+  EXPECT_EQ(a.particles().wx, b.particles().wx);
+}
+
+TEST(WetKernel, BlockedKernelMatchesScalarDefaultMode) {
+  expect_blocked_matches_scalar(wet::MeniscusMode::contacts_then_stretched, 1);
+}
+TEST(WetKernel, BlockedKernelMatchesScalarTwoThreads) {
+  expect_blocked_matches_scalar(wet::MeniscusMode::contacts_then_stretched, 2, 800);
+}
+TEST(WetKernel, BlockedKernelMatchesScalarOtherModes) {
+  expect_blocked_matches_scalar(wet::MeniscusMode::contacts_only, 1);
+  expect_blocked_matches_scalar(wet::MeniscusMode::all_admissible, 1);
+}
+
+TEST(WetKernel, LookupCachesLeaveTheDefaultModeBitwiseUnchanged) {
+  expect_same_trajectory(wet::MeniscusMode::contacts_then_stretched, 1);
+}
+TEST(WetKernel, LookupCachesLeaveContactsOnlyBitwiseUnchanged) {
+  expect_same_trajectory(wet::MeniscusMode::contacts_only, 1);
+}
+TEST(WetKernel, LookupCachesLeaveAllAdmissibleBitwiseUnchanged) {
+  expect_same_trajectory(wet::MeniscusMode::all_admissible, 1);
+}
+
+}  // namespace
+}  // namespace pendular::dem
