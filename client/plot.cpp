@@ -93,30 +93,44 @@ void plot_campaign(const pendular::v1::CampaignSummary& summary, const std::stri
     std::ofstream d(data);
     for (const auto& [suction, rows] : by_suction) {
       d << "# suction " << suction << " Pa\n";
-      for (const auto* r : rows) d << r->theta_deg() << " " << r->cohesion_pa() / 1e3 << " " << r->friction_deg() << "\n";
+      for (const auto* r : rows)
+        d << r->theta_deg() << " " << r->cohesion_pa() / 1e3 << " " << r->friction_deg() << " "
+          << r->cohesion_at_dry_phi_pa() / 1e3 << " " << r->cohesion_at_dry_phi_stderr_pa() / 1e3 << "\n";
       d << "\n\n";
     }
   }
-  std::string titles;
+  // The third panel needs the dry reference and something wet to set against it.
+  const bool at_dry_phi = summary.has_dry_friction_deg() &&
+                          std::any_of(summary.rows().begin(), summary.rows().end(),
+                                      [](const auto& r) { return r.suction_pa() > 0 && r.has_cohesion_at_dry_phi_pa(); });
   std::string s;
   s += "set terminal " + term + "\nset output " + quote(std::filesystem::absolute(out).string()) + "\n";
-  s += "set multiplot layout 1,2 title " + quote("Campaign " + summary.campaign_id() + ": Mohr–Coulomb fit of peaks") + "\n";
-  s += "set grid\nset key outside bottom\nset xlabel 'contact angle {/Symbol q} (deg)'\n";
-  auto plot_column = [&](int col) {
+  s += "set multiplot layout 1," + std::string(at_dry_phi ? "3" : "2") + " title " +
+       quote("Campaign " + summary.campaign_id() + ": Mohr–Coulomb fit of peaks (total stresses)") + "\n";
+  s += "set grid\nset key below\nset xlabel 'contact angle {/Symbol q} (deg)'\n";
+  auto plot_column = [&](const std::string& using_cols, const std::string& style, bool wet_only) {
     std::string p = "plot ";
     int i = 0;
+    bool first = true;
     for (const auto& [suction, rows] : by_suction) {
-      if (i) p += ", ";
+      const int index = i++;
+      if (wet_only && suction == 0) continue;
+      if (!first) p += ", ";
+      first = false;
       char label[64];
-      std::snprintf(label, sizeof label, "u_c = %g kPa", suction / 1e3);
-      p += quote(data) + " index " + std::to_string(i) + " using 1:" + std::to_string(col) +
-           " with linespoints lw 2 pt 7 title " + quote(label);
-      ++i;
+      std::snprintf(label, sizeof label, suction == 0 ? "dry" : "u_c = %g kPa", suction / 1e3);
+      p += quote(data) + " index " + std::to_string(index) + " using " + using_cols + " with " + style + " lc " +
+           std::to_string(index + 1) + " title " + quote(label);  // one colour per suction in every panel
     }
     return p + "\n";
   };
-  s += "set ylabel 'apparent cohesion c (kPa)'\n" + plot_column(2);
-  s += "set ylabel 'friction angle {/Symbol f} (deg)'\n" + plot_column(3);
+  s += "set ylabel 'apparent cohesion c (kPa), free fit'\n" + plot_column("1:2", "linespoints lw 2 pt 7", false);
+  s += "set ylabel 'friction angle {/Symbol f} (deg), free fit'\n" + plot_column("1:3", "linespoints lw 2 pt 7", false);
+  if (at_dry_phi) {
+    char yl[128];
+    std::snprintf(yl, sizeof yl, "c at the dry {/Symbol f} = %.2f deg (kPa, +- standard error)", summary.dry_friction_deg());
+    s += "set ylabel " + quote(yl) + "\n" + plot_column("1:4:5", "yerrorlines lw 2 pt 7", true);
+  }
   s += "unset multiplot\n";
   run_gnuplot(s, tmp.path);
 }

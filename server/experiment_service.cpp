@@ -262,6 +262,31 @@ MohrCoulomb fit_mohr_coulomb(const std::vector<std::pair<double, double>>& pts) 
   double ss = 0;
   for (auto [x, y] : pts) ss += (y - kp * x - b) * (y - kp * x - b);
   out.residual_pa = std::sqrt(ss / n);
+  if (pts.size() > 2) {
+    // se(Kp) = sqrt(ss / (n - 2) / Sxx), and d(phi)/d(Kp) = 2 / ((Kp + 1)^2 cos(phi)).
+    const double sxx_c = sxx - sx * sx / n;
+    const double se_kp = std::sqrt(ss / (n - 2) / sxx_c);
+    const double dphi = 2.0 / ((kp + 1) * (kp + 1) * std::cos(out.friction_deg * M_PI / 180.0));
+    out.friction_stderr_deg = se_kp * dphi * 180.0 / M_PI;
+  }
+  return out;
+}
+
+CohesionAtFriction cohesion_at_friction(const std::vector<std::pair<double, double>>& pts, double friction_deg) {
+  CohesionAtFriction out;
+  if (pts.empty() || !(friction_deg > 0 && friction_deg < 90)) return out;
+  const double sn = std::sin(friction_deg * M_PI / 180.0);
+  const double kp = (1 + sn) / (1 - sn);
+  double sum = 0, sum2 = 0;
+  for (auto [s3, s1] : pts) {
+    const double c = (s1 - kp * s3) / (2 * std::sqrt(kp));
+    sum += c;
+    sum2 += c * c;
+  }
+  const double n = static_cast<double>(pts.size());
+  out.ok = true;
+  out.mean_pa = sum / n;
+  if (pts.size() > 1) out.stderr_pa = std::sqrt(std::max(0.0, (sum2 - n * out.mean_pa * out.mean_pa) / (n - 1)) / n);
   return out;
 }
 
@@ -313,6 +338,15 @@ grpc::Status ExperimentServiceImpl::GetCampaignSummary(grpc::ServerContext*,
     ++g.n;
   }
   resp->set_jobs_succeeded(ok);
+  // The dry reference: every suction-0 peak (theta means nothing without liquid).
+  std::vector<std::pair<double, double>> dry_peaks;
+  for (const auto& [key, g] : groups)
+    if (key.second == 0) dry_peaks.insert(dry_peaks.end(), g.peaks.begin(), g.peaks.end());
+  const MohrCoulomb dry = fit_mohr_coulomb(dry_peaks);
+  if (dry.ok) {
+    resp->set_dry_friction_deg(dry.friction_deg);
+    resp->set_dry_cohesion_pa(dry.cohesion_pa);
+  }
   for (const auto& [key, g] : groups) {
     auto* row = resp->add_rows();
     row->set_theta_deg(key.first);
@@ -324,6 +358,14 @@ grpc::Status ExperimentServiceImpl::GetCampaignSummary(grpc::ServerContext*,
       row->set_cohesion_pa(fit.cohesion_pa);
       row->set_friction_deg(fit.friction_deg);
       row->set_fit_residual_pa(fit.residual_pa);
+      row->set_friction_stderr_deg(fit.friction_stderr_deg);
+    }
+    if (dry.ok) {
+      const CohesionAtFriction c = cohesion_at_friction(g.peaks, dry.friction_deg);
+      if (c.ok) {
+        row->set_cohesion_at_dry_phi_pa(c.mean_pa - dry.cohesion_pa);
+        row->set_cohesion_at_dry_phi_stderr_pa(c.stderr_pa);
+      }
     }
   }
   return grpc::Status::OK;

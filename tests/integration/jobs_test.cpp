@@ -495,6 +495,20 @@ TEST(Jobs, WetCampaignMergesWithItsDryReferenceAndPlotsCapillaryAndFailureFigure
   EXPECT_EQ(wet_points, 4);
   // Rows: one per (theta, suction) of the wet campaign plus the dry ones (theta 0 and 40, suction 0).
   EXPECT_EQ(sum.rows_size(), 4);
+  // With the dry reference: its fit, and each row's cohesion at the dry friction angle (the dry
+  // rows' own is zero: the least-squares line passes through the mean of its peaks).
+  ASSERT_TRUE(sum.has_dry_friction_deg());
+  EXPECT_GT(sum.dry_friction_deg(), 0.0);
+  for (const auto& row : sum.rows()) {
+    ASSERT_TRUE(row.has_cohesion_at_dry_phi_pa()) << row.ShortDebugString();
+    EXPECT_TRUE(std::isfinite(row.cohesion_at_dry_phi_pa()));
+    EXPECT_GE(row.cohesion_at_dry_phi_stderr_pa(), 0.0);
+  }
+  auto wet_only = run({pendular_path(), "--server", d.address(), "-o", "json", "summary", wet.campaign_id()});
+  v1::CampaignSummary ws;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(wet_only.out, &ws).ok()) << wet_only.out;
+  EXPECT_FALSE(ws.has_dry_friction_deg()) << "no dry jobs, no dry reference";
+  for (const auto& row : ws.rows()) EXPECT_FALSE(row.has_cohesion_at_dry_phi_pa());
   // A merged id that does not exist is NOT_FOUND (exit 1 with the id), not silently ignored.
   auto missing = run({pendular_path(), "--server", d.address(), "summary", wet.campaign_id(), "c-000000000000"});
   EXPECT_NE(missing.exit_code, 0);
