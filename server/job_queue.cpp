@@ -109,7 +109,13 @@ void JobQueue::request_stop() {
   progress_cv_.notify_all();
 }
 
-void JobQueue::notify() { wake_.notify_one(); }
+void JobQueue::notify() {
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    ++wake_generation_;
+  }
+  wake_.notify_all();  // every idle worker looks: a campaign queues many jobs at once
+}
 
 bool JobQueue::cancel_running(const std::string& id) {
   std::lock_guard<std::mutex> g(mu_);
@@ -163,6 +169,7 @@ void JobQueue::worker_loop() {
       std::unique_lock<std::mutex> lock(mu_);
       for (;;) {
         if (stopping_) return;
+        const std::uint64_t generation = wake_generation_;
         lock.unlock();
         job = store_.claim_next_job();
         lock.lock();
@@ -170,9 +177,10 @@ void JobQueue::worker_loop() {
           running_.insert(job->id);
           break;
         }
-        // Nothing queued: sleep until a submit, with a periodic look in case
-        // another process queued work in the same store.
-        wake_.wait_for(lock, std::chrono::seconds(5));
+        // Nothing queued: sleep until a submit or a stop (also one that came while claiming), with a
+        // periodic look in case another process queued work in the same store.
+        wake_.wait_for(lock, std::chrono::seconds(5),
+                       [&] { return stopping_ || wake_generation_ != generation; });
       }
     }
     run_job(*job);

@@ -67,6 +67,9 @@ class JobQueue {
   std::condition_variable wake_;
   std::condition_variable progress_cv_;
   bool stopping_ = false;
+  // Bumped under mu_ by notify(): a worker that found nothing to claim sleeps until it changes (or
+  // stop), so a submit or a stop that lands while it was claiming is never lost.
+  std::uint64_t wake_generation_ = 0;
   std::set<std::string> cancel_;   // running jobs asked to stop
   std::set<std::string> running_;
   std::map<std::string, Live> live_;
