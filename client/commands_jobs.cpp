@@ -488,6 +488,9 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
       action = [&ctx, ids, out, figure, suction, confining] {
         const std::string& id = ids->front();
         const bool campaign = id.rfind("c-", 0) == 0;
+        for (const auto& other : *ids)
+          if ((other.rfind("c-", 0) == 0) != campaign)
+            throw CliError(kUsage, "plot: mix of job and campaign ids (" + id + ", " + other + ")");
         if (!campaign && *figure != "strength")
           throw CliError(kUsage, "plot: --figure is for campaigns; " + id + " is a job (its figure depends on its kind)");
         auto conn = ctx.connection();
@@ -520,7 +523,6 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
           std::vector<std::string> labels;
           std::vector<std::vector<v1::SeriesRow>> all;
           for (const auto& jid : *ids) {
-            if (jid.rfind("c-", 0) == 0) throw CliError(kUsage, "plot: mix of job and campaign ids (" + jid + ")");
             v1::GetJobRequest req;
             req.set_id(jid);
             v1::Job j;

@@ -528,6 +528,10 @@ TEST(Jobs, WetCampaignMergesWithItsDryReferenceAndPlotsCapillaryAndFailureFigure
   auto bad = run({pendular_path(), "--server", d.address(), "plot", wet.campaign_id(), "--figure", "nope", "--out",
                   d.data_dir() + "/x.svg"});
   EXPECT_EQ(bad.exit_code, 2);
+  auto mixed = run({pendular_path(), "--server", d.address(), "plot", wet.campaign_id(), wet.job_ids(0), "--out",
+                    d.data_dir() + "/x.svg"});
+  EXPECT_EQ(mixed.exit_code, 2);
+  EXPECT_NE(mixed.err.find("mix of job and campaign ids"), std::string::npos) << mixed.err;
 }
 
 }  // namespace
