@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <map>
 #include <stdexcept>
@@ -17,13 +16,10 @@ using gnuplot::TempDir;
 
 namespace {
 
-std::string terminal_for(const std::string& out) { return gnuplot::terminal_for(out); }
-void run_gnuplot(const std::string& script, const std::string& dir) { gnuplot::run(script, dir); }
-
 // A suction path (rows carry suction_pa): Fig. 9, S_r against u_c, and Fig. 16, p_cap, p_chi and
 // p_gamma against S_r.
-void plot_swcc(const std::string& job_id, const std::vector<pendular::v1::SeriesRow>& series, const std::string& term,
-               const std::string& out) {
+void plot_swcc(const std::string& job_id, const std::vector<pendular::v1::SeriesRow>& series,
+               const std::string& head) {
   TempDir tmp;
   const std::string data = tmp.path + "/swcc.dat";
   bool sr_positive = true;
@@ -37,8 +33,7 @@ void plot_swcc(const std::string& job_id, const std::vector<pendular::v1::Series
         << r.p_chi_pa() / 1e3 << " " << r.p_gamma_pa() / 1e3 << "\n";
     }
   }
-  std::string s;
-  s += "set terminal " + term + "\nset output " + quote(std::filesystem::absolute(out).string()) + "\n";
+  std::string s = head;
   s += "set multiplot layout 1,2 title " + quote("Suction path at constant p, job " + job_id) + "\n";
   s += "set grid\n";
   s += "set key off\nset logscale x\nset xlabel 'suction u_c (kPa)'\nset ylabel 'degree of saturation S_r (%)'\n";
@@ -50,16 +45,16 @@ void plot_swcc(const std::string& job_id, const std::vector<pendular::v1::Series
        " using 2:4 with linespoints lw 2 pt 5 title 'p_{/Symbol c}', " + quote(data) +
        " using 2:5 with linespoints lw 2 pt 9 title 'p_{/Symbol g}'\n";
   s += "unset multiplot\n";
-  run_gnuplot(s, tmp.path);
+  gnuplot::run(s, tmp.path);
 }
 
 }  // namespace
 
 void plot_job(const std::string& job_id, const std::vector<pendular::v1::SeriesRow>& series, const std::string& out) {
-  const std::string term = terminal_for(out);
+  const std::string head = gnuplot::header(out);  // checks the extension first
   if (series.empty()) throw CliError(kFailure, "job " + job_id + " recorded no time series to plot");
   if (std::any_of(series.begin(), series.end(), [](const auto& r) { return r.suction_pa() > 0; }))
-    return plot_swcc(job_id, series, term, out);
+    return plot_swcc(job_id, series, head);
   TempDir tmp;
   const std::string data = tmp.path + "/series.dat";
   {
@@ -69,8 +64,7 @@ void plot_job(const std::string& job_id, const std::vector<pendular::v1::SeriesR
       d << r.axial_strain() * 100 << " " << r.volumetric_strain() * 100 << " " << r.q_pa() / 1e3 << " "
         << r.p_pa() / 1e3 << "\n";
   }
-  std::string s;
-  s += "set terminal " + term + "\nset output " + quote(std::filesystem::absolute(out).string()) + "\n";
+  std::string s = head;
   s += "set multiplot layout 1,2 title " + quote("Triaxial compression, job " + job_id) + "\n";
   s += "set grid\nset key off\n";
   s += "set xlabel 'axial strain {/Symbol e}_a (%)'\nset ylabel 'deviator q (kPa)'\n";
@@ -78,11 +72,11 @@ void plot_job(const std::string& job_id, const std::vector<pendular::v1::SeriesR
   s += "set ylabel 'volumetric strain {/Symbol e}_v (%, contraction > 0)'\n";
   s += "plot " + quote(data) + " using 1:2 with lines lw 2\n";
   s += "unset multiplot\n";
-  run_gnuplot(s, tmp.path);
+  gnuplot::run(s, tmp.path);
 }
 
 void plot_campaign(const pendular::v1::CampaignSummary& summary, const std::string& out) {
-  const std::string term = terminal_for(out);
+  const std::string head = gnuplot::header(out);
   TempDir tmp;
   // One data block per suction, rows by theta.
   std::map<double, std::vector<const pendular::v1::StrengthRow*>> by_suction;
@@ -103,8 +97,7 @@ void plot_campaign(const pendular::v1::CampaignSummary& summary, const std::stri
   const bool at_dry_phi = summary.has_dry_friction_deg() &&
                           std::any_of(summary.rows().begin(), summary.rows().end(),
                                       [](const auto& r) { return r.suction_pa() > 0 && r.has_cohesion_at_dry_phi_pa(); });
-  std::string s;
-  s += "set terminal " + term + "\nset output " + quote(std::filesystem::absolute(out).string()) + "\n";
+  std::string s = head;
   s += "set multiplot layout 1," + std::string(at_dry_phi ? "3" : "2") + " title " +
        quote("Campaign " + summary.campaign_id() + ": Mohr–Coulomb fit of peaks (total stresses)") + "\n";
   s += "set grid\nset key below\nset xlabel 'contact angle {/Symbol q} (deg)'\n";
@@ -132,7 +125,7 @@ void plot_campaign(const pendular::v1::CampaignSummary& summary, const std::stri
     s += "set ylabel " + quote(yl) + "\n" + plot_column("1:4:5", "yerrorlines lw 2 pt 7", true);
   }
   s += "unset multiplot\n";
-  run_gnuplot(s, tmp.path);
+  gnuplot::run(s, tmp.path);
 }
 
 }  // namespace pendular::client
