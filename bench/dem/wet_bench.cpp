@@ -1,4 +1,5 @@
-// wet_bench [--steps K] [--warmup K] [--repeats R] [--suction PA] [--theta DEG] [--threads T] PACKING...
+// wet_bench [--steps K] [--warmup K] [--repeats R] [--suction PA] [--theta DEG] [--threads T] [--modes M,...]
+//           PACKING...
 // Step cost of the wet kernel against the dry kernel on the same packing and the same law (the
 // paper's: kn = 2Y R1R2/(R1+R2), ks = P kn, Coulomb, local damping 0.2; dt and skin as the peer
 // bench, 3e-8 s and 8.7 um). For each packing a scene bridge table is built once for the fluid
@@ -6,7 +7,7 @@
 // round, a fresh scene per variant — dry, contacts_then_stretched (the default mode),
 // contacts_only, all_admissible — runs the warm-up and K timed steps. Rounds are interleaved
 // (one run of every variant per round) so that load changes on a shared machine hit all alike.
-// Prints best and median M particle-steps/s (wall clock), the median ratio of wet to dry step time
+// --modes keeps only the listed wet modes (the dry reference always runs). Prints best and median M particle-steps/s (wall clock), the median ratio of wet to dry step time
 // (per round, dry of the same round), menisci, contacts and list pairs per particle after the run.
 #include <sys/resource.h>
 
@@ -100,6 +101,7 @@ int main(int argc, char** argv) {
   int repeats = 3, threads = 1;
   double suction_pa = 20e3, theta_deg = 0;
   std::vector<std::string> files;
+  std::string modes = "contacts_then_stretched,contacts_only,all_admissible";
   for (int a = 1; a < argc; ++a) {
     const std::string s = argv[a];
     const bool more = a + 1 < argc;
@@ -115,10 +117,12 @@ int main(int argc, char** argv) {
       suction_pa = std::atof(argv[++a]);
     } else if (s == "--theta" && more) {
       theta_deg = std::atof(argv[++a]);
+    } else if (s == "--modes" && more) {
+      modes = argv[++a];
     } else if (s == "--help" || s == "-h") {
       std::printf(
           "usage: wet_bench [--steps K] [--warmup K] [--repeats R] [--suction PA] [--theta DEG] [--threads T] "
-          "PACKING.xyzr...\n");
+          "[--modes contacts_then_stretched,contacts_only,all_admissible] PACKING.xyzr...\n");
       return 0;
     } else {
       files.push_back(s);
@@ -132,11 +136,22 @@ int main(int argc, char** argv) {
   fluid.enabled = true;
   fluid.suction_pa = suction_pa;
   fluid.contact_angle_deg = theta_deg;
-  const Variant variants[] = {{"dry", false, wet::MeniscusMode::dry},
-                              {"wet contacts_then_stretched", true, wet::MeniscusMode::contacts_then_stretched},
-                              {"wet contacts_only", true, wet::MeniscusMode::contacts_only},
-                              {"wet all_admissible", true, wet::MeniscusMode::all_admissible}};
-  constexpr int kVariants = 4;
+  std::vector<Variant> variants = {{"dry", false, wet::MeniscusMode::dry}};
+  {
+    const Variant wet_variants[] = {
+        {"wet contacts_then_stretched", true, wet::MeniscusMode::contacts_then_stretched},
+        {"wet contacts_only", true, wet::MeniscusMode::contacts_only},
+        {"wet all_admissible", true, wet::MeniscusMode::all_admissible}};
+    const std::string list = "," + modes + ",";
+    for (const Variant& v : wet_variants) {
+      if (list.find(std::string(",") + wet::to_string(v.mode) + ",") != std::string::npos) variants.push_back(v);
+    }
+    if (variants.size() == 1) {
+      std::fprintf(stderr, "error: --modes: give contacts_then_stretched, contacts_only or all_admissible\n");
+      return 2;
+    }
+  }
+  const int kVariants = static_cast<int>(variants.size());
   std::printf("paper's law, dt = 3e-8 s, skin 8.7 um, theta = %g deg, suction = %g Pa, gamma = %g N/m, %d thread(s), "
               "%lld timed steps after %lld warm-up, %d interleaved rounds; load average %.2f at start\n\n",
               theta_deg, suction_pa, fluid.surface_tension_n_per_m, threads, static_cast<long long>(steps),
@@ -151,7 +166,7 @@ int main(int argc, char** argv) {
     const auto tb0 = std::chrono::steady_clock::now();
     const std::shared_ptr<const tables::BridgeTable> table = ex::build_fluid_table(fluid, *lo, *hi, 2);
     const double table_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tb0).count();
-    std::vector<RunResult> res[kVariants];
+    std::vector<std::vector<RunResult>> res(variants.size());
     for (int r = 0; r < repeats; ++r) {
       for (int k = 0; k < kVariants; ++k) res[k].push_back(run_one(pk, variants[k], *table, fluid, warmup, steps, threads));
     }

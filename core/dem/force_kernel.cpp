@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <cstring>
 #include <type_traits>
 
 #include "dem/contact_law.h"
@@ -204,7 +203,7 @@ template <class Law, bool kMeasure, bool kWet>
 //  2. the rows in order: the buffered forces summed on i in registers and scattered to j, as the
 //     scalar kernel does, in the same order. The arithmetic per pair is the scalar kernel's, so
 //     the results are the same bit for bit (test Scene.UnmeasuredStepMatchesMeasuredKernel).
-template <class Law>
+template <class Law, bool kWet>
 [[gnu::always_inline]] inline void pair_pass(const ForceInputs& in, std::uint32_t q0, std::uint32_t q1,
                                              PairBuffer& b) {
   static_assert(sizeof(PairState) == 3 * sizeof(double));
@@ -215,22 +214,26 @@ template <class Law>
     shz[c] = in.shift[c].z;
   }
   std::uint32_t q = q0;
+  b.nslow = 0;
   static const bool avx2 = use_avx2();
-  if (avx2) q += pair_pass_avx2(std::is_same_v<Law, PaperLaw> ? KernelLaw::kPaper : KernelLaw::kPeer, in, q0, q1, b);
-  for (; q + 2 <= q1; q += 2) pair_lanes<Law, D2>(in, shx, shy, shz, q, q - q0, b);
-  for (; q < q1; ++q) pair_lanes<Law, double>(in, shx, shy, shz, q, q - q0, b);
+  if (avx2)
+    q += pair_pass_avx2(std::is_same_v<Law, PaperLaw> ? KernelLaw::kPaper : KernelLaw::kPeer, kWet, in, q0, q1, b);
+  for (; q + 2 <= q1; q += 2) pair_lanes<Law, D2, kWet>(in, shx, shy, shz, q, q - q0, b);
+  for (; q < q1; ++q) pair_lanes<Law, double, kWet>(in, shx, shy, shz, q, q - q0, b);
 }
 
-// Wet, unmeasured: the capillary force of each pair of the block added to its buffered contact
-// force (as the scalar kernel's f + fc; a pair apart: 0 + fc), pairs in row order (so the first
-// out-of-table pair is the scalar kernel's).
-[[gnu::always_inline]] inline void capillary_pass(const ForceInputs& in, std::uint32_t q0, std::uint32_t q1,
-                                                  PairBuffer& b, RowSums& sums) {
+// Wet, unmeasured: the capillary law for the pairs pass 1 left (b.slow: a contact whose bridge is
+// not cached yet, a meniscus apart, or any pair apart in all_admissible), its force added to the
+// buffered one (as the scalar kernel's f + fc; a pair apart: 0 + fc), in row order (so the first
+// out-of-table pair is the scalar kernel's). The common case, a contact with its cached bridge,
+// was done in pass 1; a pair apart without a meniscus has no force.
+[[gnu::always_inline]] inline void capillary_pass(const ForceInputs& in, std::uint32_t q0, PairBuffer& b,
+                                                  RowSums& sums) {
   const wet::CapillaryParams& cap = *in.capillary;
-  const bool lookup_apart = cap.mode == wet::MeniscusMode::all_admissible;
   const bool bridges_apart = cap.mode != wet::MeniscusMode::contacts_only;
   const double *x = in.x, *y = in.y, *z = in.z, *rad = in.radius;
-  for (std::uint32_t q = q0; q < q1; ++q) {
+  for (std::uint32_t n = 0; n < b.nslow; ++n) {
+    const std::uint32_t q = b.slow[n];
     const std::uint32_t pk = in.packed[q];
     const std::uint32_t j = pk & PairList::kIndexMask, i = in.owner[q];
     const V3 sh = in.shift[pk >> PairList::kIndexBits];
@@ -238,28 +241,14 @@ template <class Law>
     const double r2 = norm2(d);
     const double ri = rad[i], rj = rad[j], rs = ri + rj;
     const bool in_contact = !(r2 >= rs * rs);
-    wet::Meniscus& m = in.meniscus[q];
-    BridgeCache& bc = in.bridge[q];
-    const double cf = bc.contact_force_n;
-    const std::uint32_t k = q - q0;
-    // Rare: a contact whose bridge is not cached yet, a meniscus apart (or any pair apart in
-    // all_admissible). Common, without a branch: a contact with its cached bridge, or a pair
-    // apart without one (no force: adding a zero leaves the buffered value as it is).
-    // Bitwise & and | on purpose: no branch on the (unpredictable) contact test.
-    const bool slow = (in_contact & (cf < 0.0)) | ((!in_contact) & (m.present | lookup_apart));
-    if (slow) {
-      V3 fc;
-      if (capillary_force(cap, bridges_apart, i, j, ri, rj, std::sqrt(r2), rs, d, in_contact, m, bc, sums, fc)) {
-        b.fx[k] = b.fx[k] + fc.x;
-        b.fy[k] = b.fy[k] + fc.y;
-        b.fz[k] = b.fz[k] + fc.z;
-      }
-      continue;
+    V3 fc;
+    if (capillary_force(cap, bridges_apart, i, j, ri, rj, std::sqrt(r2), rs, d, in_contact, in.meniscus[q],
+                        in.bridge[q], sums, fc)) {
+      const std::uint32_t k = q - q0;
+      b.fx[k] = b.fx[k] + fc.x;
+      b.fy[k] = b.fy[k] + fc.y;
+      b.fz[k] = b.fz[k] + fc.z;
     }
-    const double s = (cf / std::sqrt(r2)) * static_cast<double>(in_contact);  // capillary_force's fc / d
-    b.fx[k] = b.fx[k] + s * d.x;
-    b.fy[k] = b.fy[k] + s * d.y;
-    b.fz[k] = b.fz[k] + s * d.z;
   }
 }
 
@@ -282,8 +271,8 @@ template <class Law, bool kWet>
       ++i;
       continue;
     }
-    pair_pass<Law>(in, q0, first[iend], b);
-    if constexpr (kWet) capillary_pass(in, q0, first[iend], b, sums);
+    pair_pass<Law, kWet>(in, q0, first[iend], b);
+    if constexpr (kWet) capillary_pass(in, q0, b, sums);
     for (; i < iend; ++i) {
       double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
       for (std::uint32_t q = first[i]; q < first[i + 1]; ++q) {

@@ -33,6 +33,7 @@ struct ForceInputs {
   const wet::CapillaryParams* capillary = nullptr;
   wet::Meniscus* meniscus = nullptr;  // parallel to packed (PairList::meniscus); wet only
   BridgeCache* bridge = nullptr;      // parallel to packed (PairList::bridge); wet only
+  bool lookup_apart = false;          // wet: mode all_admissible (every pair apart is looked up)
   // Dry unmeasured steps: 0 automatic (kBlockedMinPairs), 1 always scalar, 2 always blocked.
   int dry_kernel = 0;
 };
@@ -65,10 +66,12 @@ struct ForeignContribution {
 
 enum class KernelLaw { kPaper, kPeer };
 
-// Per-pair results of one block of the blocked dry kernel (force_kernel.cpp): force on the first
-// particle and n x f_t, zero for a pair apart.
+// Per-pair results of one block of the blocked kernel (force_kernel.cpp): force on the first
+// particle and n x f_t, zero for a pair apart. Wet: the pairs pass 1 left to the capillary pass.
 inline constexpr std::uint32_t kBlock = 256;
 struct PairBuffer {
+  std::uint32_t slow[kBlock];  // pair indices q, ascending
+  std::uint32_t nslow = 0;
   alignas(64) double fx[kBlock];
   alignas(64) double fy[kBlock];
   alignas(64) double fz[kBlock];
@@ -81,8 +84,9 @@ struct PairBuffer {
 inline constexpr std::uint32_t kBlockedMinPairs = 8192;
 
 // Pass 1 over pairs [q0, q0 + 4 floor((q1 - q0) / 4)) in AVX2 lanes (force_kernel_avx2.cpp);
-// returns how many pairs it did (the caller does the rest). Only on a CPU with AVX2.
-std::uint32_t pair_pass_avx2(KernelLaw law, const ForceInputs& in, std::uint32_t q0, std::uint32_t q1,
+// returns how many pairs it did (the caller does the rest). Only on a CPU with AVX2. wet: the
+// capillary part of pass 1 (pair_lanes.inc, in.capillary set).
+std::uint32_t pair_pass_avx2(KernelLaw law, bool wet, const ForceInputs& in, std::uint32_t q0, std::uint32_t q1,
                              PairBuffer& b);
 // Constants of one integration step.
 struct StepConsts {

@@ -1,4 +1,4 @@
-// Pass 1 of the blocked dry kernel in AVX2 lanes (4 pairs). Compiled with -mavx2 (no FMA: the
+// Pass 1 of the blocked kernel in AVX2 lanes (4 pairs). Compiled with -mavx2 (no FMA: the
 // products and sums round as in the portable build, so both paths give the same bits); called
 // only when use_avx2() (force_kernel.cpp).
 #include "dem/integrate.inc"
@@ -7,7 +7,7 @@
 namespace pendular::dem::detail {
 
 namespace {
-template <class Law>
+template <class Law, bool kWet>
 std::uint32_t pass(const ForceInputs& in, std::uint32_t q0, std::uint32_t q1, PairBuffer& b) {
   double shx[27], shy[27], shz[27];
   for (int c = 0; c < 27; ++c) {
@@ -16,14 +16,15 @@ std::uint32_t pass(const ForceInputs& in, std::uint32_t q0, std::uint32_t q1, Pa
     shz[c] = in.shift[c].z;
   }
   std::uint32_t q = q0;
-  for (; q + 4 <= q1; q += 4) pair_lanes<Law, D4>(in, shx, shy, shz, q, q - q0, b);
+  for (; q + 4 <= q1; q += 4) pair_lanes<Law, D4, kWet>(in, shx, shy, shz, q, q - q0, b);
   return q - q0;
 }
 }  // namespace
 
-std::uint32_t pair_pass_avx2(KernelLaw law, const ForceInputs& in, std::uint32_t q0, std::uint32_t q1,
+std::uint32_t pair_pass_avx2(KernelLaw law, bool wet, const ForceInputs& in, std::uint32_t q0, std::uint32_t q1,
                              PairBuffer& b) {
-  return law == KernelLaw::kPaper ? pass<PaperLaw>(in, q0, q1, b) : pass<PeerLaw>(in, q0, q1, b);
+  if (wet) return law == KernelLaw::kPaper ? pass<PaperLaw, true>(in, q0, q1, b) : pass<PeerLaw, true>(in, q0, q1, b);
+  return law == KernelLaw::kPaper ? pass<PaperLaw, false>(in, q0, q1, b) : pass<PeerLaw, false>(in, q0, q1, b);
 }
 
 void integrate_range_avx2(Particles& P, const PairList& pl, const StepConsts& k, std::size_t lo, std::size_t hi,

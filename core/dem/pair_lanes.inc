@@ -31,6 +31,9 @@ template <> struct Lanes<double> {
   static double select(bool m, double a, double b) { return m ? a : b; }
   static double zero() { return 0.0; }
   static double gather(const double* p, const std::uint32_t* idx) { return p[idx[0]]; }
+  static bool mnot(bool m) { return !m; }
+  static bool mask_all(bool b) { return b; }
+  static int bit(bool m, int) { return m ? 1 : 0; }
 };
 template <> struct Lanes<D2> {
   static constexpr int kWidth = 2;
@@ -39,6 +42,9 @@ template <> struct Lanes<D2> {
   static D2 select(M2 m, D2 a, D2 b) { return m ? a : b; }
   static D2 zero() { return D2{0.0, 0.0}; }
   static D2 gather(const double* p, const std::uint32_t* idx) { return D2{p[idx[0]], p[idx[1]]}; }
+  static M2 mnot(M2 m) { return ~m; }
+  static M2 mask_all(bool b) { return M2{} - static_cast<long>(b); }
+  static int bit(M2 m, int l) { return static_cast<int>(m[l] & 1); }
 };
 
 #ifdef __AVX2__
@@ -53,6 +59,9 @@ template <> struct Lanes<D4> {
   static D4 gather(const double* p, const std::uint32_t* idx) {
     return D4{p[idx[0]], p[idx[1]], p[idx[2]], p[idx[3]]};
   }
+  static M4 mnot(M4 m) { return ~m; }
+  static M4 mask_all(bool b) { return M4{} - static_cast<long>(b); }
+  static int bit(M4 m, int l) { return static_cast<int>(m[l] & 1); }
 };
 #endif
 
@@ -74,7 +83,11 @@ template <class T> inline V3T<T> select(typename Lanes<T>::Mask m, V3T<T> a, V3T
 // Pairs [q, q + width) of the block, k = q - q0 their buffer slot. make_geometry,
 // FrictionalLaw::apply and CoulombSlider::update term for term; the contact test and the Coulomb
 // cap are selects (the cap's division runs for every lane; its result is used only when sliding).
-template <class Law, class T>
+// kWet (in.capillary set): a contact whose BridgeCache holds its contact bridge gets the capillary
+// force here too, as the scalar kernel's f + (force_n / dist) d; every pair that needs the full
+// capillary law (a contact not cached yet, a pair apart holding a meniscus, or any pair apart in
+// all_admissible) is appended to b.slow for the capillary pass, without a branch.
+template <class Law, class T, bool kWet = false>
 [[gnu::always_inline]] inline void pair_lanes(const ForceInputs& in, const double* shx, const double* shy,
                                               const double* shz, std::uint32_t q, std::uint32_t k, PairBuffer& b) {
   using L = Lanes<T>;
@@ -156,7 +169,31 @@ template <class Law, class T>
   const V3T<T> t = cross(normal, ft);
   const V3T<T> zero{L::zero(), L::zero(), L::zero()};
   fs = select<T>(contact, fs, zero);
-  const V3T<T> fo = select<T>(contact, f, zero), to = select<T>(contact, t, zero);
+  V3T<T> fo = select<T>(contact, f, zero);
+  const V3T<T> to = select<T>(contact, t, zero);
+  if constexpr (kWet) {
+    // BridgeCache::contact_force_n and Meniscus::present of each lane.
+    T cf;
+    typename L::Mask present;
+    if constexpr (W == 1) {
+      cf = in.bridge[q].contact_force_n;
+      present = in.meniscus[q].present;
+    } else {
+      for (int m = 0; m < W; ++m) {
+        cf[m] = in.bridge[q + m].contact_force_n;
+        present[m] = in.meniscus[q + m].present ? -1 : 0;
+      }
+    }
+    const auto cached = contact & (cf >= 0.0);
+    const T s = L::select(cached, cf / dist, L::zero());
+    fo = fo + s * d;
+    const auto apart = L::mnot(contact);
+    const auto slow = (contact & (cf < 0.0)) | (apart & (present | L::mask_all(in.lookup_apart)));
+    for (int m = 0; m < W; ++m) {
+      b.slow[b.nslow] = q + static_cast<std::uint32_t>(m);
+      b.nslow += static_cast<std::uint32_t>(L::bit(slow, m));
+    }
+  }
   for (int m = 0; m < W; ++m) {
     if constexpr (W == 1) {
       st[3 * q] = fs.x; st[3 * q + 1] = fs.y; st[3 * q + 2] = fs.z;

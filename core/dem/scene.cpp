@@ -127,6 +127,7 @@ void Scene::step(bool measure) {
   in.capillary = capillary();
   in.meniscus = in.capillary != nullptr ? pairs_.meniscus.data() : nullptr;
   in.bridge = in.capillary != nullptr ? pairs_.bridge.data() : nullptr;
+  in.lookup_apart = in.capillary != nullptr && in.capillary->mode == wet::MeniscusMode::all_admissible;
   in.dry_kernel = static_cast<int>(settings_.dry_kernel);
   const detail::KernelLaw law = settings_.law == LawKind::kPaper ? detail::KernelLaw::kPaper : detail::KernelLaw::kPeer;
 
