@@ -83,6 +83,43 @@ void PairList::rebuild(Particles& p, const PeriodicCell& cell, const NeighborSet
     for (std::size_t k = 0; k < n; ++k) members[k] = static_cast<std::uint32_t>(k);
   }
 
+  // Old pairs in the new numbering: row a, packed partner b | code << kIndexBits, and whether the
+  // pair was flipped (its shear force then changes sign). false: the pair is more than one image
+  // apart now (it cannot be listed).
+  std::vector<std::uint32_t> new_index(n);
+  for (std::size_t k = 0; k < n; ++k) new_index[s.sort_particles ? order[k] : k] = static_cast<std::uint32_t>(k);
+  const auto renumber = [&](const Pair& op, std::uint32_t& a, std::uint32_t& want, bool& flipped) {
+    const auto sh = image_shift(op.image);
+    int sv[3];
+    for (int d = 0; d < 3; ++d) sv[d] = sh[d] + wrap[op.j][d] - wrap[op.i][d];
+    a = new_index[op.i];
+    std::uint32_t b = new_index[op.j];
+    const bool positive = sv[0] > 0 || (sv[0] == 0 && (sv[1] > 0 || (sv[1] == 0 && sv[2] > 0)));
+    flipped = a > b || (a == b && !positive);
+    if (flipped) {
+      std::swap(a, b);
+      for (int& v : sv) v = -v;
+    }
+    if (std::abs(sv[0]) > 1 || std::abs(sv[1]) > 1 || std::abs(sv[2]) > 1) return false;
+    const std::uint32_t code = static_cast<std::uint32_t>((sv[0] + 1) * 9 + (sv[1] + 1) * 3 + (sv[2] + 1));
+    want = b | (code << kIndexBits);
+    return true;
+  };
+  // range_for_menisci_only: the pairs holding a meniscus, as sorted keys a << 32 | packed.
+  std::vector<std::uint64_t> meniscus_keys;
+  const bool menisci_only = s.range_for_menisci_only && s.range_factor > 0.0;
+  if (menisci_only && had_menisci) {
+    for (std::size_t q = 0; q < old_pairs.size(); ++q) {
+      std::uint32_t a, want;
+      bool flipped;
+      if (old_meniscus[q].present && renumber(old_pairs[q], a, want, flipped))
+        meniscus_keys.push_back((static_cast<std::uint64_t>(a) << 32) | want);
+    }
+    std::sort(meniscus_keys.begin(), meniscus_keys.end());
+  }
+  NeighborSettings near = s;  // the cutoff of a pair without a meniscus
+  if (menisci_only) near.range_factor = 0.0;
+
   // 5. Pairs: each particle scans the 27 neighbour bins; (bin, shift) combinations are distinct
   // even when a direction has fewer than 3 bins, so no image is visited twice.
   const int nt = std::max(1, threads);
@@ -123,8 +160,15 @@ void PairList::rebuild(Particles& p, const PeriodicCell& cell, const NeighborSet
               if (j < i) continue;
               if (j == i && (zero_shift || !positive_shift)) continue;
               const double dx = p.x[j] + sv[0] - xi, dy = p.y[j] + sv[1] - yi, dz = p.z[j] + sv[2] - zi;
-              const double c = list_cutoff(ri, p.radius[j], s);
-              if (dx * dx + dy * dy + dz * dz < c * c) out.push_back({static_cast<std::uint32_t>(i), j, code});
+              const double r2 = dx * dx + dy * dy + dz * dz;
+              const double c = list_cutoff(ri, p.radius[j], near);
+              bool take = r2 < c * c;
+              if (!take && menisci_only && !meniscus_keys.empty()) {
+                const double ce = list_cutoff(ri, p.radius[j], s);
+                take = r2 < ce * ce && std::binary_search(meniscus_keys.begin(), meniscus_keys.end(),
+                                                          (static_cast<std::uint64_t>(i) << 32) | j | (code << kIndexBits));
+              }
+              if (take) out.push_back({static_cast<std::uint32_t>(i), j, code});
             }
           }
         }
@@ -165,26 +209,14 @@ void PairList::rebuild(Particles& p, const PeriodicCell& cell, const NeighborSet
     bridge.clear();
   }
   const bool carry_menisci = s.menisci && had_menisci;
-  std::vector<std::uint32_t> new_index(n);
-  for (std::size_t k = 0; k < n; ++k) new_index[s.sort_particles ? order[k] : k] = static_cast<std::uint32_t>(k);
   const std::size_t nold = old_pairs.size();
 #pragma omp parallel for num_threads(nt) schedule(static)
   for (std::size_t q = 0; q < nold; ++q) {
-    const Pair& op = old_pairs[q];
-    const auto sh = image_shift(op.image);
-    int sv[3];
-    for (int d = 0; d < 3; ++d) sv[d] = sh[d] + wrap[op.j][d] - wrap[op.i][d];
-    std::uint32_t a = new_index[op.i], b = new_index[op.j];
+    std::uint32_t a, want;
+    bool flipped;
+    if (!renumber(old_pairs[q], a, want, flipped)) continue;  // far apart now
     PairState st = old_state[q];
-    const bool positive = sv[0] > 0 || (sv[0] == 0 && (sv[1] > 0 || (sv[1] == 0 && sv[2] > 0)));
-    if (a > b || (a == b && !positive)) {
-      std::swap(a, b);
-      for (int& v : sv) v = -v;
-      st.shear_force_n = -1.0 * st.shear_force_n;
-    }
-    if (std::abs(sv[0]) > 1 || std::abs(sv[1]) > 1 || std::abs(sv[2]) > 1) continue;  // far apart now
-    const std::uint32_t code = static_cast<std::uint32_t>((sv[0] + 1) * 9 + (sv[1] + 1) * 3 + (sv[2] + 1));
-    const std::uint32_t want = b | (code << kIndexBits);
+    if (flipped) st.shear_force_n = -1.0 * st.shear_force_n;
     for (std::uint32_t r = first[a]; r < first[a + 1]; ++r) {
       if (packed[r] == want) {
         state[r] = st;

@@ -33,6 +33,11 @@ struct NeighborSettings {
   bool sort_particles = true;  // reorder particles in bin order at each rebuild (cache locality)
   // Keep PairList::meniscus (set by a wet scene): a per-pair wet::Meniscus carried across rebuilds.
   bool menisci = false;
+  // List a pair beyond contact + skin only if it holds a meniscus at the rebuild (the
+  // contacts_then_stretched mode, where a pair apart without one cannot form one before the next
+  // rebuild: it would have to touch first, and the skin keeps every pair that can touch listed).
+  // false: every pair within the cutoff (all_admissible forms menisci at a distance).
+  bool range_for_menisci_only = false;
 };
 
 class PairList {
@@ -56,7 +61,8 @@ class PairList {
   // Throws std::runtime_error if the cell is thinner than one list cutoff.
   void rebuild(Particles& p, const PeriodicCell& cell, const NeighborSettings& s, int threads);
 
-  // The pair cutoff used at build: r1 + r2 + range + skin.
+  // The pair cutoff used at build: r1 + r2 + range + skin (with range_for_menisci_only, for a pair
+  // holding a meniscus; other pairs: r1 + r2 + skin).
   static double list_cutoff(double r1, double r2, const NeighborSettings& s) {
     return r1 + r2 + s.range_factor * (r1 > r2 ? r1 : r2) + s.skin_m;
   }

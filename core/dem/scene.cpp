@@ -36,6 +36,7 @@ void Scene::apply_capillary(std::optional<wet::CapillaryParams> params) {
     capillary_.reset();
     settings_.capillary = params;
     settings_.neighbor.menisci = false;
+    settings_.neighbor.range_for_menisci_only = false;
     return;
   }
 #if PENDULAR_DEM_WET
@@ -48,6 +49,9 @@ void Scene::apply_capillary(std::optional<wet::CapillaryParams> params) {
   capillary_ = params;
   settings_.capillary = params;
   settings_.neighbor.menisci = true;
+  // Only all_admissible forms menisci at a distance: the history modes list pairs beyond contact
+  // plus skin only while they hold one (fewer pairs; the same forces, tested).
+  settings_.neighbor.range_for_menisci_only = params->mode != wet::MeniscusMode::all_admissible;
 #else
   throw std::invalid_argument("scene capillary parameters: this build has no core/wet (PENDULAR_CORE_PARTS)");
 #endif

@@ -2,6 +2,8 @@
 // known bit for bit: a scene that forgets them before every step follows the same trajectory.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <iostream>
 #include <optional>
 
 #include "dem/loose_cloud.h"
@@ -30,7 +32,7 @@ const tables::BridgeTable& table() {
   return t;
 }
 
-Scene cloud(wet::MeniscusMode mode, int threads) {
+Scene cloud(wet::MeniscusMode mode, int threads, double skin_m = 0.0) {
   CloudSpec spec;
   spec.particles = 300;
   spec.solid_fraction = 0.35;
@@ -38,6 +40,7 @@ Scene cloud(wet::MeniscusMode mode, int threads) {
   Packing pk = make_loose_cloud(spec, ParticleSizeDistribution::paper_default());
   SceneSettings set;
   set.threads = threads;
+  set.neighbor.skin_m = skin_m;
   set.capillary = wet::CapillaryParams{20e3, 0.073, 20, mode, &table()};
   Scene s(std::move(pk.particles), pk.cell, set);
   s.cell().set_velocity_gradient(-500.0 * Eigen::Matrix3d::Identity());
@@ -98,6 +101,43 @@ TEST(WetKernel, BlockedKernelMatchesScalarTwoThreads) {
 TEST(WetKernel, BlockedKernelMatchesScalarOtherModes) {
   expect_blocked_matches_scalar(wet::MeniscusMode::contacts_only, 1);
   expect_blocked_matches_scalar(wet::MeniscusMode::all_admissible, 1);
+}
+
+// The default mode lists a pair beyond contact + skin only while it holds a meniscus
+// (NeighborSettings::range_for_menisci_only): the same trajectory, bit for bit, as a list of
+// every pair within the capillary range, through compaction and then an expansion that stretches
+// and breaks menisci across rebuilds. The skin is 0.1 um, below the gaps the stretched menisci reach
+// (with the default skin, 0.4 Rmin, they never leave it here and the test could not fail).
+TEST(WetKernel, ListingOnlyMenisciBeyondContactLeavesTheTrajectoryUnchanged) {
+  Scene a = cloud(wet::MeniscusMode::contacts_then_stretched, 1, 1e-7);
+  Scene b = cloud(wet::MeniscusMode::contacts_then_stretched, 1, 1e-7);
+  ASSERT_TRUE(a.settings().neighbor.range_for_menisci_only);
+  b.settings().neighbor.range_for_menisci_only = false;
+  b.rebuild_neighbors();
+  std::int64_t most_stretched = 0;
+  std::size_t fewer_pairs = 0;
+  for (int k = 0; k < 3000; ++k) {
+    if (k == 1500) {  // expand: contacts open, their menisci stretch and break
+      a.cell().set_velocity_gradient(1500.0 * Eigen::Matrix3d::Identity());
+      b.cell().set_velocity_gradient(1500.0 * Eigen::Matrix3d::Identity());
+    }
+    const bool measure = k % 50 == 49;
+    a.step(measure);
+    b.step(measure);
+    if (measure) {
+      ASSERT_EQ(a.last_measure().menisci, b.last_measure().menisci) << "step " << k;
+      ASSERT_EQ(a.last_measure().contacts, b.last_measure().contacts) << "step " << k;
+      most_stretched = std::max(most_stretched, a.last_measure().menisci - a.last_measure().contacts);
+      if (a.pair_list().pairs.size() < b.pair_list().pairs.size()) ++fewer_pairs;
+    }
+  }
+  std::cout << "stretched " << most_stretched << " fewer " << fewer_pairs << " rebuilds " << a.pair_list().rebuild_count << "\n";
+  EXPECT_GT(most_stretched, 5);    // menisci apart existed
+  EXPECT_GT(fewer_pairs, 10u);     // and the shorter list was shorter
+  EXPECT_GT(a.pair_list().rebuild_count, 5) << most_stretched << " " << fewer_pairs;
+  EXPECT_EQ(a.particles().x, b.particles().x);
+  EXPECT_EQ(a.particles().vy, b.particles().vy);
+  EXPECT_EQ(a.particles().wz, b.particles().wz);
 }
 
 TEST(WetKernel, LookupCachesLeaveTheDefaultModeBitwiseUnchanged) {
