@@ -68,7 +68,7 @@ struct SpecFlags {
   std::optional<std::uint64_t> seed;
   std::optional<std::string> pressure, confining, suction;
   std::optional<double> max_strain, inertial_number, theta, friction, compaction_friction, record_interval;
-  std::optional<std::string> menisci;
+  std::optional<std::string> menisci, wetting;
   std::string key;
   int priority = 0;
 
@@ -87,6 +87,9 @@ struct SpecFlags {
       c->add_option("--inertial-number", inertial_number, "Target inertial number, sets the loading rate (default 1e-3)");
       c->add_option("--record-interval", record_interval, "Axial strain between records (default 0.001)");
       c->add_option("--suction", suction, "Suction u_c with unit, e.g. 20kPa");
+      c->add_option("--wetting", wetting,
+                    "Wet tests: during_compaction (default: compacted wet) or before_loading (compacted dry as the "
+                    "dry test of the same seed, then wetted at σ3)");
     }
     if (isotropic) c->add_option("--pressure", pressure, "Mean stress p with unit, e.g. 10kPa (default 10kPa)");
     c->add_option("--key", key, "Idempotency key: a resubmit with the same key returns the same job");
@@ -118,6 +121,7 @@ struct SpecFlags {
     if (confining) t->set_confining_pa(units::parse_pressure_pa(*confining, "--confining"));
     if (max_strain) t->set_max_axial_strain(*max_strain);
     if (inertial_number) t->set_inertial_number(*inertial_number);
+    if (wetting) t->set_wetting(*wetting);
     if (record_interval) s.mutable_outputs()->set_record_strain_interval(*record_interval);
   }
 };

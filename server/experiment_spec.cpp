@@ -54,6 +54,7 @@ v1::ExperimentSpec with_defaults(v1::ExperimentSpec s) {
       if (t->confining_pa() == 0) t->set_confining_pa(20e3);
       if (t->max_axial_strain() == 0) t->set_max_axial_strain(0.2);
       if (t->inertial_number() == 0) t->set_inertial_number(1e-3);
+      if (t->wetting().empty()) t->set_wetting("during_compaction");
       break;
     }
     case v1::ExperimentSpec::kSwcc:
@@ -130,6 +131,9 @@ std::optional<SpecError> validate(const v1::ExperimentSpec& s, const ExperimentL
       if (auto e = range("triaxial.confining_pa", t.confining_pa(), 100, 1e7, false, "Pa")) return e;
       if (auto e = range("triaxial.max_axial_strain", t.max_axial_strain(), 0, 0.5, true)) return e;
       if (auto e = range("triaxial.inertial_number", t.inertial_number(), 1e-6, 1e-1)) return e;
+      if (!experiments::parse_wetting(t.wetting()))
+        return SpecError{false, "triaxial.wetting",
+                         "triaxial.wetting must be during_compaction or before_loading, got '" + t.wetting() + "'"};
       if (auto e = range("outputs.record_strain_interval", s.outputs().record_strain_interval(), 1e-5, 0.1, true))
         return e;
       const double rows = t.max_axial_strain() / s.outputs().record_strain_interval();
@@ -208,6 +212,8 @@ experiments::TriaxialSpec to_triaxial(const v1::ExperimentSpec& s) {
   out.record_strain_interval = s.outputs().record_strain_interval();
   out.threads = s.threads();
   out.fluid = out.preparation.fluid;
+  out.wetting = experiments::parse_wetting(s.triaxial().wetting()).value_or(experiments::Wetting::during_compaction);
+  if (out.wetting == experiments::Wetting::before_loading) out.preparation.fluid = experiments::FluidSpec{};
   return out;
 }
 

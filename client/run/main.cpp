@@ -137,10 +137,15 @@ int run_isotropic_cmd(const Common& o, const std::string& pressure, const std::s
 }
 
 int run_triaxial_cmd(const Common& o, const std::string& confining, double max_strain, double inertial,
-                     const std::string& out_dir) {
+                     const std::string& wetting, const std::string& out_dir) {
   ex::TriaxialSpec spec;
   spec.confining_pa = ex::parse_pressure_pa(confining, "--confining", 100.0, 10e6);
   spec.preparation = isotropic_spec(o, spec.confining_pa);
+  spec.wetting = ex::parse_wetting(wetting).value_or(ex::Wetting::during_compaction);  // checked by CLI11
+  if (spec.preparation.fluid.enabled && spec.wetting == ex::Wetting::before_loading) {
+    spec.fluid = spec.preparation.fluid;  // dry preparation, menisci just before loading
+    spec.preparation.fluid = ex::FluidSpec{};
+  }
   spec.max_axial_strain = max_strain;
   spec.inertial_number = inertial;
   spec.threads = o.threads;
@@ -277,13 +282,18 @@ int main(int argc, char** argv) {
       "Exit codes: 0 done, 1 did not converge/complete or runtime error, 2 bad input.");
 
   Common tri_o;
-  std::string confining = "20kPa", out_dir;
+  std::string confining = "20kPa", out_dir, wetting = "during_compaction";
   double max_strain = 0.2, inertial = 1e-3;
   CLI::App* tri = app.add_subcommand("triaxial", "prepare at sigma3 then drained triaxial compression");
   add_common(tri, tri_o);
   tri->add_option("--confining", confining, "sigma3 with unit, e.g. 20kPa (100 Pa to 10 MPa)");
   tri->add_option("--max-strain", max_strain, "final axial strain")->check(CLI::Range(0.001, 0.5));
   tri->add_option("--inertial-number", inertial, "sets the axial strain rate")->check(CLI::Range(1e-6, 0.1));
+  tri->add_option("--wetting", wetting,
+                  "wet: when menisci form: during_compaction (the sample is compacted wet) or before_loading "
+                  "(compacted dry as the dry test of this seed, then wetted and re-balanced at sigma3)")
+      ->check(CLI::IsMember({"during_compaction", "before_loading"}))
+      ->capture_default_str();
   tri->add_option("--out", out_dir, "directory for triaxial.csv");
 
   Common iso_o;
@@ -345,7 +355,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (*tri) return run_triaxial_cmd(tri_o, confining, max_strain, inertial, out_dir);
+    if (*tri) return run_triaxial_cmd(tri_o, confining, max_strain, inertial, wetting, out_dir);
     if (*iso) return run_isotropic_cmd(iso_o, pressure, save);
     if (*swcc) return run_swcc_cmd(swcc_o, swcc_pressure, suctions, swcc_out, swcc_table);
     bs.sort_particles = !no_sort;

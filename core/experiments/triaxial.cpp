@@ -18,6 +18,16 @@ double phi_deg(double s1, double s3) {
 }
 }  // namespace
 
+const char* to_string(Wetting w) noexcept {
+  return w == Wetting::before_loading ? "before_loading" : "during_compaction";
+}
+
+std::optional<Wetting> parse_wetting(std::string_view text) noexcept {
+  if (text == "during_compaction") return Wetting::during_compaction;
+  if (text == "before_loading") return Wetting::before_loading;
+  return std::nullopt;
+}
+
 void validate(const TriaxialSpec& spec) {
   const auto require = [](bool ok, const char* what) {
     if (!ok) throw std::invalid_argument(what);
@@ -39,6 +49,8 @@ void validate(const TriaxialSpec& spec) {
     require(!b.enabled || (a.suction_pa == b.suction_pa && a.contact_angle_deg == b.contact_angle_deg &&
                            a.surface_tension_n_per_m == b.surface_tension_n_per_m && a.menisci == b.menisci),
             "fluid and preparation.fluid are both enabled and differ");
+    require(spec.wetting == Wetting::during_compaction || !b.enabled,
+            "wetting before_loading needs a dry preparation (preparation.fluid disabled)");
     prep.fluid = spec.fluid;
   }
   validate(prep);
@@ -187,7 +199,9 @@ TriaxialResult run_triaxial(const TriaxialSpec& spec, Observer& observer) {
   IsotropicSpec prep = spec.preparation;
   prep.pressure_pa = spec.confining_pa;
   prep.threads = spec.threads;
-  if (spec.fluid.enabled) prep.fluid = spec.fluid;  // the wet law for the whole protocol
+  const bool wet_before_loading = spec.fluid.enabled && spec.wetting == Wetting::before_loading;
+  // during_compaction: the wet law for the whole protocol; before_loading: dry until loading.
+  if (spec.fluid.enabled && !wet_before_loading) prep.fluid = spec.fluid;
   IsotropicResult pr = run_isotropic(prep, observer);
   TriaxialResult res;
   if (pr.cancelled) {
@@ -207,6 +221,24 @@ TriaxialResult run_triaxial(const TriaxialSpec& spec, Observer& observer) {
                                         prep.unbalanced_threshold, prep.max_steps, prep.check_interval,
                                         "stabilisation", observer);
     stab = h.steps;
+    if (h.cancelled) {
+      res.cancelled = true;
+      res.preparation = std::move(pr);
+      return res;
+    }
+  }
+  if (wet_before_loading) {
+    // Menisci form at the contacts of the prepared (dry) sample; the capillary attraction then
+    // contracts it until the total stress is back at sigma3.
+    const auto [lo, hi] = std::minmax_element(scene.particles().radius.begin(), scene.particles().radius.end());
+    pr.bridge_table = build_fluid_table(spec.fluid, *lo, *hi, spec.threads);
+    scene.set_capillary(capillary_params(spec.fluid, *pr.bridge_table));
+    const double d50 = median_diameter_m(prep.sample);
+    const double max_rate = prep.max_inertial_number / (d50 * std::sqrt(prep.material.density_kg_m3 / prep.pressure_pa));
+    const HoldResult h = hold_isotropic(scene, spec.confining_pa, max_rate, prep.stress_tolerance,
+                                        prep.unbalanced_threshold, prep.max_steps, prep.check_interval, "wetting",
+                                        observer);
+    stab += h.steps;
     if (h.cancelled) {
       res.cancelled = true;
       res.preparation = std::move(pr);

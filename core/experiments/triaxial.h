@@ -3,18 +3,34 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include "experiments/isotropic.h"
 
 namespace pendular::experiments {
 
+// When a wet test's menisci form.
+enum class Wetting {
+  during_compaction,  // the sample is compacted wet (the capillary law from the loose cloud on)
+  // compacted and stabilised dry, exactly as the dry test of the same seed, then menisci form at
+  // its contacts and the servo re-balances the total stress to sigma3 before loading: wet and dry
+  // tests of one seed then share their fabric, and their difference is the liquid's alone
+  before_loading,
+};
+// "during_compaction" / "before_loading"; parse: nullopt for any other text.
+const char* to_string(Wetting w) noexcept;
+std::optional<Wetting> parse_wetting(std::string_view text) noexcept;
+
 struct TriaxialSpec {
   // Sample preparation; its pressure_pa is overridden by confining_pa (compaction to sigma3).
   IsotropicSpec preparation;
-  // Wet test if enabled: run_triaxial uses it for the whole protocol (preparation included;
-  // preparation.fluid must then be disabled or equal). load_triaxial uses the scene's own law.
+  // Wet test if enabled: run_triaxial uses it for the whole protocol (preparation included, with
+  // Wetting::during_compaction; preparation.fluid must then be disabled or equal).
+  // load_triaxial uses the scene's own law.
   FluidSpec fluid;
+  Wetting wetting = Wetting::during_compaction;
   double confining_pa = 20e3;        // sigma3
   double max_axial_strain = 0.20;    // engineering, compression positive
   double inertial_number = 1e-3;     // I = rate d50 sqrt(rho / sigma3) picks the axial rate

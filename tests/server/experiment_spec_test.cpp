@@ -33,7 +33,30 @@ TEST(ExperimentSpec, DefaultsFollowTheIssueAndTable1) {
   EXPECT_DOUBLE_EQ(s.triaxial().max_axial_strain(), 0.2);
   EXPECT_DOUBLE_EQ(s.triaxial().inertial_number(), 1e-3);
   EXPECT_EQ(s.fluid().menisci(), "dry");
+  EXPECT_EQ(s.triaxial().wetting(), "during_compaction");
   EXPECT_FALSE(validate(s, ExperimentLimits{}).has_value());
+}
+
+TEST(ExperimentSpec, WettingBeforeLoadingGivesADryPreparation) {
+  auto in = triaxial();
+  in.mutable_fluid()->set_menisci("contacts_then_stretched");
+  in.mutable_fluid()->set_suction_pa(20e3);
+  auto s = with_defaults(in);
+  auto t = pendular::server::to_triaxial(s);
+  EXPECT_EQ(t.wetting, pendular::experiments::Wetting::during_compaction);
+  EXPECT_TRUE(t.preparation.fluid.enabled);
+  s.mutable_triaxial()->set_wetting("before_loading");
+  ASSERT_FALSE(validate(s, ExperimentLimits{}).has_value());
+  t = pendular::server::to_triaxial(s);
+  EXPECT_EQ(t.wetting, pendular::experiments::Wetting::before_loading);
+  EXPECT_TRUE(t.fluid.enabled);
+  EXPECT_FALSE(t.preparation.fluid.enabled);
+  EXPECT_NO_THROW(pendular::experiments::validate(t));
+  s.mutable_triaxial()->set_wetting("later");
+  const auto e = validate(s, ExperimentLimits{});
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->field, "triaxial.wetting");
+  EXPECT_NE(e->message.find("before_loading"), std::string::npos) << e->message;
 }
 
 TEST(ExperimentSpec, ExplicitZeroFrictionAndDampingAreKept) {

@@ -113,6 +113,48 @@ TEST(WetExperiments, TriaxialRecordsContactAndCapillaryStresses) {
   EXPECT_GT(r.summary.p_cont_at_peak_pa, 0.0);
 }
 
+// Wetting::before_loading: the preparation is the dry test's own (same seed: the same compacted
+// and stabilised sample, bit for bit), then menisci form at its contacts and the servo brings the
+// total stress back to sigma3 before loading: the capillary pull contracts the sample a little.
+TEST(WetExperiments, WettingBeforeLoadingSharesTheDrySample) {
+  TriaxialSpec dry;
+  dry.preparation.sample.particles = 300;
+  dry.preparation.sample.seed = 7;
+  dry.preparation.compaction_friction_deg = 0;
+  dry.confining_pa = 10e3;
+  dry.max_axial_strain = 0.005;
+  TriaxialSpec wet = dry;
+  wet.fluid = water_20kpa();
+  wet.wetting = Wetting::before_loading;
+  NullObserver obs;
+  const TriaxialResult d = run_triaxial(dry, obs), w = run_triaxial(wet, obs);
+  ASSERT_TRUE(d.completed);
+  ASSERT_TRUE(w.completed);
+  EXPECT_EQ(w.preparation.steps, d.preparation.steps);
+  EXPECT_EQ(w.preparation.porosity, d.preparation.porosity);  // the same compacted sample
+  EXPECT_FALSE(w.preparation.wet.wet);                        // compacted dry
+  EXPECT_GT(w.stabilisation_steps, d.stabilisation_steps);    // plus the wetting hold
+  ASSERT_TRUE(w.wet_initial.wet);
+  EXPECT_GT(w.wet_initial.menisci, 0u);
+  EXPECT_GT(w.wet_initial.saturation, 0.0);
+  EXPECT_LT(w.wet_initial.p_cap_pa, 0.0);
+  EXPECT_LT(w.porosity_initial, d.porosity_initial);          // the liquid's pull contracts it
+  EXPECT_GT(w.porosity_initial, d.porosity_initial - 0.01);   // a little
+  for (const TriaxialRecord& rec : w.records) EXPECT_GT(rec.menisci, 0u);
+  // The compaction-wet default differs from the dry sample.
+  wet.wetting = Wetting::during_compaction;
+  const TriaxialResult c = run_triaxial(wet, obs);
+  EXPECT_TRUE(c.preparation.wet.wet);
+  EXPECT_NE(c.preparation.porosity, d.preparation.porosity);
+}
+
+TEST(WetExperiments, WettingNamesRoundTrip) {
+  for (Wetting w : {Wetting::during_compaction, Wetting::before_loading})
+    EXPECT_EQ(parse_wetting(to_string(w)), w);
+  EXPECT_FALSE(parse_wetting("after"));
+  EXPECT_FALSE(parse_wetting(""));
+}
+
 TEST(WetExperiments, EnabledFluidIsValidated) {
   FluidSpec f = water_20kpa();
   EXPECT_NO_THROW(validate(f));
@@ -126,6 +168,10 @@ TEST(WetExperiments, EnabledFluidIsValidated) {
   EXPECT_NO_THROW(validate(t));
   t.preparation.fluid = water_20kpa();
   t.preparation.fluid.suction_pa = 10e3;
+  EXPECT_THROW(validate(t), std::invalid_argument);
+  t.preparation.fluid = water_20kpa();  // equal: fine when compacted wet
+  EXPECT_NO_THROW(validate(t));
+  t.wetting = Wetting::before_loading;  // but before_loading needs a dry preparation
   EXPECT_THROW(validate(t), std::invalid_argument);
 }
 
