@@ -88,8 +88,8 @@ struct SpecFlags {
       c->add_option("--record-interval", record_interval, "Axial strain between records (default 0.001)");
       c->add_option("--suction", suction, "Suction u_c with unit, e.g. 20kPa");
       c->add_option("--wetting", wetting,
-                    "Wet tests: during_compaction (default: compacted wet) or before_loading (compacted dry as the "
-                    "dry test of the same seed, then wetted at σ3)");
+                    "Wet tests: before_loading (default: compacted dry as the dry test of the same seed, then "
+                    "wetted at σ3) or during_compaction (compacted wet)");
     }
     if (isotropic) c->add_option("--pressure", pressure, "Mean stress p with unit, e.g. 10kPa (default 10kPa)");
     c->add_option("--key", key, "Idempotency key: a resubmit with the same key returns the same job");

@@ -54,7 +54,7 @@ v1::ExperimentSpec with_defaults(v1::ExperimentSpec s) {
       if (t->confining_pa() == 0) t->set_confining_pa(20e3);
       if (t->max_axial_strain() == 0) t->set_max_axial_strain(0.2);
       if (t->inertial_number() == 0) t->set_inertial_number(1e-3);
-      if (t->wetting().empty()) t->set_wetting("during_compaction");
+      if (t->wetting().empty()) t->set_wetting("before_loading");
       break;
     }
     case v1::ExperimentSpec::kSwcc:
@@ -212,7 +212,7 @@ experiments::TriaxialSpec to_triaxial(const v1::ExperimentSpec& s) {
   out.record_strain_interval = s.outputs().record_strain_interval();
   out.threads = s.threads();
   out.fluid = out.preparation.fluid;
-  out.wetting = experiments::parse_wetting(s.triaxial().wetting()).value_or(experiments::Wetting::during_compaction);
+  out.wetting = experiments::parse_wetting(s.triaxial().wetting()).value_or(experiments::Wetting::before_loading);
   if (out.wetting == experiments::Wetting::before_loading) out.preparation.fluid = experiments::FluidSpec{};
   return out;
 }

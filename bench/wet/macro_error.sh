@@ -8,19 +8,22 @@
 # differences are the knob's effect plus the run-to-run divergence of a chaotic granular system,
 # which the finest pair of each block bounds.
 #
-# Usage: bench/wet/macro_error.sh [-b BUILD_DIR] [-n PARTICLES] [-e MAX_STRAIN] [-j JOBS]
+# The sample is compacted wet (--wetting during_compaction: the protocol docs/wet.md's table was
+# measured with; -w before_loading for the default protocol).
+#
+# Usage: bench/wet/macro_error.sh [-b BUILD_DIR] [-n PARTICLES] [-e MAX_STRAIN] [-j JOBS] [-w WETTING]
 # Needs a Release build (./deploy/build.sh). Prints one table row per run and a JSON line each.
 set -euo pipefail
-build=build; n=2000; strain=0.05; jobs=1
-while getopts "b:n:e:j:" o; do
-  case $o in b) build=$OPTARG ;; n) n=$OPTARG ;; e) strain=$OPTARG ;; j) jobs=$OPTARG ;;
-    *) echo "usage: $0 [-b BUILD_DIR] [-n PARTICLES] [-e MAX_STRAIN] [-j JOBS]" >&2; exit 2 ;; esac
+build=build; n=2000; strain=0.05; jobs=1; wetting=during_compaction
+while getopts "b:n:e:j:w:" o; do
+  case $o in b) build=$OPTARG ;; n) n=$OPTARG ;; e) strain=$OPTARG ;; j) jobs=$OPTARG ;; w) wetting=$OPTARG ;;
+    *) echo "usage: $0 [-b BUILD_DIR] [-n PARTICLES] [-e MAX_STRAIN] [-j JOBS] [-w WETTING]" >&2; exit 2 ;; esac
 done
 run=$build/bin/pendular-run
 [[ -x $run ]] || { echo "macro_error: $run not found: build first (./deploy/build.sh)" >&2; exit 2; }
 out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
 base=(triaxial --particles "$n" --confining 20kPa --max-strain "$strain" --seed 1 --compaction-friction 0
-      --suction 20kPa --theta 20 --menisci contacts_then_stretched)
+      --suction 20kPa --theta 20 --menisci contacts_then_stretched --wetting "$wetting")
 # name | flags
 cases=(
   "table 1e-2|--table-accuracy 1e-2" "table 1e-3|--table-accuracy 1e-3" "table 1e-4 (default)|--table-accuracy 1e-4"

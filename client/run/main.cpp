@@ -141,7 +141,7 @@ int run_triaxial_cmd(const Common& o, const std::string& confining, double max_s
   ex::TriaxialSpec spec;
   spec.confining_pa = ex::parse_pressure_pa(confining, "--confining", 100.0, 10e6);
   spec.preparation = isotropic_spec(o, spec.confining_pa);
-  spec.wetting = ex::parse_wetting(wetting).value_or(ex::Wetting::during_compaction);  // checked by CLI11
+  spec.wetting = ex::parse_wetting(wetting).value_or(ex::Wetting::before_loading);  // checked by CLI11
   if (spec.preparation.fluid.enabled && spec.wetting == ex::Wetting::before_loading) {
     spec.fluid = spec.preparation.fluid;  // dry preparation, menisci just before loading
     spec.preparation.fluid = ex::FluidSpec{};
@@ -282,7 +282,7 @@ int main(int argc, char** argv) {
       "Exit codes: 0 done, 1 did not converge/complete or runtime error, 2 bad input.");
 
   Common tri_o;
-  std::string confining = "20kPa", out_dir, wetting = "during_compaction";
+  std::string confining = "20kPa", out_dir, wetting = "before_loading";
   double max_strain = 0.2, inertial = 1e-3;
   CLI::App* tri = app.add_subcommand("triaxial", "prepare at sigma3 then drained triaxial compression");
   add_common(tri, tri_o);
@@ -290,8 +290,8 @@ int main(int argc, char** argv) {
   tri->add_option("--max-strain", max_strain, "final axial strain")->check(CLI::Range(0.001, 0.5));
   tri->add_option("--inertial-number", inertial, "sets the axial strain rate")->check(CLI::Range(1e-6, 0.1));
   tri->add_option("--wetting", wetting,
-                  "wet: when menisci form: during_compaction (the sample is compacted wet) or before_loading "
-                  "(compacted dry as the dry test of this seed, then wetted and re-balanced at sigma3)")
+                  "wet: when menisci form: before_loading (compacted dry as the dry test of this seed, then "
+                  "wetted and re-balanced at sigma3) or during_compaction (the sample is compacted wet)")
       ->check(CLI::IsMember({"during_compaction", "before_loading"}))
       ->capture_default_str();
   tri->add_option("--out", out_dir, "directory for triaxial.csv");

@@ -26,11 +26,13 @@ std::optional<Wetting> parse_wetting(std::string_view text) noexcept;
 struct TriaxialSpec {
   // Sample preparation; its pressure_pa is overridden by confining_pa (compaction to sigma3).
   IsotropicSpec preparation;
-  // Wet test if enabled: run_triaxial uses it for the whole protocol (preparation included, with
-  // Wetting::during_compaction; preparation.fluid must then be disabled or equal).
+  // Wet test if enabled: run_triaxial uses it from the wetting on (Wetting::before_loading:
+  // preparation.fluid must be disabled; during_compaction: the whole protocol, preparation.fluid
+  // disabled or equal).
   // load_triaxial uses the scene's own law.
   FluidSpec fluid;
-  Wetting wetting = Wetting::during_compaction;
+  // The default: the paper's "initial state including menisci at contacts only" (Section 4).
+  Wetting wetting = Wetting::before_loading;
   double confining_pa = 20e3;        // sigma3
   double max_axial_strain = 0.20;    // engineering, compression positive
   double inertial_number = 1e-3;     // I = rate d50 sqrt(rho / sigma3) picks the axial rate

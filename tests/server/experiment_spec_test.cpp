@@ -33,7 +33,7 @@ TEST(ExperimentSpec, DefaultsFollowTheIssueAndTable1) {
   EXPECT_DOUBLE_EQ(s.triaxial().max_axial_strain(), 0.2);
   EXPECT_DOUBLE_EQ(s.triaxial().inertial_number(), 1e-3);
   EXPECT_EQ(s.fluid().menisci(), "dry");
-  EXPECT_EQ(s.triaxial().wetting(), "during_compaction");
+  EXPECT_EQ(s.triaxial().wetting(), "before_loading");
   EXPECT_FALSE(validate(s, ExperimentLimits{}).has_value());
 }
 
@@ -42,6 +42,7 @@ TEST(ExperimentSpec, WettingBeforeLoadingGivesADryPreparation) {
   in.mutable_fluid()->set_menisci("contacts_then_stretched");
   in.mutable_fluid()->set_suction_pa(20e3);
   auto s = with_defaults(in);
+  s.mutable_triaxial()->set_wetting("during_compaction");
   auto t = pendular::server::to_triaxial(s);
   EXPECT_EQ(t.wetting, pendular::experiments::Wetting::during_compaction);
   EXPECT_TRUE(t.preparation.fluid.enabled);

@@ -141,7 +141,7 @@ TEST(WetExperiments, WettingBeforeLoadingSharesTheDrySample) {
   EXPECT_LT(w.porosity_initial, d.porosity_initial);          // the liquid's pull contracts it
   EXPECT_GT(w.porosity_initial, d.porosity_initial - 0.01);   // a little
   for (const TriaxialRecord& rec : w.records) EXPECT_GT(rec.menisci, 0u);
-  // The compaction-wet default differs from the dry sample.
+  // Compacting wet instead (the other option) gives another sample.
   wet.wetting = Wetting::during_compaction;
   const TriaxialResult c = run_triaxial(wet, obs);
   EXPECT_TRUE(c.preparation.wet.wet);
@@ -149,6 +149,7 @@ TEST(WetExperiments, WettingBeforeLoadingSharesTheDrySample) {
 }
 
 TEST(WetExperiments, WettingNamesRoundTrip) {
+  EXPECT_EQ(TriaxialSpec{}.wetting, Wetting::before_loading);  // the default
   for (Wetting w : {Wetting::during_compaction, Wetting::before_loading})
     EXPECT_EQ(parse_wetting(to_string(w)), w);
   EXPECT_FALSE(parse_wetting("after"));
@@ -166,10 +167,12 @@ TEST(WetExperiments, EnabledFluidIsValidated) {
   TriaxialSpec t;
   t.fluid = water_20kpa();
   EXPECT_NO_THROW(validate(t));
+  t.wetting = Wetting::during_compaction;
   t.preparation.fluid = water_20kpa();
   t.preparation.fluid.suction_pa = 10e3;
   EXPECT_THROW(validate(t), std::invalid_argument);
   t.preparation.fluid = water_20kpa();  // equal: fine when compacted wet
+  t.wetting = Wetting::during_compaction;
   EXPECT_NO_THROW(validate(t));
   t.wetting = Wetting::before_loading;  // but before_loading needs a dry preparation
   EXPECT_THROW(validate(t), std::invalid_argument);
