@@ -24,6 +24,7 @@ struct ForceInputs {
   const std::uint32_t* first;   // CSR row starts
   const std::uint32_t* packed;  // j | image << 27
   const std::uint32_t* owner;   // i of each pair (PairList::owner)
+  const double* reduced_mass = nullptr;  // PairList::reduced_mass, or nullptr (the kernel divides)
   PairState* state;
   V3 shift[27];                 // Cartesian image vectors of the current cell
   double l[9];                  // velocity gradient, row-major

@@ -135,7 +135,15 @@ template <class Law, class T, bool kWet = false>
   V3T<T> damping;
   const V3T<T> vt = relative_velocity - normal_velocity * normal;
   if constexpr (Law::DampingModel::kActive) {
-    meff = 1.0 / (gi(in.inv_mass) + gj(in.inv_mass));
+    if (in.reduced_mass != nullptr) {  // the same value, computed at the list build
+      if constexpr (W == 1) {
+        meff = in.reduced_mass[q];
+      } else {
+        std::memcpy(&meff, in.reduced_mass + q, sizeof(T));
+      }
+    } else {
+      meff = 1.0 / (gi(in.inv_mass) + gj(in.inv_mass));
+    }
     fn = kn * overlap + -p.gamma_n_per_s * meff * normal_velocity;
     damping = (p.gamma_t_per_s * meff) * vt;
   } else {

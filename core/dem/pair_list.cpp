@@ -197,6 +197,13 @@ void PairList::rebuild(Particles& p, const PeriodicCell& cell, const NeighborSet
     packed[q] = pairs[q].j | (pairs[q].image << kIndexBits);
     owner[q] = pairs[q].i;
   }
+  if (s.reduced_mass) {
+    reduced_mass.resize(pairs.size());
+    for (std::size_t q = 0; q < pairs.size(); ++q)
+      reduced_mass[q] = 1.0 / (p.inv_mass[pairs[q].i] + p.inv_mass[pairs[q].j]);
+  } else {
+    reduced_mass.clear();
+  }
 
   // 6. Carry state: map each old pair to new indices (permutation) and its new image shift (the
   // wraps of step 1), orient it as the new list does, and find it in its short CSR row.

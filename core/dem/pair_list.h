@@ -38,6 +38,9 @@ struct NeighborSettings {
   // rebuild: it would have to touch first, and the skin keeps every pair that can touch listed).
   // false: every pair within the cutoff (all_admissible forms menisci at a distance).
   bool range_for_menisci_only = false;
+  // Fill PairList::reduced_mass (a law with pair damping: the kernel's lanes then load meff instead
+  // of dividing, one of the few divisions per pair).
+  bool reduced_mass = false;
 };
 
 class PairList {
@@ -54,6 +57,10 @@ class PairList {
   std::vector<std::uint32_t> packed;
   // Hot-loop copy of pairs[q].i (the row of pair q), for the kernel's flat pass over pairs.
   std::vector<std::uint32_t> owner;
+  // With NeighborSettings::reduced_mass, parallel to pairs: 1 / (1/m_i + 1/m_j), kg, computed at
+  // the build exactly as the kernel would (so either gives the same bits); empty otherwise.
+  // Masses must not change between rebuilds (call Scene::rebuild_neighbors after changing them).
+  std::vector<double> reduced_mass;
   static constexpr std::uint32_t kIndexBits = 27;
   static constexpr std::uint32_t kIndexMask = (1u << kIndexBits) - 1;
 

@@ -75,7 +75,10 @@ double Scene::critical_timestep_s() const {
 
 void Scene::forget_lookup_caches() { std::fill(pairs_.bridge.begin(), pairs_.bridge.end(), BridgeCache{}); }
 
-void Scene::rebuild_neighbors() { pairs_.rebuild(particles_, cell_, settings_.neighbor, settings_.threads); }
+void Scene::rebuild_neighbors() {
+  settings_.neighbor.reduced_mass = settings_.law == LawKind::kPeer;  // the law with pair damping
+  pairs_.rebuild(particles_, cell_, settings_.neighbor, settings_.threads);
+}
 
 std::size_t Scene::index_of(std::uint32_t id) const {
   for (std::size_t i = 0; i < particles_.size(); ++i) {
@@ -116,6 +119,7 @@ void Scene::step(bool measure) {
   in.first = pairs_.first.data();
   in.packed = pairs_.packed.data();
   in.owner = pairs_.owner.data();
+  in.reduced_mass = pairs_.reduced_mass.size() == pairs_.pairs.size() ? pairs_.reduced_mass.data() : nullptr;
   in.state = pairs_.state.data();
   const Eigen::Matrix3d& h = cell_.h();
   for (std::uint32_t c = 0; c < 27; ++c) {

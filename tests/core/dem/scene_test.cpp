@@ -61,6 +61,8 @@ void expect_blocked_kernel_matches_scalar(LawKind law, int threads, int steps = 
   }
   ASSERT_GT(b.last_measure().contacts, 0);
   EXPECT_GT(a.pair_list().rebuild_count, 2);
+  // The peer law's lanes load the pairs' reduced masses (filled from the first rebuild on).
+  EXPECT_EQ(a.pair_list().reduced_mass.size(), law == LawKind::kPeer ? a.pair_list().pairs.size() : 0u);
   EXPECT_EQ(a.particles().x, b.particles().x);
   EXPECT_EQ(a.particles().vy, b.particles().vy);
   EXPECT_EQ(a.particles().wz, b.particles().wz);
