@@ -252,6 +252,49 @@ template <class Law, bool kWet>
   }
 }
 
+// The rare partner of another thread (pass 2): its share of buffered pair k, unless zero. Out of
+// line, so that the hot loop keeps no copies of the pair's values for it.
+[[gnu::noinline, gnu::cold]] void push_foreign(const PairBuffer& b, std::uint32_t k, std::uint32_t j, double rj,
+                                                std::vector<ForeignContribution>& foreign) {
+  const double gx = b.fx[k], gy = b.fy[k], gz = b.fz[k], ux = b.tx[k], uy = b.ty[k], uz = b.tz[k];
+  if (gx != 0.0 || gy != 0.0 || gz != 0.0 || ux != 0.0 || uy != 0.0 || uz != 0.0)
+    foreign.push_back({j, {-gx, -gy, -gz, rj * ux, rj * uy, rj * uz}});
+}
+
+// Pass 2 of a block: rows [i, iend), their buffered forces summed on i and scattered to j, as the
+// scalar kernel does, in the same order. Out of line on purpose: inlined into the kernel, this
+// loop kept its sums and output pointers on the stack (measured: a third of the dry step).
+[[gnu::noinline]] void scatter_block(const PairBuffer& b, const std::uint32_t* first, const std::uint32_t* packed,
+                                     const double* rad, const ForceOutputs& out, std::size_t i, std::size_t iend,
+                                     std::uint32_t q0, std::size_t own_hi, std::vector<ForeignContribution>& foreign) {
+  double* __restrict fx = out.fx;
+  double* __restrict fy = out.fy;
+  double* __restrict fz = out.fz;
+  double* __restrict tx = out.tx;
+  double* __restrict ty = out.ty;
+  double* __restrict tz = out.tz;
+  for (; i < iend; ++i) {
+    double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
+    for (std::uint32_t q = first[i]; q < first[i + 1]; ++q) {
+      const std::uint32_t k = q - q0;
+      const std::uint32_t j = packed[q] & PairList::kIndexMask;
+      const double rj = rad[j];
+      const double gx = b.fx[k], gy = b.fy[k], gz = b.fz[k], ux = b.tx[k], uy = b.ty[k], uz = b.tz[k];
+      fxi += gx; fyi += gy; fzi += gz;
+      txi += ux; tyi += uy; tzi += uz;
+      if (j < own_hi) [[likely]] {
+        fx[j] -= gx; fy[j] -= gy; fz[j] -= gz;
+        tx[j] += rj * ux; ty[j] += rj * uy; tz[j] += rj * uz;
+      } else {
+        push_foreign(b, k, j, rj, foreign);
+      }
+    }
+    const double ri = rad[i];
+    fx[i] += fxi; fy[i] += fyi; fz[i] += fzi;
+    tx[i] += ri * txi; ty[i] += ri * tyi; tz[i] += ri * tzi;
+  }
+}
+
 template <class Law, bool kWet>
 [[gnu::always_inline]] inline void rows_blocked(const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
                                                  std::size_t ihi, std::size_t own_hi,
@@ -259,7 +302,6 @@ template <class Law, bool kWet>
   const std::uint32_t* first = in.first;
   const std::uint32_t* packed = in.packed;
   const double* rad = in.radius;
-  double *fx = out.fx, *fy = out.fy, *fz = out.fz, *tx = out.tx, *ty = out.ty, *tz = out.tz;
   PairBuffer b;
   std::size_t i = ilo;
   while (i < ihi) {
@@ -273,26 +315,8 @@ template <class Law, bool kWet>
     }
     pair_pass<Law, kWet>(in, q0, first[iend], b);
     if constexpr (kWet) capillary_pass(in, q0, b, sums);
-    for (; i < iend; ++i) {
-      double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-      for (std::uint32_t q = first[i]; q < first[i + 1]; ++q) {
-        const std::uint32_t k = q - q0;
-        const std::uint32_t j = packed[q] & PairList::kIndexMask;
-        const double rj = rad[j];
-        const double gx = b.fx[k], gy = b.fy[k], gz = b.fz[k], ux = b.tx[k], uy = b.ty[k], uz = b.tz[k];
-        fxi += gx; fyi += gy; fzi += gz;
-        txi += ux; tyi += uy; tzi += uz;
-        if (j < own_hi) {
-          fx[j] -= gx; fy[j] -= gy; fz[j] -= gz;
-          tx[j] += rj * ux; ty[j] += rj * uy; tz[j] += rj * uz;
-        } else if (gx != 0.0 || gy != 0.0 || gz != 0.0 || ux != 0.0 || uy != 0.0 || uz != 0.0) {
-          foreign.push_back({j, {-gx, -gy, -gz, rj * ux, rj * uy, rj * uz}});
-        }
-      }
-      const double ri = rad[i];
-      fx[i] += fxi; fy[i] += fyi; fz[i] += fzi;
-      tx[i] += ri * txi; ty[i] += ri * tyi; tz[i] += ri * tzi;
-    }
+    scatter_block(b, first, packed, rad, out, i, iend, q0, own_hi, foreign);
+    i = iend;
   }
 }
 
