@@ -80,6 +80,46 @@ template <class T> inline V3T<T> select(typename Lanes<T>::Mask m, V3T<T> a, V3T
   return {Lanes<T>::select(m, a.x, b.x), Lanes<T>::select(m, a.y, b.y), Lanes<T>::select(m, a.z, b.z)};
 }
 
+// The springs of W consecutive pairs, x y z per pair in memory (PairState), to and from lanes: W
+// = 2 and 4 load and store whole vectors and transpose them in registers (element by element, the
+// compiler went through the stack and stalled on store forwarding). Pure data movement.
+template <class T>
+inline V3T<T> load_springs(const double* p) {
+  if constexpr (std::is_same_v<T, double>) {
+    return {p[0], p[1], p[2]};
+  } else if constexpr (Lanes<T>::kWidth == 2) {
+    T a0, a1, a2;  // x0 y0 | z0 x1 | y1 z1
+    std::memcpy(&a0, p, sizeof(T)); std::memcpy(&a1, p + 2, sizeof(T)); std::memcpy(&a2, p + 4, sizeof(T));
+    using M = typename Lanes<T>::Mask;
+    return {__builtin_shuffle(a0, a1, M{0, 3}), __builtin_shuffle(a0, a2, M{1, 2}), __builtin_shuffle(a1, a2, M{0, 3})};
+  } else {
+    T a0, a1, a2;  // x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3
+    std::memcpy(&a0, p, sizeof(T)); std::memcpy(&a1, p + 4, sizeof(T)); std::memcpy(&a2, p + 8, sizeof(T));
+    using M = typename Lanes<T>::Mask;
+    const T x = __builtin_shuffle(__builtin_shuffle(a0, a1, M{0, 3, 6, 7}), a2, M{0, 1, 2, 5});
+    const T y = __builtin_shuffle(__builtin_shuffle(a0, a1, M{1, 4, 7, 7}), a2, M{0, 1, 2, 6});
+    const T z = __builtin_shuffle(__builtin_shuffle(a0, a1, M{2, 5, 5, 5}), a2, M{0, 1, 4, 7});
+    return {x, y, z};
+  }
+}
+template <class T>
+inline void store_springs(double* p, const V3T<T>& f) {
+  if constexpr (std::is_same_v<T, double>) {
+    p[0] = f.x; p[1] = f.y; p[2] = f.z;
+  } else if constexpr (Lanes<T>::kWidth == 2) {
+    using M = typename Lanes<T>::Mask;
+    const T a0 = __builtin_shuffle(f.x, f.y, M{0, 2}), a1 = __builtin_shuffle(f.z, f.x, M{0, 3}),
+            a2 = __builtin_shuffle(f.y, f.z, M{1, 3});
+    std::memcpy(p, &a0, sizeof(T)); std::memcpy(p + 2, &a1, sizeof(T)); std::memcpy(p + 4, &a2, sizeof(T));
+  } else {
+    using M = typename Lanes<T>::Mask;
+    const T a0 = __builtin_shuffle(__builtin_shuffle(f.x, f.y, M{0, 4, 0, 1}), f.z, M{0, 1, 4, 3});
+    const T a1 = __builtin_shuffle(__builtin_shuffle(f.y, f.z, M{1, 5, 1, 2}), f.x, M{0, 1, 6, 3});
+    const T a2 = __builtin_shuffle(__builtin_shuffle(f.z, f.x, M{2, 7, 2, 3}), f.y, M{0, 1, 7, 3});
+    std::memcpy(p, &a0, sizeof(T)); std::memcpy(p + 4, &a1, sizeof(T)); std::memcpy(p + 8, &a2, sizeof(T));
+  }
+}
+
 // Pairs [q, q + width) of the block, k = q - q0 their buffer slot. make_geometry,
 // FrictionalLaw::apply and CoulombSlider::update term for term; the contact test and the Coulomb
 // cap are selects (the cap's division runs for every lane; its result is used only when sliding).
@@ -152,16 +192,7 @@ template <class Law, class T, bool kWet = false>
   }
   // CoulombSlider::update
   double* st = &in.state[0].shear_force_n.x;  // PairState is exactly one V3
-  V3T<T> fs;
-  for (int m = 0; m < W; ++m) {
-    if constexpr (W == 1) {
-      fs = {st[3 * q], st[3 * q + 1], st[3 * q + 2]};
-    } else {
-      fs.x[m] = st[3 * (q + m)];
-      fs.y[m] = st[3 * (q + m) + 1];
-      fs.z[m] = st[3 * (q + m) + 2];
-    }
-  }
+  V3T<T> fs = load_springs<T>(st + 3 * q);
   const T fsn = dot(fs, normal);
   const T factor = 1.0 + 0.5 * fsn * fsn / (dot(fs, fs) + 1e-300);
   fs = factor * (fs - fsn * normal);
@@ -202,14 +233,10 @@ template <class Law, class T, bool kWet = false>
       b.nslow += static_cast<std::uint32_t>(L::bit(slow, m));
     }
   }
-  for (int m = 0; m < W; ++m) {
-    if constexpr (W == 1) {
-      st[3 * q] = fs.x; st[3 * q + 1] = fs.y; st[3 * q + 2] = fs.z;
-      b.fx[k] = fo.x; b.fy[k] = fo.y; b.fz[k] = fo.z;
-      b.tx[k] = to.x; b.ty[k] = to.y; b.tz[k] = to.z;
-    } else {
-      st[3 * (q + m)] = fs.x[m]; st[3 * (q + m) + 1] = fs.y[m]; st[3 * (q + m) + 2] = fs.z[m];
-    }
+  store_springs<T>(st + 3 * q, fs);
+  if constexpr (W == 1) {
+    b.fx[k] = fo.x; b.fy[k] = fo.y; b.fz[k] = fo.z;
+    b.tx[k] = to.x; b.ty[k] = to.y; b.tz[k] = to.z;
   }
   if constexpr (W > 1) {
     std::memcpy(b.fx + k, &fo.x, sizeof(T)); std::memcpy(b.fy + k, &fo.y, sizeof(T));
