@@ -155,7 +155,11 @@ void PairList::rebuild(Particles& p, const PeriodicCell& cell, const NeighborSet
             const bool positive_shift = s0 > 0 || (s0 == 0 && (s1 > 0 || (s1 == 0 && s2 > 0)));
             const Eigen::Vector3d& sv = shift_vec[code];
             const std::size_t bin = static_cast<std::size_t>((c2 * nb[1] + c1) * nb[0] + c0);
-            for (std::uint32_t slot = count[bin]; slot < count[bin + 1]; ++slot) {
+            // Sorted particles are their own slots (j == slot): the slots below i hold only j < i,
+            // which this half list never pairs with i, so the scan starts at i.
+            const std::uint32_t first_slot =
+                s.sort_particles ? std::max(count[bin], static_cast<std::uint32_t>(i)) : count[bin];
+            for (std::uint32_t slot = first_slot; slot < count[bin + 1]; ++slot) {
               const std::uint32_t j = members[slot];
               if (j < i) continue;
               if (j == i && (zero_shift || !positive_shift)) continue;
