@@ -211,17 +211,21 @@ TriaxialResult run_triaxial(const TriaxialSpec& spec, Observer& observer) {
   }
   dem::Scene& scene = *pr.scene;
   std::int64_t stab = 0;
+  // Servo the prepared sample back to sigma3 after a change of its law; false if cancelled.
+  const auto rebalance = [&](const char* phase) {
+    const double d50 = median_diameter_m(prep.sample);
+    const double max_rate = prep.max_inertial_number / (d50 * std::sqrt(prep.material.density_kg_m3 / prep.pressure_pa));
+    const HoldResult h = hold_isotropic(scene, spec.confining_pa, max_rate, prep.stress_tolerance,
+                                        prep.unbalanced_threshold, prep.max_steps, prep.check_interval, phase,
+                                        observer);
+    stab += h.steps;
+    return !h.cancelled;
+  };
   const double loading_friction = spec.preparation.material.friction_deg;
   if (loading_friction != prep.compaction_friction_deg) {
     // New friction, same stress: let the servo re-balance before loading.
     scene.settings().params.friction_coefficient = std::tan(loading_friction * std::numbers::pi / 180.0);
-    const double d50 = median_diameter_m(prep.sample);
-    const double max_rate = prep.max_inertial_number / (d50 * std::sqrt(prep.material.density_kg_m3 / prep.pressure_pa));
-    const HoldResult h = hold_isotropic(scene, spec.confining_pa, max_rate, prep.stress_tolerance,
-                                        prep.unbalanced_threshold, prep.max_steps, prep.check_interval,
-                                        "stabilisation", observer);
-    stab = h.steps;
-    if (h.cancelled) {
+    if (!rebalance("stabilisation")) {
       res.cancelled = true;
       res.preparation = std::move(pr);
       return res;
@@ -233,13 +237,7 @@ TriaxialResult run_triaxial(const TriaxialSpec& spec, Observer& observer) {
     const auto [lo, hi] = std::minmax_element(scene.particles().radius.begin(), scene.particles().radius.end());
     pr.bridge_table = build_fluid_table(spec.fluid, *lo, *hi, spec.threads);
     scene.set_capillary(capillary_params(spec.fluid, *pr.bridge_table));
-    const double d50 = median_diameter_m(prep.sample);
-    const double max_rate = prep.max_inertial_number / (d50 * std::sqrt(prep.material.density_kg_m3 / prep.pressure_pa));
-    const HoldResult h = hold_isotropic(scene, spec.confining_pa, max_rate, prep.stress_tolerance,
-                                        prep.unbalanced_threshold, prep.max_steps, prep.check_interval, "wetting",
-                                        observer);
-    stab += h.steps;
-    if (h.cancelled) {
+    if (!rebalance("wetting")) {
       res.cancelled = true;
       res.preparation = std::move(pr);
       return res;
