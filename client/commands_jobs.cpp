@@ -478,6 +478,7 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
     auto ids = std::make_shared<std::vector<std::string>>();
     auto out = std::make_shared<std::string>(), figure = std::make_shared<std::string>("strength");
     auto suction = std::make_shared<std::string>("20kPa"), confining = std::make_shared<std::string>("20kPa");
+    auto seed = std::make_shared<std::uint64_t>(0);
     c->add_option("ID", *ids,
                   "Job id (j-…) or campaign id (c-…); more campaign ids are merged with the first (other seeds, "
                   "the dry reference); several swcc job ids are drawn on one figure")
@@ -488,8 +489,9 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
         ->capture_default_str();
     c->add_option("--suction", *suction, "capillary figure: the campaign's suction to draw, with unit")->capture_default_str();
     c->add_option("--confining", *confining, "capillary figure: the campaign's σ3 to draw, with unit")->capture_default_str();
-    c->callback([&ctx, &action, ids, out, figure, suction, confining] {
-      action = [&ctx, ids, out, figure, suction, confining] {
+    c->add_option("--seed", *seed, "capillary figure: only the jobs of this sample seed (default: every seed)");
+    c->callback([&ctx, &action, ids, out, figure, suction, confining, seed] {
+      action = [&ctx, ids, out, figure, suction, confining, seed] {
         const std::string& id = ids->front();
         const bool campaign = id.rfind("c-", 0) == 0;
         for (const auto& other : *ids)
@@ -515,8 +517,13 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
             std::vector<CampaignJobSeries> jobs;
             for (const auto& p : s.points()) {
               if (std::abs(p.suction_pa() - su) > 1e-9 * su || std::abs(p.confining_pa() - s3) > 1e-9 * s3) continue;
+              if (*seed != 0 && p.seed() != *seed) continue;
               jobs.push_back({p, fetch_series(conn, p.job_id(), nullptr)});
             }
+            if (jobs.empty() && *seed != 0)
+              throw CliError(kFailure, "plot: campaign " + s.campaign_id() + " has no job of seed " +
+                                           std::to_string(*seed) + " at --suction " + *suction + " and --confining " +
+                                           *confining);
             plot_campaign_capillary(s.campaign_id(), su, s3, jobs, *out);
           }
         } else if (ids->size() == 1) {

@@ -525,6 +525,14 @@ TEST(Jobs, WetCampaignMergesWithItsDryReferenceAndPlotsCapillaryAndFailureFigure
                    "--suction", "300kPa", "--out", d.data_dir() + "/none.svg"});
   EXPECT_EQ(none.exit_code, 1);
   EXPECT_NE(none.err.find("300 kPa"), std::string::npos) << none.err;
+  // --seed keeps one sample's curves; a seed the campaign does not hold says so.
+  auto seed1 = run({pendular_path(), "--server", d.address(), "plot", wet.campaign_id(), "--figure", "capillary",
+                    "--suction", "20kPa", "--seed", "1", "--out", d.data_dir() + "/seed1.svg"});
+  EXPECT_EQ(seed1.exit_code, 0) << seed1.err;
+  auto seed7 = run({pendular_path(), "--server", d.address(), "plot", wet.campaign_id(), "--figure", "capillary",
+                    "--suction", "20kPa", "--seed", "7", "--out", d.data_dir() + "/seed7.svg"});
+  EXPECT_EQ(seed7.exit_code, 1);
+  EXPECT_NE(seed7.err.find("seed 7"), std::string::npos) << seed7.err;
   auto bad = run({pendular_path(), "--server", d.address(), "plot", wet.campaign_id(), "--figure", "nope", "--out",
                   d.data_dir() + "/x.svg"});
   EXPECT_EQ(bad.exit_code, 2);
