@@ -207,19 +207,13 @@ template <class Law, bool kWet>
 [[gnu::always_inline]] inline void pair_pass(const ForceInputs& in, std::uint32_t q0, std::uint32_t q1,
                                              PairBuffer& b) {
   static_assert(sizeof(PairState) == 3 * sizeof(double));
-  double shx[27], shy[27], shz[27];
-  for (int c = 0; c < 27; ++c) {
-    shx[c] = in.shift[c].x;
-    shy[c] = in.shift[c].y;
-    shz[c] = in.shift[c].z;
-  }
   std::uint32_t q = q0;
   b.nslow = 0;
   static const bool avx2 = use_avx2();
   if (avx2)
     q += pair_pass_avx2(std::is_same_v<Law, PaperLaw> ? KernelLaw::kPaper : KernelLaw::kPeer, kWet, in, q0, q1, b);
-  for (; q + 2 <= q1; q += 2) pair_lanes<Law, D2, kWet>(in, shx, shy, shz, q, q - q0, b);
-  for (; q < q1; ++q) pair_lanes<Law, double, kWet>(in, shx, shy, shz, q, q - q0, b);
+  for (; q + 2 <= q1; q += 2) pair_lanes<Law, D2, kWet>(in, q, q - q0, b);
+  for (; q < q1; ++q) pair_lanes<Law, double, kWet>(in, q, q - q0, b);
 }
 
 // Wet, unmeasured: the capillary law for the pairs pass 1 left (b.slow: a contact whose bridge is

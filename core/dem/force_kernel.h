@@ -27,6 +27,7 @@ struct ForceInputs {
   const double* reduced_mass = nullptr;  // PairList::reduced_mass, or nullptr (the kernel divides)
   PairState* state;
   V3 shift[27];                 // Cartesian image vectors of the current cell
+  double shift_x[27], shift_y[27], shift_z[27];  // the same by component (the SIMD lanes gather them)
   double l[9];                  // velocity gradient, row-major
   LawParams params;
   double dt_s;

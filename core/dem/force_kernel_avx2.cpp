@@ -9,14 +9,8 @@ namespace pendular::dem::detail {
 namespace {
 template <class Law, bool kWet>
 std::uint32_t pass(const ForceInputs& in, std::uint32_t q0, std::uint32_t q1, PairBuffer& b) {
-  double shx[27], shy[27], shz[27];
-  for (int c = 0; c < 27; ++c) {
-    shx[c] = in.shift[c].x;
-    shy[c] = in.shift[c].y;
-    shz[c] = in.shift[c].z;
-  }
   std::uint32_t q = q0;
-  for (; q + 4 <= q1; q += 4) pair_lanes<Law, D4, kWet>(in, shx, shy, shz, q, q - q0, b);
+  for (; q + 4 <= q1; q += 4) pair_lanes<Law, D4, kWet>(in, q, q - q0, b);
   return q - q0;
 }
 }  // namespace

@@ -128,8 +128,7 @@ inline void store_springs(double* p, const V3T<T>& f) {
 // capillary law (a contact not cached yet, a pair apart holding a meniscus, or any pair apart in
 // all_admissible) is appended to b.slow for the capillary pass, without a branch.
 template <class Law, class T, bool kWet = false>
-[[gnu::always_inline]] inline void pair_lanes(const ForceInputs& in, const double* shx, const double* shy,
-                                              const double* shz, std::uint32_t q, std::uint32_t k, PairBuffer& b) {
+[[gnu::always_inline]] inline void pair_lanes(const ForceInputs& in, std::uint32_t q, std::uint32_t k, PairBuffer& b) {
   using L = Lanes<T>;
   constexpr int W = L::kWidth;
   std::uint32_t jj[W], ii[W], cc[W];
@@ -141,8 +140,8 @@ template <class Law, class T, bool kWet = false>
   }
   const auto gi = [&](const double* p) { return L::gather(p, ii); };
   const auto gj = [&](const double* p) { return L::gather(p, jj); };
-  const V3T<T> d{gj(in.x) - gi(in.x) + L::gather(shx, cc), gj(in.y) - gi(in.y) + L::gather(shy, cc),
-                 gj(in.z) - gi(in.z) + L::gather(shz, cc)};
+  const V3T<T> d{gj(in.x) - gi(in.x) + L::gather(in.shift_x, cc), gj(in.y) - gi(in.y) + L::gather(in.shift_y, cc),
+                 gj(in.z) - gi(in.z) + L::gather(in.shift_z, cc)};
   const T r2 = dot(d, d);
   const T ri = gi(in.radius), rj = gj(in.radius), rs = ri + rj;
   const auto contact = r2 < rs * rs;

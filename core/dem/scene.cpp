@@ -126,6 +126,9 @@ void Scene::step(bool measure) {
     const auto s = image_shift(c);
     const Eigen::Vector3d v = h * Eigen::Vector3d(s[0], s[1], s[2]);
     in.shift[c] = {v[0], v[1], v[2]};
+    in.shift_x[c] = v[0];
+    in.shift_y[c] = v[1];
+    in.shift_z[c] = v[2];
   }
   const Eigen::Matrix3d& lg = cell_.velocity_gradient();
   for (int r = 0; r < 3; ++r)

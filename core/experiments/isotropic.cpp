@@ -33,6 +33,11 @@ void validate(const IsotropicSpec& spec) {
   require(spec.threads >= 1 && spec.threads <= 256, "threads must be in [1, 256]");
 }
 
+double compaction_max_rate_per_s(const IsotropicSpec& spec) {
+  const double d50 = median_diameter_m(spec.sample);
+  return spec.max_inertial_number / (d50 * std::sqrt(spec.material.density_kg_m3 / spec.pressure_pa));
+}
+
 HoldResult hold_isotropic(dem::Scene& scene, double pressure_pa, double max_rate_per_s, double tolerance,
                           double unbalanced_threshold, std::int64_t max_steps, std::int64_t check_interval,
                           std::string_view phase, Observer& observer) {
@@ -111,10 +116,7 @@ IsotropicResult run_isotropic(const IsotropicSpec& spec, Observer& observer) {
   }
   res.scene = std::make_unique<dem::Scene>(std::move(pk.particles), pk.cell, set);
   dem::Scene& scene = *res.scene;
-  const double d50 = median_diameter_m(spec.sample);
-  const double max_rate =
-      spec.max_inertial_number / (d50 * std::sqrt(spec.material.density_kg_m3 / spec.pressure_pa));
-  const HoldResult h = hold_isotropic(scene, spec.pressure_pa, max_rate, spec.stress_tolerance,
+  const HoldResult h = hold_isotropic(scene, spec.pressure_pa, compaction_max_rate_per_s(spec), spec.stress_tolerance,
                                       spec.unbalanced_threshold, spec.max_steps, spec.check_interval,
                                       "compaction", observer);
   res.converged = h.converged;

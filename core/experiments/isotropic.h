@@ -82,6 +82,9 @@ struct HoldResult {
   bool converged = false;
   bool cancelled = false;
 };
+// The servo's strain-rate cap of a preparation, 1/s: its max_inertial_number at its pressure_pa,
+// I = rate d50 sqrt(rho / p).
+double compaction_max_rate_per_s(const IsotropicSpec& spec);
 HoldResult hold_isotropic(dem::Scene& scene, double pressure_pa, double max_rate_per_s, double tolerance,
                           double unbalanced_threshold, std::int64_t max_steps, std::int64_t check_interval,
                           std::string_view phase, Observer& observer);

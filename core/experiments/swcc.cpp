@@ -130,8 +130,7 @@ SwccResult run_swcc(const SwccSpec& spec, Observer& observer) {
   res.preparation.bridge_table = build_fluid_table(spec.fluid, spec.suctions_pa, *lo, *hi, spec.threads);
   const tables::BridgeTable& table = *res.preparation.bridge_table;
 
-  const double d50 = median_diameter_m(prep.sample);
-  const double max_rate = prep.max_inertial_number / (d50 * std::sqrt(prep.material.density_kg_m3 / prep.pressure_pa));
+  const double max_rate = compaction_max_rate_per_s(prep);
   bool all_converged = res.preparation.converged;
   for (std::size_t i = 0; i < n; ++i) {
     if (observer.cancel_requested()) {

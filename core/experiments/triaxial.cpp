@@ -213,9 +213,7 @@ TriaxialResult run_triaxial(const TriaxialSpec& spec, Observer& observer) {
   std::int64_t stab = 0;
   // Servo the prepared sample back to sigma3 after a change of its law; false if cancelled.
   const auto rebalance = [&](const char* phase) {
-    const double d50 = median_diameter_m(prep.sample);
-    const double max_rate = prep.max_inertial_number / (d50 * std::sqrt(prep.material.density_kg_m3 / prep.pressure_pa));
-    const HoldResult h = hold_isotropic(scene, spec.confining_pa, max_rate, prep.stress_tolerance,
+    const HoldResult h = hold_isotropic(scene, spec.confining_pa, compaction_max_rate_per_s(prep), prep.stress_tolerance,
                                         prep.unbalanced_threshold, prep.max_steps, prep.check_interval, phase,
                                         observer);
     stab += h.steps;
