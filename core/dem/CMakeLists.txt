@@ -8,6 +8,7 @@ add_library(pendular_dem STATIC
   scene.cpp
   force_kernel.cpp
   force_kernel_avx2.cpp
+  force_kernel_avx512.cpp
   measurements.cpp
   loose_cloud.cpp
 )
@@ -19,6 +20,11 @@ target_compile_options(pendular_dem PRIVATE ${PENDULAR_WARNINGS}
 # The AVX2 lanes of the dry kernel's pair pass, used only on CPUs that have AVX2 (runtime check).
 # No FMA: a fused multiply-add would round differently from the portable build.
 set_source_files_properties(force_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off")
+# The AVX-512 lanes (8 pairs), used only on CPUs with AVX-512 F/DQ/VL. AVX-512 implies FMA (Eigen,
+# included through pair_list.h, insists on -mfma with it); -ffp-contract=off keeps a * b + c
+# two roundings, as in the portable build.
+set_source_files_properties(force_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
+  "-mavx512f;-mavx512dq;-mavx512vl;-ffp-contract=off")
 # The capillary law (core/wet's pendular_wet_law: the inline per-pair law, its parameters and
 # setup checks) when core/wet is built; without it a scene refuses a capillary block.
 if("wet" IN_LIST PENDULAR_CORE_PARTS)

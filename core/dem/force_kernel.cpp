@@ -209,8 +209,10 @@ template <class Law, bool kWet>
   static_assert(sizeof(PairState) == 3 * sizeof(double));
   std::uint32_t q = q0;
   b.nslow = 0;
-  static const bool avx2 = use_avx2();
-  if (avx2)
+  static const bool avx2 = use_avx2(), avx512 = use_avx512();
+  if (avx512)
+    q += pair_pass_avx512(std::is_same_v<Law, PaperLaw> ? KernelLaw::kPaper : KernelLaw::kPeer, kWet, in, q0, q1, b);
+  else if (avx2)
     q += pair_pass_avx2(std::is_same_v<Law, PaperLaw> ? KernelLaw::kPaper : KernelLaw::kPeer, kWet, in, q0, q1, b);
   for (; q + 2 <= q1; q += 2) pair_lanes<Law, D2, kWet>(in, q, q - q0, b);
   for (; q < q1; ++q) pair_lanes<Law, double, kWet>(in, q, q - q0, b);
@@ -320,6 +322,13 @@ bool use_avx2() {
   const char* e = std::getenv("PENDULAR_DEM_SIMD");
   if (e != nullptr && std::strcmp(e, "sse2") == 0) return false;
   return __builtin_cpu_supports("avx2");
+}
+
+bool use_avx512() {
+  const char* e = std::getenv("PENDULAR_DEM_SIMD");
+  if (e != nullptr && (std::strcmp(e, "sse2") == 0 || std::strcmp(e, "avx2") == 0)) return false;
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+         __builtin_cpu_supports("avx512vl");
 }
 
 // Dry unmeasured steps: the blocked kernel; measuring and wet steps: the scalar one.

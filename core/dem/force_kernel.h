@@ -19,11 +19,16 @@ class PairList;
 
 namespace pendular::dem::detail {
 
+// Hot copy of the kinematics, one 96-byte record per particle, 32-byte aligned: x y z r | vx vy
+// vz 1/m | wx wy wz 0 (the blocked kernel's lanes load a record's four doubles at once).
+inline constexpr std::size_t kKinStride = 12;
+
 struct ForceInputs {
   const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *radius, *inv_mass;
   const std::uint32_t* first;   // CSR row starts
   const std::uint32_t* packed;  // j | image << 27
   const std::uint32_t* owner;   // i of each pair (PairList::owner)
+  const double* kin = nullptr;           // kKinStride doubles per particle
   const double* reduced_mass = nullptr;  // PairList::reduced_mass, or nullptr (the kernel divides)
   PairState* state;
   V3 shift[27];                 // Cartesian image vectors of the current cell
@@ -90,6 +95,10 @@ inline constexpr std::uint32_t kBlockedMinPairs = 8192;
 // capillary part of pass 1 (pair_lanes.inc, in.capillary set).
 std::uint32_t pair_pass_avx2(KernelLaw law, bool wet, const ForceInputs& in, std::uint32_t q0, std::uint32_t q1,
                              PairBuffer& b);
+// The same in AVX-512 lanes (force_kernel_avx512.cpp): pairs [q0, q0 + 4 floor((q1 - q0) / 4)),
+// 8 at a time, then 4. Only with use_avx512().
+std::uint32_t pair_pass_avx512(KernelLaw law, bool wet, const ForceInputs& in, std::uint32_t q0, std::uint32_t q1,
+                               PairBuffer& b);
 // Constants of one integration step.
 struct StepConsts {
   double dt, alpha;
@@ -98,12 +107,16 @@ struct StepConsts {
 };
 
 // Leapfrog update of particles [lo, hi) (integrate.inc) in AVX2 lanes; only with use_avx2().
+// kin: the kinematics copy (ForceInputs::kin), its x, v and omega records updated for [lo, hi).
 void integrate_range_avx2(Particles& P, const PairList& pl, const StepConsts& k, std::size_t lo, std::size_t hi,
-                          bool measure, double& max_u2, double& force_sum);
+                          bool measure, double* kin, double& max_u2, double& force_sum);
 
 // Whether the kernel uses pair_pass_avx2: the CPU has AVX2 and the environment variable
 // PENDULAR_DEM_SIMD is not "sse2" (a switch to compare both paths in one build).
 bool use_avx2();
+// Whether the kernel uses pair_pass_avx512: the CPU has AVX-512 F, DQ and VL, and
+// PENDULAR_DEM_SIMD is neither "sse2" nor "avx2".
+bool use_avx512();
 
 // Accumulates forces and torques of rows [ilo, ihi) into out (zeroed by the caller over
 // [ilo, own_hi)). Partners j >= own_hi belong to other threads: their share goes to `foreign`.

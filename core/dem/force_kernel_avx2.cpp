@@ -22,8 +22,8 @@ std::uint32_t pair_pass_avx2(KernelLaw law, bool wet, const ForceInputs& in, std
 }
 
 void integrate_range_avx2(Particles& P, const PairList& pl, const StepConsts& k, std::size_t lo, std::size_t hi,
-                          bool measure, double& max_u2, double& force_sum) {
-  integrate_range_impl(P, pl, k, lo, hi, measure, max_u2, force_sum);
+                          bool measure, double* kin, double& max_u2, double& force_sum) {
+  integrate_range_impl(P, pl, k, lo, hi, measure, kin, max_u2, force_sum);
 }
 
 }  // namespace pendular::dem::detail

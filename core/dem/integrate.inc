@@ -14,10 +14,12 @@ namespace pendular::dem::detail {
 namespace {
 
 // Leapfrog update of particles [lo, hi) with Cundall local damping; returns the largest squared
-// fluctuation displacement since the list build, and (if measuring) the sum of |F|.
+// fluctuation displacement since the list build, and (if measuring) the sum of |F|. Copies the
+// new x, v and omega into the kinematics records (ForceInputs::kin) chunk by chunk, while they
+// are in L1.
 [[gnu::always_inline]] inline void integrate_range_impl(Particles& P, const PairList& pl, const StepConsts& k,
-                                                        std::size_t lo, std::size_t hi, bool measure, double& max_u2,
-                                                        double& force_sum) {
+                                                        std::size_t lo, std::size_t hi, bool measure, double* kin,
+                                                        double& max_u2, double& force_sum) {
   const double dt = k.dt, alpha = k.alpha;
   const double l00 = k.l[0], l01 = k.l[1], l02 = k.l[2], l10 = k.l[3], l11 = k.l[4], l12 = k.l[5], l20 = k.l[6],
                l21 = k.l[7], l22 = k.l[8];
@@ -42,29 +44,39 @@ namespace {
   if (measure) {
     for (std::size_t i = lo; i < hi; ++i) fs += std::sqrt(fx[i] * fx[i] + fy[i] * fy[i] + fz[i] * fz[i]);
   }
+  constexpr std::size_t kChunk = 512;
+  for (std::size_t c0 = lo; c0 < hi; c0 += kChunk) {
+    const std::size_t c1 = std::min(hi, c0 + kChunk);
 #pragma omp simd reduction(max : mu2)
-  for (std::size_t i = lo; i < hi; ++i) {
-    const double hm = 0.5 * dt * im[i], hi2 = 0.5 * dt * ii[i];
-    const double nvx = vx[i] + dt * im[i] * damp(fx[i], vx[i], hm * fx[i]);
-    const double nvy = vy[i] + dt * im[i] * damp(fy[i], vy[i], hm * fy[i]);
-    const double nvz = vz[i] + dt * im[i] * damp(fz[i], vz[i], hm * fz[i]);
-    vx[i] = nvx;
-    vy[i] = nvy;
-    vz[i] = nvz;
-    wx[i] += dt * ii[i] * damp(tx[i], wx[i], hi2 * tx[i]);
-    wy[i] += dt * ii[i] * damp(ty[i], wy[i], hi2 * ty[i]);
-    wz[i] += dt * ii[i] * damp(tz[i], wz[i], hi2 * tz[i]);
-    const double xi = x[i], yi = y[i], zi = z[i];
-    const double nx = xi + dt * (nvx + l00 * xi + l01 * yi + l02 * zi);
-    const double ny = yi + dt * (nvy + l10 * xi + l11 * yi + l12 * zi);
-    const double nz = zi + dt * (nvz + l20 * xi + l21 * yi + l22 * zi);
-    x[i] = nx;
-    y[i] = ny;
-    z[i] = nz;
-    const double ux = nx - (m00 * rx[i] + m01 * ry[i] + m02 * rz[i]);
-    const double uy = ny - (m10 * rx[i] + m11 * ry[i] + m12 * rz[i]);
-    const double uz = nz - (m20 * rx[i] + m21 * ry[i] + m22 * rz[i]);
-    mu2 = std::max(mu2, ux * ux + uy * uy + uz * uz);
+    for (std::size_t i = c0; i < c1; ++i) {
+      const double hm = 0.5 * dt * im[i], hi2 = 0.5 * dt * ii[i];
+      const double nvx = vx[i] + dt * im[i] * damp(fx[i], vx[i], hm * fx[i]);
+      const double nvy = vy[i] + dt * im[i] * damp(fy[i], vy[i], hm * fy[i]);
+      const double nvz = vz[i] + dt * im[i] * damp(fz[i], vz[i], hm * fz[i]);
+      vx[i] = nvx;
+      vy[i] = nvy;
+      vz[i] = nvz;
+      wx[i] += dt * ii[i] * damp(tx[i], wx[i], hi2 * tx[i]);
+      wy[i] += dt * ii[i] * damp(ty[i], wy[i], hi2 * ty[i]);
+      wz[i] += dt * ii[i] * damp(tz[i], wz[i], hi2 * tz[i]);
+      const double xi = x[i], yi = y[i], zi = z[i];
+      const double nx = xi + dt * (nvx + l00 * xi + l01 * yi + l02 * zi);
+      const double ny = yi + dt * (nvy + l10 * xi + l11 * yi + l12 * zi);
+      const double nz = zi + dt * (nvz + l20 * xi + l21 * yi + l22 * zi);
+      x[i] = nx;
+      y[i] = ny;
+      z[i] = nz;
+      const double ux = nx - (m00 * rx[i] + m01 * ry[i] + m02 * rz[i]);
+      const double uy = ny - (m10 * rx[i] + m11 * ry[i] + m12 * rz[i]);
+      const double uz = nz - (m20 * rx[i] + m21 * ry[i] + m22 * rz[i]);
+      mu2 = std::max(mu2, ux * ux + uy * uy + uz * uz);
+    }
+    for (std::size_t i = c0; i < c1; ++i) {
+      double* r = kin + kKinStride * i;
+      r[0] = x[i]; r[1] = y[i]; r[2] = z[i];
+      r[4] = vx[i]; r[5] = vy[i]; r[6] = vz[i];
+      r[8] = wx[i]; r[9] = wy[i]; r[10] = wz[i];
+    }
   }
   max_u2 = mu2;
   force_sum = fs;

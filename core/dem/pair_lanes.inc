@@ -13,7 +13,7 @@
 
 #include "dem/contact_law.h"
 #include "dem/force_kernel.h"
-#include "dem/pair_list.h"
+#include "dem/packed_pair.h"
 
 namespace pendular::dem::detail {
 namespace {
@@ -65,6 +65,26 @@ template <> struct Lanes<D4> {
 };
 #endif
 
+#ifdef __AVX512F__
+using D8 = double __attribute__((vector_size(64)));
+using M8 = long __attribute__((vector_size(64)));
+template <> struct Lanes<D8> {
+  static constexpr int kWidth = 8;
+  using Mask = M8;
+  // maskz with every lane: _mm512_sqrt_pd starts from _mm512_undefined_pd, which GCC 12 flags
+  // as maybe-uninitialized; the instruction and its result are the same.
+  static D8 sqrt(D8 a) { return _mm512_maskz_sqrt_pd(0xFF, a); }
+  static D8 select(M8 m, D8 a, D8 b) { return m ? a : b; }
+  static D8 zero() { return D8{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}; }
+  static D8 gather(const double* p, const std::uint32_t* idx) {
+    return D8{p[idx[0]], p[idx[1]], p[idx[2]], p[idx[3]], p[idx[4]], p[idx[5]], p[idx[6]], p[idx[7]]};
+  }
+  static M8 mnot(M8 m) { return ~m; }
+  static M8 mask_all(bool b) { return M8{} - static_cast<long>(b); }
+  static int bit(M8 m, int l) { return static_cast<int>(m[l] & 1); }
+};
+#endif
+
 template <class T>
 struct V3T {
   T x, y, z;
@@ -92,6 +112,14 @@ inline V3T<T> load_springs(const double* p) {
     std::memcpy(&a0, p, sizeof(T)); std::memcpy(&a1, p + 2, sizeof(T)); std::memcpy(&a2, p + 4, sizeof(T));
     using M = typename Lanes<T>::Mask;
     return {__builtin_shuffle(a0, a1, M{0, 3}), __builtin_shuffle(a0, a2, M{1, 2}), __builtin_shuffle(a1, a2, M{0, 3})};
+  } else if constexpr (Lanes<T>::kWidth == 8) {
+    T a0, a1, a2;  // x0 y0 z0 x1 y1 z1 x2 y2 | z2 x3 y3 z3 x4 y4 z4 x5 | y5 z5 x6 y6 z6 x7 y7 z7
+    std::memcpy(&a0, p, sizeof(T)); std::memcpy(&a1, p + 8, sizeof(T)); std::memcpy(&a2, p + 16, sizeof(T));
+    using M = typename Lanes<T>::Mask;
+    const T x = __builtin_shuffle(__builtin_shuffle(a0, a1, M{0, 3, 6, 9, 12, 15, 0, 0}), a2, M{0, 1, 2, 3, 4, 5, 10, 13});
+    const T y = __builtin_shuffle(__builtin_shuffle(a0, a1, M{1, 4, 7, 10, 13, 0, 0, 0}), a2, M{0, 1, 2, 3, 4, 8, 11, 14});
+    const T z = __builtin_shuffle(__builtin_shuffle(a0, a1, M{2, 5, 8, 11, 14, 0, 0, 0}), a2, M{0, 1, 2, 3, 4, 9, 12, 15});
+    return {x, y, z};
   } else {
     T a0, a1, a2;  // x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3
     std::memcpy(&a0, p, sizeof(T)); std::memcpy(&a1, p + 4, sizeof(T)); std::memcpy(&a2, p + 8, sizeof(T));
@@ -111,12 +139,70 @@ inline void store_springs(double* p, const V3T<T>& f) {
     const T a0 = __builtin_shuffle(f.x, f.y, M{0, 2}), a1 = __builtin_shuffle(f.z, f.x, M{0, 3}),
             a2 = __builtin_shuffle(f.y, f.z, M{1, 3});
     std::memcpy(p, &a0, sizeof(T)); std::memcpy(p + 2, &a1, sizeof(T)); std::memcpy(p + 4, &a2, sizeof(T));
+  } else if constexpr (Lanes<T>::kWidth == 8) {
+    using M = typename Lanes<T>::Mask;
+    const T a0 = __builtin_shuffle(__builtin_shuffle(f.x, f.y, M{0, 8, 0, 1, 9, 0, 2, 10}), f.z, M{0, 1, 8, 3, 4, 9, 6, 7});
+    const T a1 = __builtin_shuffle(__builtin_shuffle(f.x, f.y, M{0, 3, 11, 0, 4, 12, 0, 5}), f.z, M{10, 1, 2, 11, 4, 5, 12, 7});
+    const T a2 = __builtin_shuffle(__builtin_shuffle(f.x, f.y, M{13, 0, 6, 14, 0, 7, 15, 0}), f.z, M{0, 13, 2, 3, 14, 5, 6, 15});
+    std::memcpy(p, &a0, sizeof(T)); std::memcpy(p + 8, &a1, sizeof(T)); std::memcpy(p + 16, &a2, sizeof(T));
   } else {
     using M = typename Lanes<T>::Mask;
     const T a0 = __builtin_shuffle(__builtin_shuffle(f.x, f.y, M{0, 4, 0, 1}), f.z, M{0, 1, 4, 3});
     const T a1 = __builtin_shuffle(__builtin_shuffle(f.y, f.z, M{1, 5, 1, 2}), f.x, M{0, 1, 6, 3});
     const T a2 = __builtin_shuffle(__builtin_shuffle(f.z, f.x, M{2, 7, 2, 3}), f.y, M{0, 1, 7, 3});
     std::memcpy(p, &a0, sizeof(T)); std::memcpy(p + 4, &a1, sizeof(T)); std::memcpy(p + 8, &a2, sizeof(T));
+  }
+}
+
+// Four consecutive doubles at kin + kKinStride * idx[l] + off for each lane l, transposed into
+// four lane vectors (a, b, c, e): one vector load per lane instead of one scalar load per field.
+template <class T>
+[[gnu::always_inline]] inline void kin_rows(const double* kin, const std::uint32_t* idx, int off, T& a, T& b, T& c,
+                                            T& e) {
+  if constexpr (std::is_same_v<T, double>) {
+    const double* p = kin + kKinStride * idx[0] + off;
+    a = p[0]; b = p[1]; c = p[2]; e = p[3];
+  } else if constexpr (Lanes<T>::kWidth == 2) {
+    using M = typename Lanes<T>::Mask;
+    T r0a, r0b, r1a, r1b;
+    const double* p0 = kin + kKinStride * idx[0] + off;
+    const double* p1 = kin + kKinStride * idx[1] + off;
+    std::memcpy(&r0a, p0, sizeof(T)); std::memcpy(&r0b, p0 + 2, sizeof(T));
+    std::memcpy(&r1a, p1, sizeof(T)); std::memcpy(&r1b, p1 + 2, sizeof(T));
+    a = __builtin_shuffle(r0a, r1a, M{0, 2}); b = __builtin_shuffle(r0a, r1a, M{1, 3});
+    c = __builtin_shuffle(r0b, r1b, M{0, 2}); e = __builtin_shuffle(r0b, r1b, M{1, 3});
+  } else if constexpr (Lanes<T>::kWidth == 4) {
+#ifdef __AVX2__
+    const __m256d r0 = _mm256_load_pd(kin + kKinStride * idx[0] + off);
+    const __m256d r1 = _mm256_load_pd(kin + kKinStride * idx[1] + off);
+    const __m256d r2 = _mm256_load_pd(kin + kKinStride * idx[2] + off);
+    const __m256d r3 = _mm256_load_pd(kin + kKinStride * idx[3] + off);
+    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);  // a0 a1 c0 c1 | b0 b1 e0 e1
+    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+    a = T(_mm256_permute2f128_pd(t0, t2, 0x20)); c = T(_mm256_permute2f128_pd(t0, t2, 0x31));
+    b = T(_mm256_permute2f128_pd(t1, t3, 0x20)); e = T(_mm256_permute2f128_pd(t1, t3, 0x31));
+#endif
+  } else {
+#ifdef __AVX512F__
+    // Rows l and l + 4 share a register: 8 loads of 4, then two rounds of two-source shuffles
+    // (GCC's vector builtins: the intrinsics start from _mm512_undefined_pd, which GCC 12 flags).
+    using M = typename Lanes<T>::Mask;
+    T r[4];
+    for (int l = 0; l < 4; ++l) {
+      D4 lo4, hi4;
+      std::memcpy(&lo4, kin + kKinStride * idx[l] + off, sizeof(D4));
+      std::memcpy(&hi4, kin + kKinStride * idx[l + 4] + off, sizeof(D4));
+      r[l] = __builtin_shufflevector(lo4, hi4, 0, 1, 2, 3, 4, 5, 6, 7);
+    }
+    // r[l] = a_l b_l c_l e_l | a_l+4 b_l+4 c_l+4 e_l+4; t0 = a0 a1 c0 c1 a4 a5 c4 c5, t2 = a2 a3 c2
+    // c3 a6 a7 c6 c7 (t1, t3 the same for b, e)
+    const M lo{0, 8, 2, 10, 4, 12, 6, 14}, hi{1, 9, 3, 11, 5, 13, 7, 15};
+    const T t0 = __builtin_shuffle(r[0], r[1], lo), t1 = __builtin_shuffle(r[0], r[1], hi);
+    const T t2 = __builtin_shuffle(r[2], r[3], lo), t3 = __builtin_shuffle(r[2], r[3], hi);
+    const M first{0, 1, 8, 9, 4, 5, 12, 13}, second{2, 3, 10, 11, 6, 7, 14, 15};
+    a = __builtin_shuffle(t0, t2, first); c = __builtin_shuffle(t0, t2, second);
+    b = __builtin_shuffle(t1, t3, first); e = __builtin_shuffle(t1, t3, second);
+#endif
   }
 }
 
@@ -134,23 +220,29 @@ template <class Law, class T, bool kWet = false>
   std::uint32_t jj[W], ii[W], cc[W];
   for (int l = 0; l < W; ++l) {
     const std::uint32_t pk = in.packed[q + l];
-    jj[l] = pk & PairList::kIndexMask;
-    cc[l] = pk >> PairList::kIndexBits;
+    jj[l] = pk & kPackedIndexMask;
+    cc[l] = pk >> kPackedIndexBits;
     ii[l] = in.owner[q + l];
   }
-  const auto gi = [&](const double* p) { return L::gather(p, ii); };
-  const auto gj = [&](const double* p) { return L::gather(p, jj); };
-  const V3T<T> d{gj(in.x) - gi(in.x) + L::gather(in.shift_x, cc), gj(in.y) - gi(in.y) + L::gather(in.shift_y, cc),
-                 gj(in.z) - gi(in.z) + L::gather(in.shift_z, cc)};
+  T xi, yi, zi, ri, xj, yj, zj, rj, vxi, vyi, vzi, imi, vxj, vyj, vzj, imj, wxi, wyi, wzi, pdi, wxj, wyj, wzj, pdj;
+  kin_rows<T>(in.kin, ii, 0, xi, yi, zi, ri);
+  kin_rows<T>(in.kin, jj, 0, xj, yj, zj, rj);
+  kin_rows<T>(in.kin, ii, 4, vxi, vyi, vzi, imi);
+  kin_rows<T>(in.kin, jj, 4, vxj, vyj, vzj, imj);
+  kin_rows<T>(in.kin, ii, 8, wxi, wyi, wzi, pdi);
+  kin_rows<T>(in.kin, jj, 8, wxj, wyj, wzj, pdj);
+  (void)pdi; (void)pdj;
+  const V3T<T> d{xj - xi + L::gather(in.shift_x, cc), yj - yi + L::gather(in.shift_y, cc),
+                 zj - zi + L::gather(in.shift_z, cc)};
   const T r2 = dot(d, d);
-  const T ri = gi(in.radius), rj = gj(in.radius), rs = ri + rj;
+  const T rs = ri + rj;
   const auto contact = r2 < rs * rs;
   const T dist = L::sqrt(r2);
   const double* l = in.l;
   const V3T<T> affine{l[0] * d.x + l[1] * d.y + l[2] * d.z, l[3] * d.x + l[4] * d.y + l[5] * d.z,
                       l[6] * d.x + l[7] * d.y + l[8] * d.z};
-  const V3T<T> dv{gj(in.vx) - gi(in.vx), gj(in.vy) - gi(in.vy), gj(in.vz) - gi(in.vz)};
-  const V3T<T> w1{gi(in.wx), gi(in.wy), gi(in.wz)}, w2{gj(in.wx), gj(in.wy), gj(in.wz)};
+  const V3T<T> dv{vxj - vxi, vyj - vyi, vzj - vzi};
+  const V3T<T> w1{wxi, wyi, wzi}, w2{wxj, wyj, wzj};
   // make_geometry
   const V3T<T> translational = dv + affine;
   const T along = dot(translational, d);
@@ -181,7 +273,7 @@ template <class Law, class T, bool kWet = false>
         std::memcpy(&meff, in.reduced_mass + q, sizeof(T));
       }
     } else {
-      meff = 1.0 / (gi(in.inv_mass) + gj(in.inv_mass));
+      meff = 1.0 / (imi + imj);
     }
     fn = kn * overlap + -p.gamma_n_per_s * meff * normal_velocity;
     damping = (p.gamma_t_per_s * meff) * vt;

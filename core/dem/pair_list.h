@@ -10,6 +10,7 @@
 
 #include <Eigen/Dense>
 
+#include "dem/packed_pair.h"
 #include "dem/pair_state.h"
 #include "dem/particles.h"
 #include "dem/periodic_cell.h"
@@ -61,8 +62,8 @@ class PairList {
   // the build exactly as the kernel would (so either gives the same bits); empty otherwise.
   // Masses must not change between rebuilds (call Scene::rebuild_neighbors after changing them).
   std::vector<double> reduced_mass;
-  static constexpr std::uint32_t kIndexBits = 27;
-  static constexpr std::uint32_t kIndexMask = (1u << kIndexBits) - 1;
+  static constexpr std::uint32_t kIndexBits = kPackedIndexBits;
+  static constexpr std::uint32_t kIndexMask = kPackedIndexMask;
 
   // Wraps positions into the cell, optionally sorts particles, rebuilds pairs, carries state.
   // Throws std::runtime_error if the cell is thinner than one list cutoff.

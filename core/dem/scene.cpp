@@ -78,6 +78,23 @@ void Scene::forget_lookup_caches() { std::fill(pairs_.bridge.begin(), pairs_.bri
 void Scene::rebuild_neighbors() {
   settings_.neighbor.reduced_mass = settings_.law == LawKind::kPeer;  // the law with pair damping
   pairs_.rebuild(particles_, cell_, settings_.neighbor, settings_.threads);
+  kin_valid_ = false;  // wrapped and sorted
+}
+
+void Scene::refresh_kin() {
+  const Particles& P = particles_;
+  const std::size_t n = P.size();
+  kin_storage_.resize(detail::kKinStride * n + 4);  // room to start at a 32-byte boundary
+  double* k = kin_storage_.data();
+  while (reinterpret_cast<std::uintptr_t>(k) % 32 != 0) ++k;
+  kin_ = k;
+  for (std::size_t i = 0; i < n; ++i) {
+    double* r = kin_ + detail::kKinStride * i;
+    r[0] = P.x[i]; r[1] = P.y[i]; r[2] = P.z[i]; r[3] = P.radius[i];
+    r[4] = P.vx[i]; r[5] = P.vy[i]; r[6] = P.vz[i]; r[7] = P.inv_mass[i];
+    r[8] = P.wx[i]; r[9] = P.wy[i]; r[10] = P.wz[i]; r[11] = 0.0;
+  }
+  kin_valid_ = true;
 }
 
 std::size_t Scene::index_of(std::uint32_t id) const {
@@ -96,12 +113,12 @@ namespace {
 using detail::StepConsts;
 
 void integrate_range(Particles& P, const PairList& pl, const StepConsts& k, std::size_t lo, std::size_t hi,
-                     bool measure, double& max_u2, double& force_sum) {
+                     bool measure, double* kin, double& max_u2, double& force_sum) {
   static const bool avx2 = detail::use_avx2();
   if (avx2) {
-    detail::integrate_range_avx2(P, pl, k, lo, hi, measure, max_u2, force_sum);
+    detail::integrate_range_avx2(P, pl, k, lo, hi, measure, kin, max_u2, force_sum);
   } else {
-    detail::integrate_range_impl(P, pl, k, lo, hi, measure, max_u2, force_sum);
+    detail::integrate_range_impl(P, pl, k, lo, hi, measure, kin, max_u2, force_sum);
   }
 }
 
@@ -116,6 +133,8 @@ void Scene::step(bool measure) {
   in.vx = P.vx.data(); in.vy = P.vy.data(); in.vz = P.vz.data();
   in.wx = P.wx.data(); in.wy = P.wy.data(); in.wz = P.wz.data();
   in.radius = P.radius.data(); in.inv_mass = P.inv_mass.data();
+  if (!kin_valid_) refresh_kin();
+  in.kin = kin_;
   in.first = pairs_.first.data();
   in.packed = pairs_.packed.data();
   in.owner = pairs_.owner.data();
@@ -189,7 +208,7 @@ void Scene::step(bool measure) {
       }
     }
     if (nt == 1 && sums[0].domain_error) return;
-    integrate_range(P, pairs_, k, lo, hi, measure, max_u2[t], fsum[t]);
+    integrate_range(P, pairs_, k, lo, hi, measure, kin_, max_u2[t], fsum[t]);
   };
   if (nt == 1) {
     body(0);

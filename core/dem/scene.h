@@ -66,7 +66,12 @@ class Scene {
   void step(bool measure = false);
   void run(std::int64_t steps);
 
-  Particles& particles() { return particles_; }
+  // The mutable view marks the kernel's kinematics copy stale (it is rebuilt at the next step):
+  // change particles through a fresh call, not through a reference kept across steps.
+  Particles& particles() {
+    kin_valid_ = false;
+    return particles_;
+  }
   const Particles& particles() const { return particles_; }
   PeriodicCell& cell() { return cell_; }
   const PeriodicCell& cell() const { return cell_; }
@@ -112,6 +117,13 @@ class Scene {
   std::optional<wet::CapillaryParams> capillary_;  // validated, mode != dry; nullopt: dry kernel
   // Per-thread contributions to particles owned by other threads (see step()).
   std::vector<std::vector<detail::ForeignContribution>> foreign_;
+  // The blocked kernel's copy of positions, velocities, radii and 1/m (detail::kKinStride doubles
+  // per particle from a 32-byte boundary): refilled after a rebuild or a mutable particles() call,
+  // kept current by the integration otherwise.
+  std::vector<double> kin_storage_;
+  double* kin_ = nullptr;
+  bool kin_valid_ = false;
+  void refresh_kin();
 };
 
 }  // namespace pendular::dem
