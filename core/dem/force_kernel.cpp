@@ -1,5 +1,6 @@
 #include "dem/force_kernel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -291,14 +292,37 @@ template <class Law, bool kWet>
   }
 }
 
+// Integrates particles [lo, hi) minus the deferred runs (FusedIntegration), advancing the
+// cursor d over the runs (sorted; the blocks come in ascending order).
+void integrate_fused(FusedIntegration& fi, std::size_t& d, std::size_t lo, std::size_t hi) {
+  double force_sum = 0.0;
+  while (lo < hi) {
+    while (d < fi.ndeferred && fi.deferred[d].second <= lo) ++d;
+    std::size_t end = hi;
+    if (d < fi.ndeferred && fi.deferred[d].first < hi) {
+      if (fi.deferred[d].first <= lo) {  // lo is deferred: skip to the end of the run
+        lo = std::min<std::size_t>(hi, fi.deferred[d].second);
+        continue;
+      }
+      end = fi.deferred[d].first;
+    }
+    double u2 = 0.0;
+    fi.integrate(*fi.particles, *fi.pairs, *fi.consts, lo, end, false, fi.kin, u2, force_sum);
+    fi.max_u2 = std::max(fi.max_u2, u2);
+    lo = end;
+  }
+}
+
 template <class Law, bool kWet>
 [[gnu::always_inline]] inline void rows_blocked(const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
                                                  std::size_t ihi, std::size_t own_hi,
-                                                 std::vector<ForeignContribution>& foreign, RowSums& sums) {
+                                                 std::vector<ForeignContribution>& foreign, RowSums& sums,
+                                                 FusedIntegration* fused) {
   const std::uint32_t* first = in.first;
   const std::uint32_t* packed = in.packed;
   const double* rad = in.radius;
   PairBuffer b;
+  std::size_t d = 0;  // cursor in fused->deferred
   std::size_t i = ilo;
   while (i < ihi) {
     const std::uint32_t q0 = first[i];
@@ -306,14 +330,16 @@ template <class Law, bool kWet>
     while (iend < ihi && first[iend + 1] - q0 <= kBlock) ++iend;
     if (iend == i) {  // one row longer than a block: the scalar kernel
       rows<Law, false, kWet>(in, out, i, i + 1, own_hi, foreign, sums);
-      ++i;
-      continue;
+      iend = i + 1;
+    } else {
+      pair_pass<Law, kWet>(in, q0, first[iend], b);
+      if constexpr (kWet) capillary_pass(in, q0, b, sums);
+      scatter_block(b, first, packed, rad, out, i, iend, q0, own_hi, foreign);
     }
-    pair_pass<Law, kWet>(in, q0, first[iend], b);
-    if constexpr (kWet) capillary_pass(in, q0, b, sums);
-    scatter_block(b, first, packed, rad, out, i, iend, q0, own_hi, foreign);
+    if (fused != nullptr) integrate_fused(*fused, d, i, iend);
     i = iend;
   }
+  if (fused != nullptr) fused->done = true;
 }
 
 }  // namespace
@@ -334,15 +360,16 @@ bool use_avx512() {
 // Dry unmeasured steps: the blocked kernel; measuring and wet steps: the scalar one.
 void accumulate_rows(KernelLaw law, bool measure, const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
                      std::size_t ihi, std::size_t own_hi, std::vector<ForeignContribution>& foreign,
-                     RowSums& sums) {
+                     RowSums& sums, FusedIntegration* fused) {
+  if (fused != nullptr) fused->done = false;
 #if PENDULAR_DEM_WET
   if (in.capillary != nullptr) {
     if (law == KernelLaw::kPaper) {
       measure ? rows<PaperLaw, true, true>(in, out, ilo, ihi, own_hi, foreign, sums)
-              : rows_blocked<PaperLaw, true>(in, out, ilo, ihi, own_hi, foreign, sums);
+              : rows_blocked<PaperLaw, true>(in, out, ilo, ihi, own_hi, foreign, sums, nullptr);
     } else {
       measure ? rows<PeerLaw, true, true>(in, out, ilo, ihi, own_hi, foreign, sums)
-              : rows_blocked<PeerLaw, true>(in, out, ilo, ihi, own_hi, foreign, sums);
+              : rows_blocked<PeerLaw, true>(in, out, ilo, ihi, own_hi, foreign, sums, nullptr);
     }
     return;
   }
@@ -353,11 +380,11 @@ void accumulate_rows(KernelLaw law, bool measure, const ForceInputs& in, const F
   const bool blocked = !measure && (in.dry_kernel == 2 ||
                                     (in.dry_kernel == 0 && in.first[ihi] - in.first[ilo] >= kBlockedMinPairs));
   if (law == KernelLaw::kPaper) {
-    blocked ? rows_blocked<PaperLaw, false>(in, out, ilo, ihi, own_hi, foreign, sums)
+    blocked ? rows_blocked<PaperLaw, false>(in, out, ilo, ihi, own_hi, foreign, sums, fused)
     : measure ? rows<PaperLaw, true, false>(in, out, ilo, ihi, own_hi, foreign, sums)
               : rows<PaperLaw, false, false>(in, out, ilo, ihi, own_hi, foreign, sums);
   } else {
-    blocked ? rows_blocked<PeerLaw, false>(in, out, ilo, ihi, own_hi, foreign, sums)
+    blocked ? rows_blocked<PeerLaw, false>(in, out, ilo, ihi, own_hi, foreign, sums, fused)
     : measure ? rows<PeerLaw, true, false>(in, out, ilo, ihi, own_hi, foreign, sums)
               : rows<PeerLaw, false, false>(in, out, ilo, ihi, own_hi, foreign, sums);
   }

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "dem/contact_physics.h"
@@ -118,12 +119,34 @@ bool use_avx2();
 // PENDULAR_DEM_SIMD is neither "sse2" nor "avx2".
 bool use_avx512();
 
+// A particle's force is complete once its own row is done (every contribution comes from rows
+// <= i, the list being half with j > i), and no later row reads it. So the dry blocked kernel
+// integrates each block's particles right after the block's scatter pass, while their data are in
+// L1, except those in `deferred`: the particles of this thread's range that another thread's rows
+// read (and add to), which are integrated after the barrier.
+struct FusedIntegration {
+  using Integrate = void (*)(Particles&, const PairList&, const StepConsts&, std::size_t lo, std::size_t hi,
+                             bool measure, double* kin, double& max_u2, double& force_sum);
+  Integrate integrate = nullptr;
+  Particles* particles = nullptr;
+  const PairList* pairs = nullptr;
+  const StepConsts* consts = nullptr;
+  double* kin = nullptr;
+  // Sorted, disjoint runs [first, second) of particles to leave for after the barrier.
+  const std::pair<std::uint32_t, std::uint32_t>* deferred = nullptr;
+  std::size_t ndeferred = 0;
+  double max_u2 = 0.0;  // out: over the particles integrated here
+  bool done = false;    // out: the kernel integrated [ilo, ihi) minus deferred
+};
+
 // Accumulates forces and torques of rows [ilo, ihi) into out (zeroed by the caller over
 // [ilo, own_hi)). Partners j >= own_hi belong to other threads: their share goes to `foreign`.
 // With in.capillary set, the wet instantiation adds the capillary force of every listed pair
 // (see docs/wet.md); an out-of-domain pair sets sums.domain_error (its force is not applied).
+// fused (optional, dry unmeasured steps only): see FusedIntegration; fused->done says whether
+// the kernel integrated (the blocked kernel does; the scalar one leaves it to the caller).
 void accumulate_rows(KernelLaw law, bool measure, const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
                      std::size_t ihi, std::size_t own_hi, std::vector<ForeignContribution>& foreign,
-                     RowSums& sums);
+                     RowSums& sums, FusedIntegration* fused = nullptr);
 
 }  // namespace pendular::dem::detail

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "dem/force_kernel.h"
 #include "dem/pair_list.h"
@@ -12,6 +13,43 @@
 
 namespace pendular::dem::detail {
 namespace {
+
+// Records [c0, c1) of the kinematics copy (ForceInputs::kin) from the arrays: four particles at a
+// time, transposed in registers, so a record is three vector stores, not twelve scalar ones.
+inline void write_kin(const Particles& P, double* kin, std::size_t c0, std::size_t c1) {
+  using K4 = double __attribute__((vector_size(32)));
+  using I4 = long __attribute__((vector_size(32)));
+  // Rows l of (a, b, c, d)[i..i+4) (d null: zeros) to records p + l kKinStride. Pointers in,
+  // nothing returned: no 32-byte vector crosses a call (the portable unit has no AVX ABI).
+  const auto store4 = [](double* p, const double* a, const double* b, const double* c, const double* d) {
+    K4 va, vb, vc, vd{0.0, 0.0, 0.0, 0.0};
+    std::memcpy(&va, a, sizeof va);
+    std::memcpy(&vb, b, sizeof vb);
+    std::memcpy(&vc, c, sizeof vc);
+    if (d != nullptr) std::memcpy(&vd, d, sizeof vd);
+    const K4 t0 = __builtin_shuffle(va, vb, I4{0, 4, 2, 6}), t1 = __builtin_shuffle(va, vb, I4{1, 5, 3, 7});
+    const K4 t2 = __builtin_shuffle(vc, vd, I4{0, 4, 2, 6}), t3 = __builtin_shuffle(vc, vd, I4{1, 5, 3, 7});
+    const K4 r0 = __builtin_shuffle(t0, t2, I4{0, 1, 4, 5}), r1 = __builtin_shuffle(t1, t3, I4{0, 1, 4, 5});
+    const K4 r2 = __builtin_shuffle(t0, t2, I4{2, 3, 6, 7}), r3 = __builtin_shuffle(t1, t3, I4{2, 3, 6, 7});
+    std::memcpy(p, &r0, sizeof r0);
+    std::memcpy(p + kKinStride, &r1, sizeof r1);
+    std::memcpy(p + 2 * kKinStride, &r2, sizeof r2);
+    std::memcpy(p + 3 * kKinStride, &r3, sizeof r3);
+  };
+  std::size_t i = c0;
+  for (; i + 4 <= c1; i += 4) {
+    double* r = kin + kKinStride * i;
+    store4(r, &P.x[i], &P.y[i], &P.z[i], &P.radius[i]);
+    store4(r + 4, &P.vx[i], &P.vy[i], &P.vz[i], &P.inv_mass[i]);
+    store4(r + 8, &P.wx[i], &P.wy[i], &P.wz[i], nullptr);
+  }
+  for (; i < c1; ++i) {
+    double* r = kin + kKinStride * i;
+    r[0] = P.x[i]; r[1] = P.y[i]; r[2] = P.z[i]; r[3] = P.radius[i];
+    r[4] = P.vx[i]; r[5] = P.vy[i]; r[6] = P.vz[i]; r[7] = P.inv_mass[i];
+    r[8] = P.wx[i]; r[9] = P.wy[i]; r[10] = P.wz[i]; r[11] = 0.0;
+  }
+}
 
 // Leapfrog update of particles [lo, hi) with Cundall local damping; returns the largest squared
 // fluctuation displacement since the list build, and (if measuring) the sum of |F|. Copies the
@@ -71,12 +109,7 @@ namespace {
       const double uz = nz - (m20 * rx[i] + m21 * ry[i] + m22 * rz[i]);
       mu2 = std::max(mu2, ux * ux + uy * uy + uz * uz);
     }
-    for (std::size_t i = c0; i < c1; ++i) {
-      double* r = kin + kKinStride * i;
-      r[0] = x[i]; r[1] = y[i]; r[2] = z[i];
-      r[4] = vx[i]; r[5] = vy[i]; r[6] = vz[i];
-      r[8] = wx[i]; r[9] = wy[i]; r[10] = wz[i];
-    }
+    write_kin(P, kin, c0, c1);
   }
   max_u2 = mu2;
   force_sum = fs;

@@ -81,6 +81,33 @@ void Scene::rebuild_neighbors() {
   kin_valid_ = false;  // wrapped and sorted
 }
 
+void Scene::find_deferred(const std::vector<std::size_t>& bounds) {
+  const std::size_t n = particles_.size();
+  const int nt = static_cast<int>(bounds.size()) - 1;
+  std::vector<char> read_by_other(n, 0);
+  for (int t = 0; t < nt; ++t) {
+    for (std::size_t i = bounds[t]; i < bounds[t + 1]; ++i) {
+      for (std::uint32_t q = pairs_.first[i]; q < pairs_.first[i + 1]; ++q) {
+        const std::uint32_t j = pairs_.packed[q] & PairList::kIndexMask;
+        if (j >= bounds[t + 1]) read_by_other[j] = 1;
+      }
+    }
+  }
+  deferred_.assign(nt, {});
+  for (int t = 0; t < nt; ++t) {
+    for (std::size_t i = bounds[t]; i < bounds[t + 1]; ++i) {
+      if (!read_by_other[i]) continue;
+      auto& runs = deferred_[t];
+      if (!runs.empty() && runs.back().second == i) {
+        ++runs.back().second;
+      } else {
+        runs.emplace_back(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1));
+      }
+    }
+  }
+  deferred_build_ = pairs_.rebuild_count;
+}
+
 void Scene::refresh_kin() {
   const Particles& P = particles_;
   const std::size_t n = P.size();
@@ -88,12 +115,7 @@ void Scene::refresh_kin() {
   double* k = kin_storage_.data();
   while (reinterpret_cast<std::uintptr_t>(k) % 32 != 0) ++k;
   kin_ = k;
-  for (std::size_t i = 0; i < n; ++i) {
-    double* r = kin_ + detail::kKinStride * i;
-    r[0] = P.x[i]; r[1] = P.y[i]; r[2] = P.z[i]; r[3] = P.radius[i];
-    r[4] = P.vx[i]; r[5] = P.vy[i]; r[6] = P.vz[i]; r[7] = P.inv_mass[i];
-    r[8] = P.wx[i]; r[9] = P.wy[i]; r[10] = P.wz[i]; r[11] = 0.0;
-  }
+  detail::write_kin(P, kin_, 0, n);
   kin_valid_ = true;
 }
 
@@ -187,12 +209,29 @@ void Scene::step(bool measure) {
         std::lower_bound(in.first, in.first + n, static_cast<std::uint32_t>(np * t / nt)) - in.first);
   }
   if (static_cast<int>(foreign_.size()) != nt) foreign_.assign(nt, {});
+  // Dry unmeasured steps integrate inside the kernel (FusedIntegration); a wet step integrates
+  // after the pair phase, which may stop it (an out-of-table pair must not advance the scene).
+  const bool fuse = !measure && in.capillary == nullptr;
+  if (fuse && nt > 1 && (deferred_build_ != pairs_.rebuild_count || static_cast<int>(deferred_.size()) != nt))
+    find_deferred(bounds);
   detail::ForceOutputs out{P.fx.data(), P.fy.data(), P.fz.data(), P.tx.data(), P.ty.data(), P.tz.data()};
   const auto body = [&](int t) {
     const std::size_t lo = bounds[t], hi = bounds[t + 1];
     for (double* a : {out.fx, out.fy, out.fz, out.tx, out.ty, out.tz}) std::fill(a + lo, a + hi, 0.0);
     foreign_[t].clear();
-    detail::accumulate_rows(law, measure, in, out, lo, hi, hi, foreign_[t], sums[t]);
+    detail::FusedIntegration fi;
+    if (fuse) {
+      fi.integrate = &integrate_range;
+      fi.particles = &P;
+      fi.pairs = &pairs_;
+      fi.consts = &k;
+      fi.kin = kin_;
+      if (nt > 1) {
+        fi.deferred = deferred_[t].data();
+        fi.ndeferred = deferred_[t].size();
+      }
+    }
+    detail::accumulate_rows(law, measure, in, out, lo, hi, hi, foreign_[t], sums[t], fuse ? &fi : nullptr);
     if (nt > 1) {
 #pragma omp barrier
       if (in.capillary != nullptr) {  // every thread sees the same flags after the barrier
@@ -208,7 +247,17 @@ void Scene::step(bool measure) {
       }
     }
     if (nt == 1 && sums[0].domain_error) return;
-    integrate_range(P, pairs_, k, lo, hi, measure, kin_, max_u2[t], fsum[t]);
+    if (!fi.done) {
+      integrate_range(P, pairs_, k, lo, hi, measure, kin_, max_u2[t], fsum[t]);
+    } else {
+      double u2 = fi.max_u2, unused = 0.0;
+      for (std::size_t r = 0; r < fi.ndeferred; ++r) {
+        double m = 0.0;
+        integrate_range(P, pairs_, k, fi.deferred[r].first, fi.deferred[r].second, false, kin_, m, unused);
+        u2 = std::max(u2, m);
+      }
+      max_u2[t] = u2;
+    }
   };
   if (nt == 1) {
     body(0);

@@ -124,6 +124,11 @@ class Scene {
   double* kin_ = nullptr;
   bool kin_valid_ = false;
   void refresh_kin();
+  // Per thread, the runs of its particles that other threads' rows read (FusedIntegration), for
+  // the list build deferred_build_ and deferred_.size() threads.
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> deferred_;
+  std::int64_t deferred_build_ = -1;
+  void find_deferred(const std::vector<std::size_t>& bounds);
 };
 
 }  // namespace pendular::dem

@@ -77,6 +77,40 @@ TEST(Scene, UnmeasuredStepMatchesMeasuredKernelTwoThreads) {
   expect_blocked_kernel_matches_scalar(LawKind::kPeer, 2, 2000);
 }
 
+// The blocked kernel reads a copy of the kinematics that the integration keeps current; a change
+// made through particles() between steps must reach it (the scalar kernel reads the arrays).
+TEST(Scene, ParticleChangesBetweenStepsReachTheBlockedKernel) {
+  Scene a = compressed_cloud(1), b = compressed_cloud(1);
+  a.settings().dry_kernel = DryKernel::blocked;
+  b.settings().dry_kernel = DryKernel::scalar;
+  for (int k = 0; k < 2500; ++k) {  // into contact
+    a.step(false);
+    b.step(false);
+  }
+  for (int round = 0; round < 3; ++round) {
+    for (int k = 0; k < 100; ++k) {
+      a.step(false);
+      b.step(false);
+    }
+    b.step(true);
+    a.step(false);
+    ASSERT_GT(b.last_measure().contacts, 0);
+    for (Scene* s : {&a, &b}) {
+      Particles& p = s->particles();
+      for (std::size_t i = 0; i < p.size(); i += 7) {
+        p.vx[i] += 0.01 * (round + 1);
+        p.wz[i] -= 50.0;
+      }
+    }
+  }
+  for (int k = 0; k < 300; ++k) {
+    a.step(false);
+    b.step(false);
+  }
+  EXPECT_EQ(a.particles().x, b.particles().x);
+  EXPECT_EQ(a.particles().wz, b.particles().wz);
+}
+
 TEST(Scene, ScalarAndBlockedDryKernelsAgree) {
   Scene a = compressed_cloud(1), b = compressed_cloud(1);
   a.settings().dry_kernel = DryKernel::scalar;
