@@ -108,7 +108,8 @@ struct StepConsts {
 };
 
 // Leapfrog update of particles [lo, hi) (integrate.inc) in AVX2 lanes; only with use_avx2().
-// kin: the kinematics copy (ForceInputs::kin), its x, v and omega records updated for [lo, hi).
+// kin: the kinematics copy (ForceInputs::kin), its x, v and omega records updated for [lo, hi);
+// nullptr: none kept.
 void integrate_range_avx2(Particles& P, const PairList& pl, const StepConsts& k, std::size_t lo, std::size_t hi,
                           bool measure, double* kin, double& max_u2, double& force_sum);
 

@@ -53,8 +53,8 @@ inline void write_kin(const Particles& P, double* kin, std::size_t c0, std::size
 
 // Leapfrog update of particles [lo, hi) with Cundall local damping; returns the largest squared
 // fluctuation displacement since the list build, and (if measuring) the sum of |F|. Copies the
-// new x, v and omega into the kinematics records (ForceInputs::kin) chunk by chunk, while they
-// are in L1.
+// new x, v and omega into the kinematics records (ForceInputs::kin, unless nullptr) chunk by
+// chunk, while they are in L1.
 [[gnu::always_inline]] inline void integrate_range_impl(Particles& P, const PairList& pl, const StepConsts& k,
                                                         std::size_t lo, std::size_t hi, bool measure, double* kin,
                                                         double& max_u2, double& force_sum) {
@@ -109,7 +109,7 @@ inline void write_kin(const Particles& P, double* kin, std::size_t c0, std::size
       const double uz = nz - (m20 * rx[i] + m21 * ry[i] + m22 * rz[i]);
       mu2 = std::max(mu2, ux * ux + uy * uy + uz * uz);
     }
-    write_kin(P, kin, c0, c1);
+    if (kin != nullptr) write_kin(P, kin, c0, c1);
   }
   max_u2 = mu2;
   force_sum = fs;

@@ -155,8 +155,18 @@ void Scene::step(bool measure) {
   in.vx = P.vx.data(); in.vy = P.vy.data(); in.vz = P.vz.data();
   in.wx = P.wx.data(); in.wy = P.wy.data(); in.wz = P.wz.data();
   in.radius = P.radius.data(); in.inv_mass = P.inv_mass.data();
-  if (!kin_valid_) refresh_kin();
-  in.kin = kin_;
+  // The blocked kernels (dry above kBlockedMinPairs, wet always) read the kinematics copy; the
+  // scalar kernel does not, and a scene that only ever runs it does not keep one.
+  const bool kin_wanted = capillary() != nullptr || settings_.dry_kernel == DryKernel::blocked ||
+                          (settings_.dry_kernel == DryKernel::automatic &&
+                           pairs_.pairs.size() >= detail::kBlockedMinPairs);
+  if (!kin_wanted) {
+    kin_valid_ = false;
+  } else if (!kin_valid_) {
+    refresh_kin();
+  }
+  double* const kin = kin_wanted ? kin_ : nullptr;
+  in.kin = kin;
   in.first = pairs_.first.data();
   in.packed = pairs_.packed.data();
   in.owner = pairs_.owner.data();
@@ -225,7 +235,7 @@ void Scene::step(bool measure) {
       fi.particles = &P;
       fi.pairs = &pairs_;
       fi.consts = &k;
-      fi.kin = kin_;
+      fi.kin = kin;
       if (nt > 1) {
         fi.deferred = deferred_[t].data();
         fi.ndeferred = deferred_[t].size();
@@ -248,12 +258,12 @@ void Scene::step(bool measure) {
     }
     if (nt == 1 && sums[0].domain_error) return;
     if (!fi.done) {
-      integrate_range(P, pairs_, k, lo, hi, measure, kin_, max_u2[t], fsum[t]);
+      integrate_range(P, pairs_, k, lo, hi, measure, kin, max_u2[t], fsum[t]);
     } else {
       double u2 = fi.max_u2, unused = 0.0;
       for (std::size_t r = 0; r < fi.ndeferred; ++r) {
         double m = 0.0;
-        integrate_range(P, pairs_, k, fi.deferred[r].first, fi.deferred[r].second, false, kin_, m, unused);
+        integrate_range(P, pairs_, k, fi.deferred[r].first, fi.deferred[r].second, false, kin, m, unused);
         u2 = std::max(u2, m);
       }
       max_u2[t] = u2;
