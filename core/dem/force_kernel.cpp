@@ -350,6 +350,11 @@ bool use_avx2() {
   return __builtin_cpu_supports("avx2");
 }
 
+std::uint32_t blocked_min_pairs() {
+  static const std::uint32_t n = use_avx512() ? kBlockedMinPairsAvx512 : kBlockedMinPairs;
+  return n;
+}
+
 bool use_avx512() {
   const char* e = std::getenv("PENDULAR_DEM_SIMD");
   if (e != nullptr && (std::strcmp(e, "sse2") == 0 || std::strcmp(e, "avx2") == 0)) return false;
@@ -378,7 +383,7 @@ void accumulate_rows(KernelLaw law, bool measure, const ForceInputs& in, const F
   // pattern is learnt by the branch predictor: there the scalar kernel is faster (measured, see
   // docs/dem.md); both give the same bits.
   const bool blocked = !measure && (in.dry_kernel == 2 ||
-                                    (in.dry_kernel == 0 && in.first[ihi] - in.first[ilo] >= kBlockedMinPairs));
+                                    (in.dry_kernel == 0 && in.first[ihi] - in.first[ilo] >= blocked_min_pairs()));
   if (law == KernelLaw::kPaper) {
     blocked ? rows_blocked<PaperLaw, false>(in, out, ilo, ihi, own_hi, foreign, sums, fused)
     : measure ? rows<PaperLaw, true, false>(in, out, ilo, ihi, own_hi, foreign, sums)

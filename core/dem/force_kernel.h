@@ -42,7 +42,7 @@ struct ForceInputs {
   wet::Meniscus* meniscus = nullptr;  // parallel to packed (PairList::meniscus); wet only
   BridgeCache* bridge = nullptr;      // parallel to packed (PairList::bridge); wet only
   bool lookup_apart = false;          // wet: mode all_admissible (every pair apart is looked up)
-  // Dry unmeasured steps: 0 automatic (kBlockedMinPairs), 1 always scalar, 2 always blocked.
+  // Dry unmeasured steps: 0 automatic (blocked_min_pairs()), 1 always scalar, 2 always blocked.
   int dry_kernel = 0;
 };
 
@@ -88,8 +88,13 @@ struct PairBuffer {
   alignas(64) double tz[kBlock];
 };
 
-// Dry unmeasured steps use the blocked kernel when a thread's rows hold at least this many pairs.
+// Dry unmeasured steps use the blocked kernel when a thread's rows hold at least
+// blocked_min_pairs() pairs: kBlockedMinPairs with SSE2 or AVX2 lanes, kBlockedMinPairsAvx512 with
+// AVX-512 lanes (measured with dem_bench --kernels, docs/dem.md: on the 1,000-particle packing's
+// 3,840 pairs the AVX2 blocked kernel lost to the scalar one, the AVX-512 one wins).
 inline constexpr std::uint32_t kBlockedMinPairs = 8192;
+inline constexpr std::uint32_t kBlockedMinPairsAvx512 = 3072;
+std::uint32_t blocked_min_pairs();
 
 // Pass 1 over pairs [q0, q0 + 4 floor((q1 - q0) / 4)) in AVX2 lanes (force_kernel_avx2.cpp);
 // returns how many pairs it did (the caller does the rest). Only on a CPU with AVX2. wet: the

@@ -25,7 +25,7 @@ enum class LawKind {
 
 // Which pair kernel dry steps without measurement use (all give the same bits; measuring and wet
 // steps choose their own): automatic = the blocked, vectorised kernel when a thread's rows hold at
-// least detail::kBlockedMinPairs pairs, else the scalar one (faster on small lists).
+// least detail::blocked_min_pairs() pairs, else the scalar one (faster on small lists).
 enum class DryKernel { automatic, scalar, blocked };
 
 struct SceneSettings {
