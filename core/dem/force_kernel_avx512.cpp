@@ -12,8 +12,8 @@ namespace {
 template <class Law, bool kWet>
 std::uint32_t pass(const ForceInputs& in, std::uint32_t q0, std::uint32_t q1, PairBuffer& b) {
   std::uint32_t q = q0;
-  for (; q + 8 <= q1; q += 8) pair_lanes<Law, D8, kWet>(in, q, q - q0, b);
-  for (; q + 4 <= q1; q += 4) pair_lanes<Law, D4, kWet>(in, q, q - q0, b);
+  for (; q + 8 <= q1; q += 8) pair_lanes<Law, D8, kWet, true>(in, q, q - q0, b);
+  for (; q + 4 <= q1; q += 4) pair_lanes<Law, D4, kWet, true>(in, q, q - q0, b);
   return q - q0;
 }
 }  // namespace

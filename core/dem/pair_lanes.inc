@@ -213,7 +213,10 @@ template <class T>
 // force here too, as the scalar kernel's f + (force_n / dist) d; every pair that needs the full
 // capillary law (a contact not cached yet, a pair apart holding a meniscus, or any pair apart in
 // all_admissible) is appended to b.slow for the capillary pass, without a branch.
-template <class Law, class T, bool kWet = false>
+// kKin: the particles come from the kinematics records (in.kin; the AVX-512 lanes), else from
+// the arrays, one scalar load per lane and field (the AVX2 and SSE2 lanes, where the records did
+// not pay for their upkeep: measured, docs/dem.md).
+template <class Law, class T, bool kWet = false, bool kKin = false>
 [[gnu::always_inline]] inline void pair_lanes(const ForceInputs& in, std::uint32_t q, std::uint32_t k, PairBuffer& b) {
   using L = Lanes<T>;
   constexpr int W = L::kWidth;
@@ -225,13 +228,30 @@ template <class Law, class T, bool kWet = false>
     ii[l] = in.owner[q + l];
   }
   T xi, yi, zi, ri, xj, yj, zj, rj, vxi, vyi, vzi, imi, vxj, vyj, vzj, imj, wxi, wyi, wzi, pdi, wxj, wyj, wzj, pdj;
-  kin_rows<T>(in.kin, ii, 0, xi, yi, zi, ri);
-  kin_rows<T>(in.kin, jj, 0, xj, yj, zj, rj);
-  kin_rows<T>(in.kin, ii, 4, vxi, vyi, vzi, imi);
-  kin_rows<T>(in.kin, jj, 4, vxj, vyj, vzj, imj);
-  kin_rows<T>(in.kin, ii, 8, wxi, wyi, wzi, pdi);
-  kin_rows<T>(in.kin, jj, 8, wxj, wyj, wzj, pdj);
-  (void)pdi; (void)pdj;
+  if constexpr (kKin) {
+    kin_rows<T>(in.kin, ii, 0, xi, yi, zi, ri);
+    kin_rows<T>(in.kin, jj, 0, xj, yj, zj, rj);
+    kin_rows<T>(in.kin, ii, 4, vxi, vyi, vzi, imi);
+    kin_rows<T>(in.kin, jj, 4, vxj, vyj, vzj, imj);
+    kin_rows<T>(in.kin, ii, 8, wxi, wyi, wzi, pdi);
+    kin_rows<T>(in.kin, jj, 8, wxj, wyj, wzj, pdj);
+  } else {
+    const auto gi = [&](const double* p) { return L::gather(p, ii); };
+    const auto gj = [&](const double* p) { return L::gather(p, jj); };
+    xi = gi(in.x); yi = gi(in.y); zi = gi(in.z); ri = gi(in.radius);
+    xj = gj(in.x); yj = gj(in.y); zj = gj(in.z); rj = gj(in.radius);
+    vxi = gi(in.vx); vyi = gi(in.vy); vzi = gi(in.vz);
+    vxj = gj(in.vx); vyj = gj(in.vy); vzj = gj(in.vz);
+    wxi = gi(in.wx); wyi = gi(in.wy); wzi = gi(in.wz);
+    wxj = gj(in.wx); wyj = gj(in.wy); wzj = gj(in.wz);
+    if constexpr (Law::DampingModel::kActive) {
+      if (in.reduced_mass == nullptr) {
+        imi = gi(in.inv_mass);
+        imj = gj(in.inv_mass);
+      }
+    }
+  }
+  (void)pdi; (void)pdj; (void)imi; (void)imj;
   const V3T<T> d{xj - xi + L::gather(in.shift_x, cc), yj - yi + L::gather(in.shift_y, cc),
                  zj - zi + L::gather(in.shift_z, cc)};
   const T r2 = dot(d, d);
