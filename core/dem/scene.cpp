@@ -155,11 +155,11 @@ void Scene::step(bool measure) {
   in.vx = P.vx.data(); in.vy = P.vy.data(); in.vz = P.vz.data();
   in.wx = P.wx.data(); in.wy = P.wy.data(); in.wz = P.wz.data();
   in.radius = P.radius.data(); in.inv_mass = P.inv_mass.data();
-  // The blocked kernels' AVX-512 lanes (dry above blocked_min_pairs(), wet always) read the
-  // kinematics copy; the other lanes and the scalar kernel do not, and a scene that runs only them
-  // keeps none.
+  // The blocked kernels' AVX-512 lanes (unmeasured steps: dry above blocked_min_pairs(), wet
+  // always) read the kinematics copy; the other lanes and the scalar kernel (measuring steps) do
+  // not, and a scene that runs only them keeps none (a protocol that measures every step).
   static const bool avx512 = detail::use_avx512();
-  const bool kin_wanted = avx512 && (capillary() != nullptr || settings_.dry_kernel == DryKernel::blocked ||
+  const bool kin_wanted = avx512 && !measure && (capillary() != nullptr || settings_.dry_kernel == DryKernel::blocked ||
                                      (settings_.dry_kernel == DryKernel::automatic &&
                                       pairs_.pairs.size() >= detail::blocked_min_pairs()));
   if (!kin_wanted) {
