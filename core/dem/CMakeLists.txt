@@ -20,9 +20,9 @@ target_compile_options(pendular_dem PRIVATE ${PENDULAR_WARNINGS}
 # The AVX2 lanes of the dry kernel's pair pass, used only on CPUs that have AVX2 (runtime check).
 # No FMA: a fused multiply-add would round differently from the portable build.
 set_source_files_properties(force_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off")
-# The AVX-512 lanes (8 pairs), used only on CPUs with AVX-512 F/DQ/VL. AVX-512 implies FMA (Eigen,
-# included through pair_list.h, insists on -mfma with it); -ffp-contract=off keeps a * b + c
-# two roundings, as in the portable build.
+# The AVX-512 lanes (8 pairs), used only on CPUs with AVX-512 F/DQ/VL. No -mfma, and
+# -ffp-contract=off besides: a * b + c rounds twice, as in the portable build. The unit includes no
+# Eigen (dem/packed_pair.h), whose headers refuse -mavx512f without -mfma.
 set_source_files_properties(force_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
   "-mavx512f;-mavx512dq;-mavx512vl;-ffp-contract=off")
 # The capillary law (core/wet's pendular_wet_law: the inline per-pair law, its parameters and

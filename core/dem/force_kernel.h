@@ -21,7 +21,7 @@ class PairList;
 namespace pendular::dem::detail {
 
 // Hot copy of the kinematics, one 96-byte record per particle, 32-byte aligned: x y z r | vx vy
-// vz 1/m | wx wy wz 0 (the blocked kernel's lanes load a record's four doubles at once).
+// vz 1/m | wx wy wz 0 (the AVX-512 lanes load a record's four doubles at once; Scene keeps it).
 inline constexpr std::size_t kKinStride = 12;
 
 struct ForceInputs {
@@ -29,7 +29,7 @@ struct ForceInputs {
   const std::uint32_t* first;   // CSR row starts
   const std::uint32_t* packed;  // j | image << 27
   const std::uint32_t* owner;   // i of each pair (PairList::owner)
-  const double* kin = nullptr;           // kKinStride doubles per particle
+  const double* kin = nullptr;           // kKinStride doubles per particle (AVX-512 lanes only)
   const double* reduced_mass = nullptr;  // PairList::reduced_mass, or nullptr (the kernel divides)
   PairState* state;
   V3 shift[27];                 // Cartesian image vectors of the current cell
