@@ -156,22 +156,12 @@ inline void store_springs(double* p, const V3T<T>& f) {
 
 // Four consecutive doubles at kin + kKinStride * idx[l] + off for each lane l, transposed into
 // four lane vectors (a, b, c, e): one vector load per lane instead of one scalar load per field.
+// Only the AVX-512 unit reads the records (pair_lanes with kKin), with 8 and 4 lanes.
 template <class T>
 [[gnu::always_inline]] inline void kin_rows(const double* kin, const std::uint32_t* idx, int off, T& a, T& b, T& c,
                                             T& e) {
-  if constexpr (std::is_same_v<T, double>) {
-    const double* p = kin + kKinStride * idx[0] + off;
-    a = p[0]; b = p[1]; c = p[2]; e = p[3];
-  } else if constexpr (Lanes<T>::kWidth == 2) {
-    using M = typename Lanes<T>::Mask;
-    T r0a, r0b, r1a, r1b;
-    const double* p0 = kin + kKinStride * idx[0] + off;
-    const double* p1 = kin + kKinStride * idx[1] + off;
-    std::memcpy(&r0a, p0, sizeof(T)); std::memcpy(&r0b, p0 + 2, sizeof(T));
-    std::memcpy(&r1a, p1, sizeof(T)); std::memcpy(&r1b, p1 + 2, sizeof(T));
-    a = __builtin_shuffle(r0a, r1a, M{0, 2}); b = __builtin_shuffle(r0a, r1a, M{1, 3});
-    c = __builtin_shuffle(r0b, r1b, M{0, 2}); e = __builtin_shuffle(r0b, r1b, M{1, 3});
-  } else if constexpr (Lanes<T>::kWidth == 4) {
+  static_assert(Lanes<T>::kWidth == 4 || Lanes<T>::kWidth == 8, "records are read by 4- and 8-lane code only");
+  if constexpr (Lanes<T>::kWidth == 4) {
 #ifdef __AVX2__
     const __m256d r0 = _mm256_load_pd(kin + kKinStride * idx[0] + off);
     const __m256d r1 = _mm256_load_pd(kin + kKinStride * idx[1] + off);
