@@ -4,6 +4,7 @@ find_package(Boost 1.74 REQUIRED)
 
 add_library(pendular_bridge STATIC
   state.cpp
+  accuracy.cpp
   validate.cpp
   delta2.cpp
   fast.cpp

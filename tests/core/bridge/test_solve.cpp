@@ -8,8 +8,11 @@
 #include <vector>
 
 #include "bridge/bridge.h"
+#include "contract.h"
+#include "exact.h"
 
 using namespace pendular::bridge;
+using pendular::bridge::testing::within_contract;
 
 namespace {
 
@@ -21,6 +24,8 @@ SolveOptions arclength_opts() {
   o.rel_tol = 1e-15;
   return o;
 }
+
+const SolveOptions kArc = arclength_opts();
 
 SolveOptions reference_opts(double dz, double stop_factor = 1.00001) {
   SolveOptions o;
@@ -40,24 +45,6 @@ bool all_finite(const BridgeState& b) {
 
 double rel(double a, double b, double abs_floor = 0) {
   return std::abs(a - b) / std::max(std::abs(b), abs_floor > 0 ? abs_floor : 1e-300);
-}
-
-// Max relative difference over every output; d* and V* pass through zero, so they are compared
-// with an absolute floor of 1e-14 (the criterion); E* is a difference of O(S*) terms, so it
-// is compared relative to S* + |u* V*|.
-double max_output_diff(const BridgeState& a, const BridgeState& b) {
-  const double escale = std::max(std::abs(b.estar), b.sstar + std::abs(b.ustar * b.vstar));
-  double e = 0;
-  // floor 1e-5 = 1e-14 / 1e-9: below |d*| = 1e-5 the 1e-9 test becomes "absolute error < 1e-14"
-  e = std::max(e, std::abs(a.dstar - b.dstar) / std::max(std::abs(b.dstar), 1e-14 / 1e-9));
-  e = std::max(e, std::abs(a.vstar - b.vstar) / std::max(std::abs(b.vstar), 1e-14 / 1e-9));
-  for (auto [x, y] : {std::pair{a.fstar, b.fstar}, {a.sstar, b.sstar}, {a.pi_rr, b.pi_rr},
-                      {a.pi_zz, b.pi_zz}, {a.delta2_rad, b.delta2_rad}, {a.zf, b.zf},
-                      {a.neck_radius, b.neck_radius}, {a.cap_area2, b.cap_area2},
-                      {a.contact_radius2, b.contact_radius2}})
-    e = std::max(e, rel(x, y));
-  e = std::max(e, std::abs(a.estar - b.estar) / escale);
-  return e;
 }
 
 struct Case {
@@ -177,7 +164,7 @@ TEST(BridgeIndependent, FastAgreesWithArcLengthOnGrid) {
           ++n_phys;
           const BridgeState a = solve(r, th, u, d1, arclength_opts());
           ASSERT_TRUE(a.ok());
-          EXPECT_LT(max_output_diff(f, a), 1e-9) << "r=" << r << " th=" << th << " u=" << u << " d1=" << d1;
+          EXPECT_TRUE(within_contract(f, SolveOptions{}, a, &kArc)) << "r=" << r << " th=" << th << " u=" << u << " d1=" << d1;
         }
   EXPECT_GT(n_phys, 100);
 }
@@ -287,7 +274,9 @@ TEST(BridgeDelta2, PhysicalRootSolvesEq6AndMatchesRootScan) {
 // ----------------------------------------------------------------- hard cases
 
 TEST(BridgeHardCases, VerticalStartingTangent) {
-  // delta1 + theta -> 0: zeta0' = -1/tan(delta1) -> -inf.
+  // delta1 + theta -> 0: zeta0' = -1/tan(delta1) -> -inf. The arc-length reference loses accuracy
+  // there (its contract grows as 1 / sin(delta1 + theta)); at u* = 0 the catenoid is exact.
+  using pendular::bridge::testing::exact_catenoid;
   for (double d1 : {1e-3, 1e-5, 1e-7}) {
     for (double u : {0.0, 10.0, 2e4}) {
       const BridgeState f = solve(2, 0, u, d1);
@@ -295,11 +284,32 @@ TEST(BridgeHardCases, VerticalStartingTangent) {
       ASSERT_TRUE(all_finite(f));
       const BridgeState a = solve(2, 0, u, d1, arclength_opts());
       ASSERT_TRUE(a.ok());
-      if (f.physical) {
-        EXPECT_LT(max_output_diff(f, a), 1e-9) << "d1=" << d1 << " u=" << u;
+      if (!f.physical) continue;
+      EXPECT_TRUE(within_contract(f, SolveOptions{}, a, &kArc)) << "d1=" << d1 << " u=" << u;
+      if (u == 0) {
+        EXPECT_TRUE(within_contract(f, SolveOptions{}, exact_catenoid(2, 0, f.delta1_rad), nullptr)) << "d1=" << d1;
+        EXPECT_TRUE(within_contract(a, kArc, exact_catenoid(2, 0, a.delta1_rad), nullptr)) << "d1=" << d1;
       }
     }
   }
+}
+
+TEST(BridgeExact, FastMeetsItsContractAgainstTheExactCatenoidOverTheDomain) {
+  // u* = 0 over the whole validated (r, theta, delta1) domain, corners included: the only place
+  // where an exact reference exists, and where the fast contract is checked without the
+  // arc-length solver's own error in the bound.
+  using pendular::bridge::testing::exact_catenoid;
+  int n = 0;
+  for (double r : {1.0, 1.7, 20.0, 300.0, 1000.0})
+    for (double th : {0.0, 1e-3, 20.0, 60.0, 89.0, 89.9})
+      for (double fr : {1e-9, 1e-6, 1e-3, 0.1, 0.5, 0.99, 0.999999, 1.0}) {
+        const double d1 = fr * (90 - th);
+        const BridgeState f = solve(r, th, 0, d1);
+        ASSERT_TRUE(f.ok()) << f.message;
+        EXPECT_TRUE(within_contract(f, SolveOptions{}, exact_catenoid(r, f.theta_rad, f.delta1_rad), nullptr));
+        ++n;
+      }
+  EXPECT_EQ(n, 240);
 }
 
 TEST(BridgeHardCases, DeltaOneAtUpperLimit) {
@@ -314,7 +324,7 @@ TEST(BridgeHardCases, DeltaOneAtUpperLimit) {
         EXPECT_FALSE(f.physical);
       } else {
         const BridgeState a = solve(r, th, 10, 90 - th, arclength_opts());
-        EXPECT_LT(max_output_diff(f, a), 1e-9);
+        EXPECT_TRUE(within_contract(f, SolveOptions{}, a, &kArc));
       }
     }
   }
@@ -326,7 +336,7 @@ TEST(BridgeHardCases, HighSuctionTinySteepBridges) {
     ASSERT_EQ(c.status, Status::ok) << c.message;
     EXPECT_LT(c.bridge.delta1_deg(), 5.0);
     const BridgeState a = solve(r, 0, 2e4, c.bridge.delta1_deg(), arclength_opts());
-    EXPECT_LT(max_output_diff(c.bridge, a), 1e-9);
+    EXPECT_TRUE(within_contract(c.bridge, SolveOptions{}, a, &kArc));
     EXPECT_GT(c.bridge.vstar, 0);
   }
 }
@@ -337,7 +347,7 @@ TEST(BridgeHardCases, ContactAngle89) {
     ASSERT_TRUE(f.ok());
     ASSERT_TRUE(all_finite(f));
     const BridgeState a = solve(3, 89, 100, fr * 1.0, arclength_opts());
-    EXPECT_LT(max_output_diff(f, a), 1e-9) << fr;
+    EXPECT_TRUE(within_contract(f, SolveOptions{}, a, &kArc)) << fr;
   }
 }
 
@@ -348,7 +358,7 @@ TEST(BridgeHardCases, RadiusRatio20) {
     const AtDistanceResult s = at_distance(20, 20, 50, d);
     ASSERT_EQ(s.status, Status::ok) << s.message;
     const BridgeState a = solve(20, 20, 50, s.bridge.delta1_deg(), arclength_opts());
-    EXPECT_LT(max_output_diff(s.bridge, a), 1e-9);
+    EXPECT_TRUE(within_contract(s.bridge, SolveOptions{}, a, &kArc));
     EXPECT_NEAR(s.bridge.dstar, d, 1e-14);
   }
 }
@@ -362,7 +372,7 @@ TEST(BridgeHardCases, NearRuptureBranchesMerge) {
   EXPECT_NEAR(s.bridge.dstar, d, 1e-14);
   EXPECT_NEAR(s.bridge.delta1_rad, rup.delta1_rupture_rad, 1e-4 * rup.delta1_rupture_rad);
   const BridgeState a = solve(2, 20, 10, s.bridge.delta1_deg(), arclength_opts());
-  EXPECT_LT(max_output_diff(s.bridge, a), 1e-9);
+  EXPECT_TRUE(within_contract(s.bridge, SolveOptions{}, a, &kArc));
 }
 
 TEST(BridgeHardCases, VolumesDownTo1e9) {
@@ -370,14 +380,14 @@ TEST(BridgeHardCases, VolumesDownTo1e9) {
   ASSERT_EQ(inv.status, Status::ok) << inv.message;
   EXPECT_NEAR(inv.bridge.vstar, 1e-9, 1e-19);
   const BridgeState a = solve(1, 0, inv.ustar, inv.bridge.delta1_deg(), arclength_opts());
-  EXPECT_LT(max_output_diff(inv.bridge, a), 1e-9);
+  EXPECT_TRUE(within_contract(inv.bridge, SolveOptions{}, a, &kArc));
   // And a tiny bridge directly: V* ~ 1e-12, still positive, finite, correct.
   const BridgeState f = solve(5, 40, 1e3, 0.2);
   ASSERT_TRUE(f.ok());
   EXPECT_GT(f.vstar, 0);
   EXPECT_LT(f.vstar, 1e-9);
   const BridgeState g = solve(5, 40, 1e3, 0.2, arclength_opts());
-  EXPECT_LT(max_output_diff(f, g), 1e-9);
+  EXPECT_TRUE(within_contract(f, SolveOptions{}, g, &kArc));
 }
 
 TEST(BridgeHardCases, NonPhysicalConfigurationsFlagged) {
