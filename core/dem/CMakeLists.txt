@@ -7,6 +7,7 @@ add_library(pendular_dem STATIC
   pair_list.cpp
   scene.cpp
   force_kernel.cpp
+  simd.cpp
   force_kernel_avx2.cpp
   force_kernel_avx512.cpp
   measurements.cpp

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
 #include <type_traits>
 
 #include "dem/contact_law.h"
@@ -197,8 +195,8 @@ template <class Law, bool kMeasure, bool kWet>
 // The dry step without measurements, in blocks of whole rows of at most kBlock pairs, two passes
 // per block:
 //  1. every pair of the block, in one flat loop without branches (the contact test and the
-//     Coulomb cap are selects), in SIMD lanes (SSE2, or AVX2 where the CPU
-//     has it: use_avx2()): the pair's force and n x f_t go to a small
+//     Coulomb cap are selects), in the scene's SIMD lanes (SSE2, AVX2 or AVX-512:
+//     ForceInputs::simd): the pair's force and n x f_t go to a small
 //     buffer (zero for a pair apart), its spring to the state (zero apart). Computing a pair that
 //     turns out to be apart costs less than mispredicting the ~50/50 contact test.
 //  2. the rows in order: the buffered forces summed on i in registers and scattered to j, as the
@@ -210,10 +208,9 @@ template <class Law, bool kWet>
   static_assert(sizeof(PairState) == 3 * sizeof(double));
   std::uint32_t q = q0;
   b.nslow = 0;
-  static const bool avx2 = use_avx2(), avx512 = use_avx512();
-  if (avx512)
+  if (in.simd == Simd::avx512)
     q += pair_pass_avx512(std::is_same_v<Law, PaperLaw> ? KernelLaw::kPaper : KernelLaw::kPeer, kWet, in, q0, q1, b);
-  else if (avx2)
+  else if (in.simd == Simd::avx2)
     q += pair_pass_avx2(std::is_same_v<Law, PaperLaw> ? KernelLaw::kPaper : KernelLaw::kPeer, kWet, in, q0, q1, b);
   for (; q + 2 <= q1; q += 2) pair_lanes<Law, D2, kWet>(in, q, q - q0, b);
   for (; q < q1; ++q) pair_lanes<Law, double, kWet>(in, q, q - q0, b);
@@ -344,23 +341,7 @@ template <class Law, bool kWet>
 
 }  // namespace
 
-bool use_avx2() {
-  const char* e = std::getenv("PENDULAR_DEM_SIMD");
-  if (e != nullptr && std::strcmp(e, "sse2") == 0) return false;
-  return __builtin_cpu_supports("avx2");
-}
-
-std::uint32_t blocked_min_pairs() {
-  static const std::uint32_t n = use_avx512() ? kBlockedMinPairsAvx512 : kBlockedMinPairs;
-  return n;
-}
-
-bool use_avx512() {
-  const char* e = std::getenv("PENDULAR_DEM_SIMD");
-  if (e != nullptr && (std::strcmp(e, "sse2") == 0 || std::strcmp(e, "avx2") == 0)) return false;
-  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-         __builtin_cpu_supports("avx512vl");
-}
+std::uint32_t blocked_min_pairs(Simd simd) { return simd == Simd::avx512 ? kBlockedMinPairsAvx512 : kBlockedMinPairs; }
 
 // Dry unmeasured steps: the blocked kernel; measuring and wet steps: the scalar one.
 void accumulate_rows(KernelLaw law, bool measure, const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
@@ -383,7 +364,7 @@ void accumulate_rows(KernelLaw law, bool measure, const ForceInputs& in, const F
   // pattern is learnt by the branch predictor: there the scalar kernel is faster (measured, see
   // docs/dem.md); both give the same bits.
   const bool blocked = !measure && (in.dry_kernel == 2 ||
-                                    (in.dry_kernel == 0 && in.first[ihi] - in.first[ilo] >= blocked_min_pairs()));
+                                    (in.dry_kernel == 0 && in.first[ihi] - in.first[ilo] >= blocked_min_pairs(in.simd)));
   if (law == KernelLaw::kPaper) {
     blocked ? rows_blocked<PaperLaw, false>(in, out, ilo, ihi, own_hi, foreign, sums, fused)
     : measure ? rows<PaperLaw, true, false>(in, out, ilo, ihi, own_hi, foreign, sums)

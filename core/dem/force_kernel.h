@@ -11,6 +11,7 @@
 #include "dem/contact_physics.h"
 #include "dem/pair_state.h"
 #include "dem/particles.h"
+#include "dem/simd.h"
 #include "dem/vec3.h"
 #include "wet/capillary_params.h"
 
@@ -44,6 +45,8 @@ struct ForceInputs {
   bool lookup_apart = false;          // wet: mode all_admissible (every pair apart is looked up)
   // Dry unmeasured steps: 0 automatic (blocked_min_pairs()), 1 always scalar, 2 always blocked.
   int dry_kernel = 0;
+  // The scene's lanes (resolved: never automatic; the CPU has them).
+  Simd simd = Simd::sse2;
 };
 
 struct ForceOutputs {
@@ -94,15 +97,15 @@ struct PairBuffer {
 // 3,840 pairs the AVX2 blocked kernel lost to the scalar one, the AVX-512 one wins).
 inline constexpr std::uint32_t kBlockedMinPairs = 8192;
 inline constexpr std::uint32_t kBlockedMinPairsAvx512 = 3072;
-std::uint32_t blocked_min_pairs();
+std::uint32_t blocked_min_pairs(Simd simd);
 
 // Pass 1 over pairs [q0, q0 + 4 floor((q1 - q0) / 4)) in AVX2 lanes (force_kernel_avx2.cpp);
-// returns how many pairs it did (the caller does the rest). Only on a CPU with AVX2. wet: the
+// returns how many pairs it did (the caller does the rest). Only with ForceInputs::simd avx2. wet: the
 // capillary part of pass 1 (pair_lanes.inc, in.capillary set).
 std::uint32_t pair_pass_avx2(KernelLaw law, bool wet, const ForceInputs& in, std::uint32_t q0, std::uint32_t q1,
                              PairBuffer& b);
 // The same in AVX-512 lanes (force_kernel_avx512.cpp): pairs [q0, q0 + 4 floor((q1 - q0) / 4)),
-// 8 at a time, then 4. Only with use_avx512().
+// 8 at a time, then 4. Only with ForceInputs::simd avx512.
 std::uint32_t pair_pass_avx512(KernelLaw law, bool wet, const ForceInputs& in, std::uint32_t q0, std::uint32_t q1,
                                PairBuffer& b);
 // Constants of one integration step.
@@ -112,18 +115,12 @@ struct StepConsts {
   double m[9];  // affine map from the list build to the end of this step
 };
 
-// Leapfrog update of particles [lo, hi) (integrate.inc) in AVX2 lanes; only with use_avx2().
+// Leapfrog update of particles [lo, hi) (integrate.inc) in AVX2 lanes; only where the CPU has AVX2.
 // kin: the kinematics copy (ForceInputs::kin), its x, v and omega records updated for [lo, hi);
 // nullptr: none kept.
 void integrate_range_avx2(Particles& P, const PairList& pl, const StepConsts& k, std::size_t lo, std::size_t hi,
                           bool measure, double* kin, double& max_u2, double& force_sum);
 
-// Whether the kernel uses pair_pass_avx2: the CPU has AVX2 and the environment variable
-// PENDULAR_DEM_SIMD is not "sse2" (a switch to compare both paths in one build).
-bool use_avx2();
-// Whether the kernel uses pair_pass_avx512: the CPU has AVX-512 F, DQ and VL, and
-// PENDULAR_DEM_SIMD is neither "sse2" nor "avx2".
-bool use_avx512();
 
 // A particle's force is complete once its own row is done (every contribution comes from rows
 // <= i, the list being half with j > i), and no later row reads it. So the dry blocked kernel

@@ -1,6 +1,6 @@
 // Pass 1 of the blocked kernel in AVX2 lanes (4 pairs). Compiled with -mavx2 (no FMA: the
 // products and sums round as in the portable build, so both paths give the same bits); called
-// only when use_avx2() (force_kernel.cpp).
+// only for scenes whose lanes are avx2 (ForceInputs::simd, force_kernel.cpp).
 #include "dem/integrate.inc"
 #include "dem/pair_lanes.inc"
 

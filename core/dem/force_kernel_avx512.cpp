@@ -1,6 +1,6 @@
 // Pass 1 of the blocked kernel in AVX-512 lanes (8 pairs, then 4 for the rest of a block).
 // Compiled with -mavx512f and -ffp-contract=off (no contraction into FMA: the products and sums round as in the
-// portable build, so every path gives the same bits); called only when use_avx512()
+// portable build, so every path gives the same bits); called only for scenes whose lanes are avx512
 // (force_kernel.cpp). Why 8 lanes: the pair's law is one long chain of dependent operations, two
 // square roots and two divisions among them, and a 4-lane iteration is too large for the core to
 // overlap the next one with it; 8 lanes do twice the pairs per trip along the same chain.

@@ -1,5 +1,5 @@
 // The leapfrog integration of a block of particles (Scene::step), included by scene.cpp (portable
-// build) and force_kernel_avx2.cpp (AVX2, chosen at run time with the kernel's use_avx2()); internal
+// build) and force_kernel_avx2.cpp (AVX2, chosen per scene: Scene's simd()); internal
 // linkage, as pair_lanes.inc. No FMA in either: both give the same bits.
 #pragma once
 

@@ -22,6 +22,10 @@ Scene::Scene(Particles particles, PeriodicCell cell, SceneSettings settings)
     : particles_(std::move(particles)), cell_(std::move(cell)), settings_(settings) {
   if (particles_.size() == 0) throw std::invalid_argument("scene needs at least one particle");
   settings_.threads = std::max(1, settings_.threads);
+  simd_ = resolve(settings_.simd);
+  if (!cpu_supports(simd_))
+    throw std::invalid_argument(std::string("scene simd: this CPU has no ") + to_string(simd_) +
+                                " lanes (use automatic, or one of the sets it has)");
   if (settings_.neighbor.skin_m <= 0.0) {
     const double rmin = *std::min_element(particles_.radius.begin(), particles_.radius.end());
     settings_.neighbor.skin_m = 0.4 * rmin;
@@ -134,14 +138,10 @@ namespace {
 
 using detail::StepConsts;
 
-void integrate_range(Particles& P, const PairList& pl, const StepConsts& k, std::size_t lo, std::size_t hi,
-                     bool measure, double* kin, double& max_u2, double& force_sum) {
-  static const bool avx2 = detail::use_avx2();
-  if (avx2) {
-    detail::integrate_range_avx2(P, pl, k, lo, hi, measure, kin, max_u2, force_sum);
-  } else {
-    detail::integrate_range_impl(P, pl, k, lo, hi, measure, kin, max_u2, force_sum);
-  }
+// The integration for a scene's lanes: the AVX2 build of integrate.inc for avx2 and avx512 (the
+// same source, so the same bits), the portable one for sse2.
+detail::FusedIntegration::Integrate integrator(Simd simd) {
+  return simd == Simd::sse2 ? &detail::integrate_range_impl : &detail::integrate_range_avx2;
 }
 
 }  // namespace
@@ -158,10 +158,10 @@ void Scene::step(bool measure) {
   // The blocked kernels' AVX-512 lanes (unmeasured steps: dry above blocked_min_pairs(), wet
   // always) read the kinematics copy; the other lanes and the scalar kernel (measuring steps) do
   // not, and a scene that runs only them keeps none (a protocol that measures every step).
-  static const bool avx512 = detail::use_avx512();
+  const bool avx512 = simd_ == Simd::avx512;
   const bool kin_wanted = avx512 && !measure && (capillary() != nullptr || settings_.dry_kernel == DryKernel::blocked ||
                                      (settings_.dry_kernel == DryKernel::automatic &&
-                                      pairs_.pairs.size() >= detail::blocked_min_pairs()));
+                                      pairs_.pairs.size() >= detail::blocked_min_pairs(simd_)));
   if (!kin_wanted) {
     kin_valid_ = false;
   } else if (!kin_valid_) {
@@ -193,6 +193,8 @@ void Scene::step(bool measure) {
   in.bridge = in.capillary != nullptr ? pairs_.bridge.data() : nullptr;
   in.lookup_apart = in.capillary != nullptr && in.capillary->mode == wet::MeniscusMode::all_admissible;
   in.dry_kernel = static_cast<int>(settings_.dry_kernel);
+  in.simd = simd_;
+  const detail::FusedIntegration::Integrate integrate_range = integrator(simd_);
   const detail::KernelLaw law = settings_.law == LawKind::kPaper ? detail::KernelLaw::kPaper : detail::KernelLaw::kPeer;
 
   std::vector<detail::RowSums> sums(nt);
@@ -233,7 +235,7 @@ void Scene::step(bool measure) {
     foreign_[t].clear();
     detail::FusedIntegration fi;
     if (fuse) {
-      fi.integrate = &integrate_range;
+      fi.integrate = integrate_range;
       fi.particles = &P;
       fi.pairs = &pairs_;
       fi.consts = &k;

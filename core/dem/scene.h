@@ -13,6 +13,7 @@
 #include "dem/pair_list.h"
 #include "dem/particles.h"
 #include "dem/periodic_cell.h"
+#include "dem/simd.h"
 #include "dem/stress.h"
 #include "wet/capillary_params.h"
 
@@ -37,6 +38,10 @@ struct SceneSettings {
   NeighborSettings neighbor;    // skin_m 0: the scene uses 0.4 times the smallest radius
   int threads = 1;
   DryKernel dry_kernel = DryKernel::automatic;
+  // The SIMD lanes of the blocked kernels and the integration (every choice gives the same bits;
+  // tests run each). automatic: the widest the CPU has. A set the CPU lacks is refused at
+  // construction (std::invalid_argument naming it).
+  Simd simd = Simd::automatic;
   // Capillary bridges (core/wet): nullopt or mode dry = a dry scene (the dry kernel, unchanged).
   // Otherwise validated at construction (wet::validate, wet::check_radii on the radii); the
   // neighbour range_factor is raised to wet::interaction_range_factor. The table is not owned
@@ -79,6 +84,8 @@ class Scene {
   SceneSettings& settings() { return settings_; }
   const SceneSettings& settings() const { return settings_; }
   const StepMeasure& last_measure() const { return measure_; }
+  // The lanes this scene's kernels use (settings().simd resolved at construction).
+  Simd simd() const { return simd_; }
 
   double timestep_s() const { return dt_; }
   // Leapfrog stability estimate: min over particles of sqrt(3 m / (4 pi k(r, r))), which is
@@ -114,6 +121,7 @@ class Scene {
   double dt_ = 0.0;
   double time_ = 0.0;
   std::int64_t steps_ = 0;
+  Simd simd_ = Simd::sse2;
   std::optional<wet::CapillaryParams> capillary_;  // validated, mode != dry; nullopt: dry kernel
   // Per-thread contributions to particles owned by other threads (see step()).
   std::vector<std::vector<detail::ForeignContribution>> foreign_;

@@ -95,7 +95,9 @@ TEST(BridgeInvariants, EndSlopeMatchesContactAngleOnLargeSphere) {
     EXPECT_NEAR(p.back().slope, 1 / std::tan(b.delta2_rad + c.theta_deg * kDeg), 1e-12);
     EXPECT_NEAR(p.back().z, b.zf, 1e-14);
     const BridgeState a = solve(c.r, c.theta_deg, c.ustar, c.delta1_deg, arclength_opts());
-    EXPECT_LT(rel(b.delta2_rad, a.delta2_rad), 1e-11);
+    // The contract's bound on delta2 (both methods' bounds, conditioning included).
+    const double bound = 2 * (error_bound(b, SolveOptions{}, Output::delta2) + error_bound(a, kArc, Output::delta2));
+    EXPECT_LE(std::abs(b.delta2_rad - a.delta2_rad), bound) << pendular::testing::platform();
   }
 }
 
@@ -135,9 +137,11 @@ TEST(BridgeExact, NeckRadiusFromFirstIntegral) {
   for (Case c : {Case{1, 0, 0, 30}, Case{2, 20, 10, 20}, Case{5, 45, 1e3, 5}, Case{10, 0, 2e4, 1}}) {
     const BridgeState a = solve(c.r, c.theta_deg, c.ustar, c.delta1_deg, arclength_opts());
     const double zn = a.neck_radius;
-    EXPECT_NEAR(zn + 0.5 * c.ustar * zn * zn, a.fstar, 1e-12 * a.fstar);
+    // Both sides carry the arc-length neck's error: its contract, twice (as within_contract).
+    const double arc_rel = 2 * contract_eps(a, kArc);
+    EXPECT_NEAR(zn + 0.5 * c.ustar * zn * zn, a.fstar, arc_rel * a.fstar);
     const BridgeState f = solve(c.r, c.theta_deg, c.ustar, c.delta1_deg);
-    EXPECT_LT(rel(f.neck_radius, zn), 1e-12);
+    EXPECT_TRUE(within_contract(f, SolveOptions{}, a, &kArc));
   }
 }
 

@@ -16,9 +16,3 @@ if(TARGET pendular_wet_law)
   target_compile_options(dem_wet_tests PRIVATE ${PENDULAR_WARNINGS})
   gtest_discover_tests(dem_wet_tests DISCOVERY_TIMEOUT 60)
 endif()
-# The same bitwise checks on the portable SSE2 lanes and on the AVX2 lanes (the default run takes
-# the widest lanes the CPU has: AVX-512 where it has them).
-add_test(NAME dem_tests_sse2_lanes COMMAND dem_tests --gtest_filter=Scene.Unmeasured*:Scene.ScalarAndBlocked*)
-set_tests_properties(dem_tests_sse2_lanes PROPERTIES ENVIRONMENT PENDULAR_DEM_SIMD=sse2)
-add_test(NAME dem_tests_avx2_lanes COMMAND dem_tests --gtest_filter=Scene.Unmeasured*:Scene.ScalarAndBlocked*:Scene.Particle*)
-set_tests_properties(dem_tests_avx2_lanes PROPERTIES ENVIRONMENT PENDULAR_DEM_SIMD=avx2)

@@ -6,11 +6,12 @@
 #include "dem/loose_cloud.h"
 #include "dem/measurements.h"
 #include "dem/scene.h"
+#include "dem/simd.h"
 
 namespace pendular::dem {
 namespace {
 
-Scene compressed_cloud(int threads, std::uint64_t seed = 5) {
+Scene compressed_cloud(int threads, std::uint64_t seed = 5, Simd simd = Simd::automatic) {
   CloudSpec spec;
   spec.particles = 300;
   spec.solid_fraction = 0.35;
@@ -18,10 +19,20 @@ Scene compressed_cloud(int threads, std::uint64_t seed = 5) {
   Packing pk = make_loose_cloud(spec, ParticleSizeDistribution::paper_default());
   SceneSettings set;
   set.threads = threads;
+  set.simd = simd;
   Scene s(std::move(pk.particles), pk.cell, set);
   s.cell().set_velocity_gradient(-500.0 * Eigen::Matrix3d::Identity());
   return s;
 }
+
+// Each lane width's blocked kernel is checked in-process against the scalar kernel (which has no
+// lanes): on a CPU without the set the test says so and skips, never comparing a path with itself.
+class SceneLanes : public ::testing::TestWithParam<Simd> {
+ protected:
+  void SetUp() override {
+    if (!cpu_supports(GetParam())) GTEST_SKIP() << "this CPU has no " << to_string(GetParam()) << " lanes";
+  }
+};
 
 TEST(Scene, BitwiseDeterministicForAGivenThreadCount) {
   Scene a = compressed_cloud(2), b = compressed_cloud(2);
@@ -38,9 +49,9 @@ TEST(Scene, BitwiseDeterministicForAGivenThreadCount) {
 // The unmeasured dry step runs the blocked, vectorised kernel; the measuring step the scalar one.
 // Same law arithmetic: the trajectories agree bit for bit, with a sheared, compressed cell,
 // rebuilds, both laws and 1 or 2 threads.
-void expect_blocked_kernel_matches_scalar(LawKind law, int threads, int steps = 2500) {
+void expect_blocked_kernel_matches_scalar(LawKind law, int threads, Simd simd, int steps = 2500) {
   const auto make = [&] {
-    Scene s = compressed_cloud(threads);
+    Scene s = compressed_cloud(threads, 5, simd);
     s.settings().law = law;
     s.settings().dry_kernel = DryKernel::blocked;  // the cloud's list is below the automatic threshold
     if (law == LawKind::kPeer) {
@@ -55,6 +66,7 @@ void expect_blocked_kernel_matches_scalar(LawKind law, int threads, int steps = 
     return s;
   };
   Scene a = make(), b = make();
+  ASSERT_EQ(a.simd(), simd);
   for (int k = 0; k < steps; ++k) {
     a.step(false);
     b.step(true);
@@ -70,17 +82,21 @@ void expect_blocked_kernel_matches_scalar(LawKind law, int threads, int steps = 
   EXPECT_EQ(a.particles().tz, b.particles().tz);
 }
 
-TEST(Scene, UnmeasuredStepMatchesMeasuredKernelPaperLaw) { expect_blocked_kernel_matches_scalar(LawKind::kPaper, 1); }
-TEST(Scene, UnmeasuredStepMatchesMeasuredKernelPeerLaw) { expect_blocked_kernel_matches_scalar(LawKind::kPeer, 1); }
-TEST(Scene, UnmeasuredStepMatchesMeasuredKernelTwoThreads) {
-  expect_blocked_kernel_matches_scalar(LawKind::kPaper, 2, 2000);
-  expect_blocked_kernel_matches_scalar(LawKind::kPeer, 2, 2000);
+TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelPaperLaw) {
+  expect_blocked_kernel_matches_scalar(LawKind::kPaper, 1, GetParam());
+}
+TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelPeerLaw) {
+  expect_blocked_kernel_matches_scalar(LawKind::kPeer, 1, GetParam());
+}
+TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelTwoThreads) {
+  expect_blocked_kernel_matches_scalar(LawKind::kPaper, 2, GetParam(), 2000);
+  expect_blocked_kernel_matches_scalar(LawKind::kPeer, 2, GetParam(), 2000);
 }
 
 // The blocked kernel reads a copy of the kinematics that the integration keeps current; a change
 // made through particles() between steps must reach it (the scalar kernel reads the arrays).
-TEST(Scene, ParticleChangesBetweenStepsReachTheBlockedKernel) {
-  Scene a = compressed_cloud(1), b = compressed_cloud(1);
+TEST_P(SceneLanes, ParticleChangesBetweenStepsReachTheBlockedKernel) {
+  Scene a = compressed_cloud(1, 5, GetParam()), b = compressed_cloud(1);
   a.settings().dry_kernel = DryKernel::blocked;
   b.settings().dry_kernel = DryKernel::scalar;
   for (int k = 0; k < 2500; ++k) {  // into contact
@@ -111,8 +127,8 @@ TEST(Scene, ParticleChangesBetweenStepsReachTheBlockedKernel) {
   EXPECT_EQ(a.particles().wz, b.particles().wz);
 }
 
-TEST(Scene, ScalarAndBlockedDryKernelsAgree) {
-  Scene a = compressed_cloud(1), b = compressed_cloud(1);
+TEST_P(SceneLanes, ScalarAndBlockedDryKernelsAgree) {
+  Scene a = compressed_cloud(1), b = compressed_cloud(1, 5, GetParam());
   a.settings().dry_kernel = DryKernel::scalar;
   b.settings().dry_kernel = DryKernel::blocked;
   for (int k = 0; k < 2500; ++k) {
@@ -121,6 +137,27 @@ TEST(Scene, ScalarAndBlockedDryKernelsAgree) {
   }
   EXPECT_EQ(a.particles().x, b.particles().x);
   EXPECT_EQ(a.particles().wy, b.particles().wy);
+}
+
+INSTANTIATE_TEST_SUITE_P(Lanes, SceneLanes, ::testing::Values(Simd::sse2, Simd::avx2, Simd::avx512),
+                         [](const ::testing::TestParamInfo<Simd>& i) { return std::string(to_string(i.param)); });
+
+// A scene asked for lanes its CPU lacks is refused, naming them; automatic resolves to lanes it has.
+TEST(Scene, LanesTheCpuLacksAreRefused) {
+  EXPECT_TRUE(cpu_supports(compressed_cloud(1).simd()));
+  EXPECT_NE(compressed_cloud(1).simd(), Simd::automatic);
+  EXPECT_EQ(parse_simd("avx2"), Simd::avx2);
+  EXPECT_EQ(parse_simd("neon"), std::nullopt);
+  if (cpu_supports(Simd::avx512)) GTEST_SKIP() << "this CPU has every lane set: no refusal to check";
+  for (Simd s : {Simd::avx2, Simd::avx512}) {
+    if (cpu_supports(s)) continue;
+    try {
+      compressed_cloud(1, 5, s);
+      ADD_FAILURE() << "a scene with " << to_string(s) << " lanes was built on a CPU without them";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(to_string(s)), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(Scene, OneAndTwoThreadsAgreeOnForces) {

@@ -9,6 +9,7 @@
 #include "dem/loose_cloud.h"
 #include "dem/psd.h"
 #include "dem/scene.h"
+#include "dem/simd.h"
 #include "tables/bridge_table.h"
 #include "wet/capillary_params.h"
 
@@ -32,7 +33,7 @@ const tables::BridgeTable& table() {
   return t;
 }
 
-Scene cloud(wet::MeniscusMode mode, int threads, double skin_m = 0.0) {
+Scene cloud(wet::MeniscusMode mode, int threads, double skin_m = 0.0, Simd simd = Simd::automatic) {
   CloudSpec spec;
   spec.particles = 300;
   spec.solid_fraction = 0.35;
@@ -41,6 +42,7 @@ Scene cloud(wet::MeniscusMode mode, int threads, double skin_m = 0.0) {
   SceneSettings set;
   set.threads = threads;
   set.neighbor.skin_m = skin_m;
+  set.simd = simd;
   set.capillary = wet::CapillaryParams{20e3, 0.073, 20, mode, &table()};
   Scene s(std::move(pk.particles), pk.cell, set);
   s.cell().set_velocity_gradient(-500.0 * Eigen::Matrix3d::Identity());
@@ -77,8 +79,9 @@ void expect_same_trajectory(wet::MeniscusMode mode, int threads) {
 
 // Unmeasured wet steps run the blocked kernel (vectorised contact law, then a capillary pass),
 // measuring steps the scalar one: same trajectory bit for bit.
-void expect_blocked_matches_scalar(wet::MeniscusMode mode, int threads, int steps = 1500) {
-  Scene a = cloud(mode, threads), b = cloud(mode, threads);
+void expect_blocked_matches_scalar(wet::MeniscusMode mode, int threads, Simd simd, int steps = 1500) {
+  Scene a = cloud(mode, threads, 0.0, simd), b = cloud(mode, threads);
+  ASSERT_EQ(a.simd(), simd);
   for (int k = 0; k < steps; ++k) {
     a.step(false);
     b.step(true);
@@ -92,16 +95,27 @@ void expect_blocked_matches_scalar(wet::MeniscusMode mode, int threads, int step
   EXPECT_EQ(a.particles().wx, b.particles().wx);
 }
 
-TEST(WetKernel, BlockedKernelMatchesScalarDefaultMode) {
-  expect_blocked_matches_scalar(wet::MeniscusMode::contacts_then_stretched, 1);
+// Each lane width in-process; skipped, with the reason, where the CPU lacks it.
+class WetLanes : public ::testing::TestWithParam<Simd> {
+ protected:
+  void SetUp() override {
+    if (!cpu_supports(GetParam())) GTEST_SKIP() << "this CPU has no " << to_string(GetParam()) << " lanes";
+  }
+};
+
+TEST_P(WetLanes, BlockedKernelMatchesScalarDefaultMode) {
+  expect_blocked_matches_scalar(wet::MeniscusMode::contacts_then_stretched, 1, GetParam());
 }
-TEST(WetKernel, BlockedKernelMatchesScalarTwoThreads) {
-  expect_blocked_matches_scalar(wet::MeniscusMode::contacts_then_stretched, 2, 800);
+TEST_P(WetLanes, BlockedKernelMatchesScalarTwoThreads) {
+  expect_blocked_matches_scalar(wet::MeniscusMode::contacts_then_stretched, 2, GetParam(), 800);
 }
-TEST(WetKernel, BlockedKernelMatchesScalarOtherModes) {
-  expect_blocked_matches_scalar(wet::MeniscusMode::contacts_only, 1);
-  expect_blocked_matches_scalar(wet::MeniscusMode::all_admissible, 1);
+TEST_P(WetLanes, BlockedKernelMatchesScalarOtherModes) {
+  expect_blocked_matches_scalar(wet::MeniscusMode::contacts_only, 1, GetParam());
+  expect_blocked_matches_scalar(wet::MeniscusMode::all_admissible, 1, GetParam());
 }
+
+INSTANTIATE_TEST_SUITE_P(Lanes, WetLanes, ::testing::Values(Simd::sse2, Simd::avx2, Simd::avx512),
+                         [](const ::testing::TestParamInfo<Simd>& i) { return std::string(to_string(i.param)); });
 
 // The default mode lists a pair beyond contact + skin only while it holds a meniscus
 // (NeighborSettings::range_for_menisci_only): the same trajectory, bit for bit, as a list of
