@@ -1,8 +1,10 @@
 # client/: the thin CLI `pendular`. Parsing, one call per command, printing.
 
-add_library(pendular_cli STATIC cli.cpp rpc.cpp output.cpp commands_info.cpp commands_bridge.cpp commands_table.cpp commands_jobs.cpp plot.cpp gnuplot.cpp plot_wet.cpp)
+add_library(pendular_cli STATIC cli.cpp rpc.cpp output.cpp commands_info.cpp commands_bridge.cpp commands_table.cpp commands_jobs.cpp commands_store.cpp plot.cpp gnuplot.cpp plot_wet.cpp)
 target_include_directories(pendular_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pendular_cli PUBLIC pendular_proto pendular_units CLI11::CLI11)
+# zlib (crc32 to verify a backup) comes with libprotobuf-dev and libgrpc-dev.
+find_package(ZLIB REQUIRED)
+target_link_libraries(pendular_cli PUBLIC pendular_proto pendular_units CLI11::CLI11 ZLIB::ZLIB)
 target_compile_options(pendular_cli PRIVATE ${PENDULAR_WARNINGS})
 
 add_executable(pendular main.cpp)

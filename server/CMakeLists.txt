@@ -3,14 +3,16 @@
 
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/gen/version.h @ONLY)
 
-add_library(pendular_store STATIC store.cpp store_jobs.cpp)
+# zlib (crc32 for row checksums) comes with libprotobuf-dev and libgrpc-dev.
+find_package(ZLIB REQUIRED)
+add_library(pendular_store STATIC store.cpp store_jobs.cpp store_recover.cpp)
 target_include_directories(pendular_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pendular_store PRIVATE SQLite::SQLite3)
+target_link_libraries(pendular_store PRIVATE SQLite::SQLite3 ZLIB::ZLIB)
 target_compile_options(pendular_store PRIVATE ${PENDULAR_WARNINGS})
 
-add_library(pendular_services STATIC server_service.cpp bridge_service.cpp bridge_convert.cpp table_cache.cpp table_service.cpp experiment_spec.cpp job_queue.cpp experiment_service.cpp logging.cpp daemon_lock.cpp)
+add_library(pendular_services STATIC server_service.cpp bridge_service.cpp bridge_convert.cpp table_cache.cpp table_service.cpp experiment_spec.cpp job_queue.cpp experiment_service.cpp logging.cpp daemon_lock.cpp store_state.cpp store_startup.cpp store_status.cpp store_service.cpp watch_hub.cpp)
 target_include_directories(pendular_services PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gen)
-target_link_libraries(pendular_services PUBLIC pendular_proto pendular_store pendular_bridge pendular_tables pendular_experiments spdlog::spdlog)
+target_link_libraries(pendular_services PUBLIC pendular_proto pendular_store pendular_bridge pendular_tables pendular_experiments spdlog::spdlog ZLIB::ZLIB)
 target_compile_options(pendular_services PRIVATE ${PENDULAR_WARNINGS})
 
 add_executable(pendulard main.cpp)

@@ -5,6 +5,9 @@
 #include <iterator>
 #include <map>
 #include <random>
+#include <unordered_set>
+
+#include "store_status.h"
 
 namespace pendular::server {
 
@@ -40,26 +43,71 @@ void to_proto(const JobRow& j, v1::Job* out) {
   if (!out->mutable_spec()->ParseFromString(j.spec)) out->clear_spec();  // a row always holds a valid spec
 }
 
-bool terminal(JobState s) { return s == JobState::succeeded || s == JobState::failed || s == JobState::cancelled; }
-
 grpc::Status no_job(const std::string& id) {
-  return {grpc::StatusCode::NOT_FOUND, "no job " + id + " (see `pendular jobs`)"};
+  return {grpc::StatusCode::NOT_FOUND, "no job " + clip(id, kMaxIdBytes) + " (see `pendular jobs`)"};
 }
 
-std::optional<grpc::Status> check_room(const Store& store, const ExperimentLimits& limits, int adding) {
-  const int queued = store.count_jobs(JobState::queued);
-  if (queued + adding > limits.max_queued_jobs)
-    return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                        "the queue holds " + std::to_string(queued) + " job(s); adding " + std::to_string(adding) +
-                            " exceeds this daemon's limit of " + std::to_string(limits.max_queued_jobs) +
-                            " queued jobs (pendulard --max-queued-jobs)");
+grpc::Status queue_full(int queued, std::size_t adding, const ExperimentLimits& limits) {
+  return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+          "the queue holds " + std::to_string(queued) + " job(s); adding " + std::to_string(adding) +
+              " exceeds this daemon's limit of " + std::to_string(limits.max_queued_jobs) +
+              " queued jobs (pendulard --max-queued-jobs)"};
+}
+
+// An id field: present, and of a length pendulard ever gives out (a longer one
+// cannot exist, and is answered without echoing it whole).
+std::optional<grpc::Status> check_id(const std::string& field, const std::string& value, bool job) {
+  if (value.empty()) return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, field + " must not be empty");
+  if (value.size() > kMaxIdBytes)
+    return grpc::Status(grpc::StatusCode::NOT_FOUND, std::string(job ? "no job " : "no campaign ") +
+                                                         clip(value, kMaxIdBytes) + " (ids are at most " +
+                                                         std::to_string(kMaxIdBytes) + " bytes)");
   return std::nullopt;
+}
+
+std::optional<grpc::Status> check_key(const std::string& key) {
+  if (key.size() > kMaxKeyBytes)
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        "idempotency_key must be at most " + std::to_string(kMaxKeyBytes) + " bytes, got " +
+                            std::to_string(key.size()));
+  return std::nullopt;
+}
+
+// The number of jobs a campaign expands to, or nullopt past `limit` (checked
+// factor by factor, so no product can overflow before the check).
+std::optional<std::uint64_t> grid_size(const std::vector<std::size_t>& axes, std::uint64_t limit) {
+  std::uint64_t n = 1;
+  for (std::size_t a : axes) {
+    if (a != 0 && n > limit / a) return std::nullopt;
+    n *= a;
+  }
+  return n;
 }
 
 }  // namespace
 
+ExperimentServiceImpl::ExperimentServiceImpl(Store& store, JobQueue& queue, ExperimentLimits limits,
+                                             ServiceOptions options)
+    : store_(store), queue_(queue), limits_(limits), options_(std::move(options)),
+      watchers_(std::make_unique<WatchHub>(store, queue, options_.max_watchers, options_.data_dir)) {
+  queue_.set_progress_listener([hub = watchers_.get()] { hub->wake(); });
+}
+
+ExperimentServiceImpl::~ExperimentServiceImpl() {
+  queue_.set_progress_listener(nullptr);
+  watchers_->stop();
+}
+
+void ExperimentServiceImpl::stop_streams() { watchers_->stop(); }
+
 grpc::Status ExperimentServiceImpl::SubmitExperiment(grpc::ServerContext*, const v1::SubmitExperimentRequest* req,
                                                      v1::SubmitExperimentResponse* resp) {
+  return guarded("SubmitExperiment", options_.data_dir, [&] { return submit_experiment(req, resp); });
+}
+
+grpc::Status ExperimentServiceImpl::submit_experiment(const v1::SubmitExperimentRequest* req,
+                                                      v1::SubmitExperimentResponse* resp) {
+  if (auto e = check_key(req->idempotency_key())) return *e;
   const v1::ExperimentSpec spec = with_defaults(req->spec());
   if (auto e = validate(spec, limits_)) return spec_status(*e, "spec.");
   JobRow row;
@@ -78,17 +126,45 @@ grpc::Status ExperimentServiceImpl::SubmitExperiment(grpc::ServerContext*, const
       resp->set_id(existing->id);
       return grpc::Status::OK;
     }
-  if (auto full = check_room(store_, limits_, 1)) return *full;
-  bool inserted = false;
-  const JobRow got = store_.insert_job(row, &inserted);
-  if (inserted) queue_.notify();
+  JobRow got;
+  int queued = 0;
+  const InsertOutcome outcome = store_.insert_job(row, limits_.max_queued_jobs, &got, &queued);
+  if (outcome == InsertOutcome::queue_full) return queue_full(queued, 1, limits_);
+  if (outcome == InsertOutcome::inserted) queue_.notify();
   resp->set_id(got.id);
   return grpc::Status::OK;
 }
 
 grpc::Status ExperimentServiceImpl::SubmitCampaign(grpc::ServerContext*, const v1::SubmitCampaignRequest* req,
                                                    v1::SubmitCampaignResponse* resp) {
+  return guarded("SubmitCampaign", options_.data_dir, [&] { return submit_campaign(req, resp); });
+}
+
+grpc::Status ExperimentServiceImpl::submit_campaign(const v1::SubmitCampaignRequest* req,
+                                                    v1::SubmitCampaignResponse* resp) {
+  if (auto e = check_key(req->idempotency_key())) return *e;
   const auto& c = req->campaign();
+  // Sizes first, before anything is copied or expanded.
+  const std::pair<const char*, int> axes[] = {{"campaign.theta_deg", c.theta_deg_size()},
+                                              {"campaign.suctions_pa", c.suctions_pa_size()},
+                                              {"campaign.confining_pa", c.confining_pa_size()},
+                                              {"campaign.seeds", c.seeds_size()}};
+  for (const auto& [field, size] : axes)
+    if (size > kMaxCampaignValues)
+      return {grpc::StatusCode::INVALID_ARGUMENT, std::string(field) + " holds " + std::to_string(size) +
+                                                      " values; at most " + std::to_string(kMaxCampaignValues)};
+  const auto expands = grid_size({static_cast<std::size_t>(std::max(1, c.theta_deg_size())),
+                                  static_cast<std::size_t>(std::max(1, c.suctions_pa_size())),
+                                  static_cast<std::size_t>(std::max(1, c.confining_pa_size())),
+                                  static_cast<std::size_t>(std::max(1, c.seeds_size()))},
+                                 static_cast<std::uint64_t>(limits_.max_queued_jobs));
+  if (!expands)
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+            "campaign expands to " + std::to_string(std::max(1, c.theta_deg_size())) + " x " +
+                std::to_string(std::max(1, c.suctions_pa_size())) + " x " +
+                std::to_string(std::max(1, c.confining_pa_size())) + " x " + std::to_string(std::max(1, c.seeds_size())) +
+                " jobs, more than this daemon's limit of " + std::to_string(limits_.max_queued_jobs) +
+                " queued jobs (pendulard --max-queued-jobs)"};
   const v1::ExperimentSpec base = with_defaults(c.base());
   if (!base.has_triaxial())
     return {grpc::StatusCode::INVALID_ARGUMENT, "campaign.base must be a triaxial spec (peaks are fitted over sigma3)"};
@@ -100,13 +176,9 @@ grpc::Status ExperimentServiceImpl::SubmitCampaign(grpc::ServerContext*, const v
   if (suctions.empty()) suctions.push_back(base.fluid().suction_pa());
   if (confining.empty()) confining.push_back(base.triaxial().confining_pa());
   if (seeds.empty()) seeds.push_back(base.scene().seed());
-  const std::size_t n = thetas.size() * suctions.size() * confining.size() * seeds.size();
-  if (n > static_cast<std::size_t>(limits_.max_queued_jobs))
-    return {grpc::StatusCode::RESOURCE_EXHAUSTED, "campaign expands to " + std::to_string(n) +
-                                                      " jobs, more than this daemon's limit of " +
-                                                      std::to_string(limits_.max_queued_jobs) + " queued jobs"};
-  const std::string campaign_id = random_id("c-");
   std::vector<JobRow> jobs;
+  jobs.reserve(static_cast<std::size_t>(*expands));
+  const std::string campaign_id = random_id("c-");
   for (double th : thetas)
     for (double su : suctions)
       for (double s3 : confining)
@@ -129,30 +201,38 @@ grpc::Status ExperimentServiceImpl::SubmitCampaign(grpc::ServerContext*, const v
           row.seed = static_cast<std::int64_t>(seed);
           jobs.push_back(std::move(row));
         }
-  if (auto full = check_room(store_, limits_, static_cast<int>(jobs.size()))) return *full;
   std::string id;
-  auto ids = store_.insert_campaign(campaign_id, c.SerializeAsString(), req->idempotency_key(), jobs, &id);
-  queue_.notify();
+  std::vector<std::string> ids;
+  int queued = 0;
+  const InsertOutcome outcome = store_.insert_campaign(campaign_id, c.SerializeAsString(), req->idempotency_key(),
+                                                       jobs, limits_.max_queued_jobs, &id, &ids, &queued);
+  if (outcome == InsertOutcome::queue_full) return queue_full(queued, jobs.size(), limits_);
+  if (outcome == InsertOutcome::inserted) queue_.notify();
   resp->set_campaign_id(id);
   for (const auto& j : ids) resp->add_job_ids(j);
   return grpc::Status::OK;
 }
 
 grpc::Status ExperimentServiceImpl::GetJob(grpc::ServerContext*, const v1::GetJobRequest* req, v1::Job* resp) {
-  auto j = store_.get_job(req->id());
-  if (!j) return no_job(req->id());
-  to_proto(*j, resp);
-  return grpc::Status::OK;
+  return guarded("GetJob", options_.data_dir, [&]() -> grpc::Status {
+    if (auto e = check_id("id", req->id(), true)) return *e;
+    auto j = store_.get_job(req->id());
+    if (!j) return no_job(req->id());
+    to_proto(*j, resp);
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status ExperimentServiceImpl::ListJobs(grpc::ServerContext*, const v1::ListJobsRequest* req,
                                              v1::ListJobsResponse* resp) {
+  return guarded("ListJobs", options_.data_dir, [&]() -> grpc::Status {
+  if (req->campaign_id().size() > kMaxIdBytes) return grpc::Status::OK;  // no campaign has such an id: no jobs
   JobFilter f;
   if (!req->state().empty()) {
     JobState s;
     if (!parse_job_state(req->state(), s))
       return {grpc::StatusCode::INVALID_ARGUMENT,
-              "state must be one of queued, running, succeeded, failed, cancelled, got '" + req->state() + "'"};
+              "state must be one of queued, running, succeeded, failed, cancelled, got '" + clip(req->state()) + "'"};
     f.state = s;
   }
   f.campaign_id = req->campaign_id();
@@ -170,57 +250,49 @@ grpc::Status ExperimentServiceImpl::ListJobs(grpc::ServerContext*, const v1::Lis
   for (const auto& j : rows) to_proto(j, resp->add_jobs());
   if (static_cast<int>(rows.size()) == f.limit) resp->set_next_page_token(std::to_string(rows.back().seq));
   return grpc::Status::OK;
+  });
 }
 
-grpc::Status ExperimentServiceImpl::WatchJob(grpc::ServerContext* ctx, const v1::WatchJobRequest* req,
-                                             grpc::ServerWriter<v1::JobProgress>* writer) {
-  std::uint64_t version = 0;
-  for (;;) {
-    auto j = store_.get_job(req->id());
-    if (!j) return no_job(req->id());
-    v1::JobProgress p;
-    std::uint64_t v = 0;
-    // The newest live progress when there is one (the last one, for a job
-    // that just ended); the store's view otherwise.
-    if (queue_.wait_progress(j->id, terminal(j->state) ? 0 : version, 0, &p, &v)) {
-      version = v;
-    } else {
-      p.set_id(j->id);
-      p.set_fraction(j->progress);
-      p.set_eta_s(terminal(j->state) ? 0 : -1);
-    }
-    p.set_state(to_string(j->state));
-    if (!writer->Write(p)) return grpc::Status::OK;  // the watcher went away
-    if (terminal(j->state)) return grpc::Status::OK;
-    // Wait for the next update, but look at the store at least every second:
-    // that is how a queued job's start, or its end, is seen.
-    for (int i = 0; i < 10 && !ctx->IsCancelled(); ++i) {
-      if (queue_.wait_progress(j->id, version, 100, &p, &v)) break;
-    }
-    if (ctx->IsCancelled()) return grpc::Status::CANCELLED;
-  }
+grpc::ServerWriteReactor<v1::JobProgress>* ExperimentServiceImpl::WatchJob(grpc::CallbackServerContext* ctx,
+                                                                           const v1::WatchJobRequest* req) {
+  return watchers_->open(ctx, req);
 }
 
 grpc::Status ExperimentServiceImpl::CancelJob(grpc::ServerContext*, const v1::CancelJobRequest* req, v1::Job* resp) {
-  auto state = store_.cancel_queued_job(req->id());
-  if (!state) return no_job(req->id());
-  if (*state == JobState::cancelled) queue_.publish_end(req->id(), "cancelled");
-  if (*state == JobState::running) queue_.cancel_running(req->id());
-  auto j = store_.get_job(req->id());
-  to_proto(*j, resp);
-  return grpc::Status::OK;
+  return guarded("CancelJob", options_.data_dir, [&]() -> grpc::Status {
+    if (auto e = check_id("id", req->id(), true)) return *e;
+    auto state = store_.cancel_queued_job(req->id());
+    if (!state) return no_job(req->id());
+    if (*state == JobState::cancelled) queue_.publish_end(req->id(), "cancelled");
+    if (*state == JobState::running) queue_.cancel_running(req->id());
+    auto j = store_.get_job(req->id());
+    if (!j) return no_job(req->id());
+    to_proto(*j, resp);
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status ExperimentServiceImpl::GetResults(grpc::ServerContext*, const v1::GetResultsRequest* req,
                                                v1::GetResultsResponse* resp) {
+  return guarded("GetResults", options_.data_dir, [&] {
+    grpc::Status st = get_results(req, resp);
+    if (!st.ok()) resp->Clear();  // never a partial answer beside an error
+    return st;
+  });
+}
+
+grpc::Status ExperimentServiceImpl::get_results(const v1::GetResultsRequest* req, v1::GetResultsResponse* resp) {
+  if (auto e = check_id("id", req->id(), true)) return *e;
   auto j = store_.get_job(req->id());
   if (!j) return no_job(req->id());
   if (j->state != JobState::succeeded)
     return {grpc::StatusCode::FAILED_PRECONDITION,
             "job " + j->id + " is " + to_string(j->state) + "; results exist once it has succeeded"};
-  auto summary = store_.job_summary(j->id);
-  if (!summary || !resp->mutable_summary()->ParseFromString(*summary))
-    return {grpc::StatusCode::DATA_LOSS, "results of job " + j->id + " cannot be read"};
+  // Both checksum verified by the store; a failure there is DATA_LOSS naming the job.
+  auto stored = store_.job_results(j->id);
+  if (!stored || !resp->mutable_summary()->ParseFromString(stored->summary))
+    throw StoreError("the results summary of job " + j->id + " is missing or cannot be read", StoreFault::corrupt,
+                     j->id);
   const int page = req->page_size() == 0 ? 10000 : req->page_size();
   if (page < 1 || page > 100000)
     return {grpc::StatusCode::INVALID_ARGUMENT, "page_size must be in [1, 100000], got " + std::to_string(page)};
@@ -232,10 +304,12 @@ grpc::Status ExperimentServiceImpl::GetResults(grpc::ServerContext*, const v1::G
       return {grpc::StatusCode::INVALID_ARGUMENT, "page_token is not one this server gave out"};
     }
   }
+  if (offset < 0 || offset > stored->series_rows)
+    return {grpc::StatusCode::INVALID_ARGUMENT, "page_token is not one this server gave out"};
   for (const auto& bytes : store_.job_series(j->id, offset, page))
     if (!resp->add_series()->ParseFromString(bytes))
-      return {grpc::StatusCode::DATA_LOSS, "a result row of job " + j->id + " cannot be read"};
-  if (offset + resp->series_size() < store_.job_series_count(j->id))
+      throw StoreError("a result row of job " + j->id + " cannot be read", StoreFault::corrupt, j->id);
+  if (offset + resp->series_size() < stored->series_rows)
     resp->set_next_page_token(std::to_string(offset + resp->series_size()));
   return grpc::Status::OK;
 }
@@ -293,16 +367,34 @@ CohesionAtFriction cohesion_at_friction(const std::vector<std::pair<double, doub
 grpc::Status ExperimentServiceImpl::GetCampaignSummary(grpc::ServerContext*,
                                                        const v1::GetCampaignSummaryRequest* req,
                                                        v1::CampaignSummary* resp) {
+  return guarded("GetCampaignSummary", options_.data_dir, [&] {
+    grpc::Status st = campaign_summary(req, resp);
+    if (!st.ok()) resp->Clear();
+    return st;
+  });
+}
+
+grpc::Status ExperimentServiceImpl::campaign_summary(const v1::GetCampaignSummaryRequest* req,
+                                                     v1::CampaignSummary* resp) {
+  if (auto e = check_id("campaign_id", req->campaign_id(), false)) return *e;
+  if (req->merge_campaign_ids_size() > kMaxMergedCampaigns)
+    return {grpc::StatusCode::INVALID_ARGUMENT, "merge_campaign_ids holds " +
+                                                    std::to_string(req->merge_campaign_ids_size()) +
+                                                    " ids; at most " + std::to_string(kMaxMergedCampaigns)};
+  // Linear-time dedupe, first occurrence kept.
   std::vector<std::string> ids{req->campaign_id()};
-  for (const auto& m : req->merge_campaign_ids())
-    if (std::find(ids.begin(), ids.end(), m) == ids.end()) ids.push_back(m);
+  std::unordered_set<std::string> seen{req->campaign_id()};
+  for (const auto& m : req->merge_campaign_ids()) {
+    if (auto e = check_id("merge_campaign_ids", m, false)) return *e;
+    if (seen.insert(m).second) ids.push_back(m);
+  }
   std::vector<JobRow> jobs;
   for (const auto& id : ids) {
     JobFilter f;
     f.campaign_id = id;
     f.limit = 1000000;
     auto some = store_.list_jobs(f);
-    if (some.empty()) return {grpc::StatusCode::NOT_FOUND, "no campaign " + id};
+    if (some.empty()) return {grpc::StatusCode::NOT_FOUND, "no campaign " + clip(id, kMaxIdBytes)};
     jobs.insert(jobs.end(), std::make_move_iterator(some.begin()), std::make_move_iterator(some.end()));
   }
   resp->set_campaign_id(req->campaign_id());
@@ -317,9 +409,11 @@ grpc::Status ExperimentServiceImpl::GetCampaignSummary(grpc::ServerContext*,
   for (const auto& j : jobs) {
     auto& g = groups[{j.theta_deg, j.suction_pa}];
     if (j.state != JobState::succeeded) continue;
-    auto bytes = store_.job_summary(j.id);
+    auto bytes = store_.job_summary(j.id);  // checksum verified: a damaged one is DATA_LOSS, not left out
     v1::ResultSummary s;
-    if (!bytes || !s.ParseFromString(*bytes)) continue;
+    if (!bytes || !s.ParseFromString(*bytes))
+      throw StoreError("the results summary of job " + j.id + " is missing or cannot be read", StoreFault::corrupt,
+                       j.id);
     ++ok;
     auto* pt = resp->add_points();
     pt->set_job_id(j.id);

@@ -68,7 +68,13 @@ class JobObserver final : public ex::Observer {
     const auto now = std::chrono::steady_clock::now();
     if (now - last_persist_ >= kPersistInterval) {
       last_persist_ = now;
-      store_.set_progress(id_, f);
+      // Best effort: a full disk must not stop the run (watchers still hear
+      // every update); the store gets the next one that fits.
+      try {
+        store_.set_progress(id_, f);
+      } catch (const std::exception& e) {
+        spdlog::warn("job {}: progress not stored: {}", id_, e.what());
+      }
     }
   }
   bool cancel_requested() override { return should_stop_(); }
@@ -84,13 +90,48 @@ class JobObserver final : public ex::Observer {
   std::chrono::steady_clock::time_point last_persist_ = t0_;
 };
 
-JobQueue::JobQueue(Store& store, int workers, TableCache* tables) : store_(store), workers_(workers), tables_(tables) {}
+JobQueue::JobQueue(Store& store, int workers, TableCache* tables, int max_attempts, std::string data_dir)
+    : store_(store), workers_(workers), tables_(tables), max_attempts_(max_attempts), data_dir_(std::move(data_dir)) {}
+
+void JobQueue::set_progress_listener(std::function<void()> listener) { listener_ = std::move(listener); }
+
+void JobQueue::settle(const std::string& id, JobState to, const std::string& error) {
+  try {
+    store_.end_job(id, to, error);
+    return;
+  } catch (const std::exception& e) {
+    spdlog::error("job {}: its end ({}) cannot be stored yet: {}; retrying", id, to_string(to), e.what());
+  }
+  std::lock_guard<std::mutex> g(mu_);
+  unsettled_[id] = {to, error};
+}
+
+void JobQueue::settle_pending() {
+  std::map<std::string, std::pair<JobState, std::string>> todo;
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    todo.swap(unsettled_);
+  }
+  for (auto& [id, end] : todo) {
+    try {
+      store_.end_job(id, end.first, end.second);
+      spdlog::info("job {}: its end ({}) is stored now", id, to_string(end.first));
+    } catch (const std::exception&) {
+      std::lock_guard<std::mutex> g(mu_);
+      unsettled_.emplace(id, end);
+    }
+  }
+}
 
 JobQueue::~JobQueue() { stop(); }
 
 void JobQueue::start() {
-  if (int n = store_.requeue_running_jobs(); n > 0)
+  int failed = 0;
+  if (int n = store_.requeue_running_jobs(max_attempts_, &failed); n > 0)
     spdlog::warn("{} job(s) were running when the previous daemon stopped; they are queued again", n);
+  if (failed > 0)
+    spdlog::error("{} job(s) were running during each of their last {} daemon crashes; they are failed, not "
+                  "retried (pendulard --max-attempts)", failed, max_attempts_);
   for (int i = 0; i < workers_; ++i) threads_.emplace_back([this] { worker_loop(); });
 }
 
@@ -132,6 +173,7 @@ void JobQueue::publish(const v1::JobProgress& p) {
     ++l.version;
   }
   progress_cv_.notify_all();
+  if (listener_) listener_();
 }
 
 void JobQueue::publish_end(const std::string& id, const std::string& state) {
@@ -170,9 +212,31 @@ void JobQueue::worker_loop() {
       for (;;) {
         if (stopping_) return;
         const std::uint64_t generation = wake_generation_;
+        const bool pending = !unsettled_.empty();
         lock.unlock();
-        job = store_.claim_next_job();
+        bool store_failed = false;
+        try {
+          if (pending) settle_pending();
+          job = store_.claim_next_job();
+        } catch (const StoreError& e) {
+          store_failed = true;
+          if (e.fault() == StoreFault::corrupt && !e.job_id().empty()) {
+            spdlog::error("job {} is damaged in the store and cannot run: {}", e.job_id(), e.what());
+            settle(e.job_id(), JobState::failed, "the stored job is damaged and cannot run");
+          } else {
+            spdlog::error("workers cannot claim jobs: {}{}", e.what(),
+                          e.fault() == StoreFault::full ? " (disk full: " + data_dir_ + ")" : "");
+          }
+        } catch (const std::exception& e) {
+          store_failed = true;
+          spdlog::error("workers cannot claim jobs: {}", e.what());
+        }
         lock.lock();
+        if (store_failed) {
+          // Try again in a second (or at a submit or stop), serving on meanwhile.
+          wake_.wait_for(lock, std::chrono::seconds(1), [&] { return stopping_; });
+          continue;
+        }
         if (job) {
           running_.insert(job->id);
           break;
@@ -183,7 +247,14 @@ void JobQueue::worker_loop() {
                        [&] { return stopping_ || wake_generation_ != generation; });
       }
     }
-    run_job(*job);
+    try {
+      run_job(*job);
+    } catch (const std::exception& e) {
+      // run_job handles its own faults; this is the last line before std::terminate.
+      spdlog::error("job {}: {}", job->id, e.what());
+      settle(job->id, JobState::failed, std::string("internal error: ") + e.what());
+      publish_end(job->id, "failed");
+    }
     std::lock_guard<std::mutex> g(mu_);
     running_.erase(job->id);
     cancel_.erase(job->id);
@@ -194,7 +265,7 @@ void JobQueue::run_job(const JobRow& job) {
   spdlog::info("job {} ({}) started, attempt {}", job.id, job.kind, job.attempts);
   v1::ExperimentSpec spec;
   if (!spec.ParseFromString(job.spec)) {
-    store_.end_job(job.id, JobState::failed, "stored spec cannot be read");
+    settle(job.id, JobState::failed, "stored spec cannot be read");
     publish_end(job.id, "failed");
     return;
   }
@@ -315,23 +386,38 @@ void JobQueue::run_job(const JobRow& job) {
     }
   } catch (const std::exception& e) {
     spdlog::warn("job {} failed: {}", job.id, e.what());
-    store_.end_job(job.id, JobState::failed, e.what());
+    settle(job.id, JobState::failed, e.what());
     publish_end(job.id, "failed");
     return;
   }
   if (cancelled) {
     if (shutdown_hit) {
       // Interrupted by a daemon stop, not by a user: run it again next start.
-      store_.end_job(job.id, JobState::queued, "");
+      settle(job.id, JobState::queued, "");
       spdlog::info("job {} interrupted by shutdown; queued again", job.id);
     } else {
-      store_.end_job(job.id, JobState::cancelled, "cancelled by request");
+      settle(job.id, JobState::cancelled, "cancelled by request");
       publish_end(job.id, "cancelled");
       spdlog::info("job {} cancelled", job.id);
     }
     return;
   }
-  if (store_.complete_job(job.id, summary.SerializeAsString(), series)) {
+  bool stored = false;
+  try {
+    stored = store_.complete_job(job.id, summary.SerializeAsString(), series);
+  } catch (const StoreError& e) {
+    // The transaction rolled back whole: nothing of this job's results, and
+    // nothing stored before, was touched. The job fails and says why.
+    const std::string why = e.fault() == StoreFault::full
+                                ? "disk full: " + data_dir_ + ": its results (" + std::to_string(series.size()) +
+                                      " rows) could not be stored; submit it again when there is room"
+                                : std::string("its results could not be stored: ") + e.what();
+    spdlog::error("job {}: {}", job.id, why);
+    settle(job.id, JobState::failed, why);
+    publish_end(job.id, "failed");
+    return;
+  }
+  if (stored) {
     spdlog::info("job {} succeeded: {} rows, {:.1f} s", job.id, series.size(), summary.wall_s());
     publish_end(job.id, "succeeded");
   }

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <set>
@@ -25,7 +26,10 @@ class JobQueue {
  public:
   // `tables` (optional, must outlive the queue): wet jobs take their scene bridge table from this
   // cache (memory, then the store, else built once and stored) instead of building their own.
-  JobQueue(Store& store, int workers, TableCache* tables = nullptr);
+  // `max_attempts`: a job found running at start-up after that many starts
+  // (each ended by a crash) is failed instead of queued again. `data_dir`
+  // names the directory in "disk full" errors.
+  JobQueue(Store& store, int workers, TableCache* tables = nullptr, int max_attempts = 3, std::string data_dir = {});
   ~JobQueue();
   JobQueue(const JobQueue&) = delete;
   JobQueue& operator=(const JobQueue&) = delete;
@@ -49,6 +53,9 @@ class JobQueue {
                      std::uint64_t* version);
   // Marks a job's live state ended (for watchers of jobs that end without running).
   void publish_end(const std::string& id, const std::string& state);
+  // Called (from the publishing thread, without locks held) after each
+  // progress update: the watch streams wake on it. Set before start().
+  void set_progress_listener(std::function<void()> listener);
 
  private:
   struct Live {
@@ -58,10 +65,17 @@ class JobQueue {
   void worker_loop();
   void run_job(const JobRow& job);
   void publish(const pendular::v1::JobProgress& p);
+  // Ends a job in the store; when the store cannot write (disk full) the end
+  // is kept and retried before the next claim, so no job is left "running".
+  void settle(const std::string& id, JobState to, const std::string& error);
+  void settle_pending();
 
   Store& store_;
   const int workers_;
   TableCache* tables_;
+  const int max_attempts_;
+  const std::string data_dir_;
+  std::function<void()> listener_;
   std::vector<std::thread> threads_;
   std::mutex mu_;
   std::condition_variable wake_;
@@ -73,6 +87,7 @@ class JobQueue {
   std::set<std::string> cancel_;   // running jobs asked to stop
   std::set<std::string> running_;
   std::map<std::string, Live> live_;
+  std::map<std::string, std::pair<JobState, std::string>> unsettled_;  // ends the store could not write yet
 };
 
 }  // namespace pendular::server

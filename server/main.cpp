@@ -21,6 +21,8 @@
 #include "logging.h"
 #include "server_service.h"
 #include "store.h"
+#include "store_service.h"
+#include "store_startup.h"
 #include "table_cache.h"
 #include "table_service.h"
 #include "version.h"
@@ -55,6 +57,9 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   int table_cache_mb = 1024;
   pendular::server::ExperimentLimits limits;
+  pendular::server::StartupOptions startup;
+  int max_attempts = 3;
+  int max_watchers = 256;
   app.add_option("--listen", listen, "Address to serve on, host:port (port 0 picks a free one)")
       ->capture_default_str();
   app.add_option("--data-dir", data_dir, "Directory for the SQLite store, logs and lock")->capture_default_str();
@@ -73,6 +78,27 @@ int main(int argc, char** argv) {
   app.add_option("--max-series-rows", limits.max_series_rows, "Most time-series rows a job may record")
       ->check(CLI::Range(10, 100000000))
       ->capture_default_str();
+  app.add_option("--max-attempts", max_attempts,
+                 "Starts a job gets: one found running after that many daemon crashes is failed, not retried")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  app.add_option("--max-watchers", max_watchers, "Most WatchJob streams open at once (more get RESOURCE_EXHAUSTED)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  auto* init_flag = app.add_flag("--init", startup.init,
+                                 "Start a new, empty store even though this data directory held one (its files are "
+                                 "moved to DIR/lost-<time>/, never deleted)");
+  auto* recover_flag = app.add_flag("--recover", startup.recover,
+                                    "Start from a damaged or incomplete store: every row still readable (checksums "
+                                    "holding) is copied into a new store; the damaged files go to DIR/lost-<time>/");
+  auto* restore_flag = app.add_option("--restore", startup.restore_from,
+                                      "Put a backup made by `pendular backup FILE` in place (checked first; the files "
+                                      "it replaces go to DIR/replaced-<time>/), then start from it");
+  app.add_flag("--integrity-check", startup.full_check,
+               "Check the store with SQLite's full integrity_check at start (default: quick_check)");
+  init_flag->excludes(recover_flag);
+  init_flag->excludes(restore_flag);
+  recover_flag->excludes(restore_flag);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")
       ->capture_default_str();
   app.set_version_flag("--version", std::string(pendular::kVersion) + " (" + pendular::kGitRevision + ")");
@@ -115,7 +141,15 @@ int main(int argc, char** argv) {
 
   try {
     pendular::server::DaemonLock lock(data_dir + "/pendulard.lock");
-    auto store = pendular::server::Store::open(data_dir + "/pendular.db");
+    std::unique_ptr<pendular::server::DataDirStore> opened;
+    try {
+      opened = pendular::server::DataDirStore::open(data_dir, startup);
+    } catch (const pendular::server::StoreRefused& e) {
+      spdlog::critical("{}", e.what());
+      return 1;
+    }
+    pendular::server::Store* store = &opened->store();
+    pendular::server::StoreServiceImpl::remove_leftovers(data_dir);
     if (int crashed = store->reap_crashed_runs(); crashed > 0)
       spdlog::warn("the previous pendulard on this data directory did not stop cleanly ({} run(s))", crashed);
 
@@ -126,8 +160,9 @@ int main(int argc, char** argv) {
     const int build_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     pendular::server::TableCache table_cache(*store, static_cast<std::size_t>(table_cache_mb) << 20, build_threads);
     pendular::server::TableServiceImpl table_service(table_cache, *store, data_dir);
-    pendular::server::JobQueue job_queue(*store, workers, &table_cache);
-    pendular::server::ExperimentServiceImpl experiment_service(*store, job_queue, limits);
+    pendular::server::JobQueue job_queue(*store, workers, &table_cache, max_attempts, data_dir);
+    pendular::server::ExperimentServiceImpl experiment_service(*store, job_queue, limits, {data_dir, max_watchers});
+    pendular::server::StoreServiceImpl store_service(*store, data_dir);
 
     grpc::EnableDefaultHealthCheckService(true);
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -141,6 +176,7 @@ int main(int argc, char** argv) {
     builder.RegisterService(&bridge_service);
     builder.RegisterService(&table_service);
     builder.RegisterService(&experiment_service);
+    builder.RegisterService(&store_service);
     std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
     if (!server || bound_port == 0) {
       spdlog::error("cannot listen on {}: address in use or not valid; pass another --listen", listen);
@@ -149,6 +185,7 @@ int main(int argc, char** argv) {
     const std::string bound = listen.substr(0, listen.rfind(':') + 1) + std::to_string(bound_port);
     server_service.set_listen(bound);
     const std::int64_t run_id = store->begin_run(pendular::kVersion, bound);
+    opened->mark_running(run_id);
     job_queue.start();
     server->GetHealthCheckService()->SetServingStatus(true);
     spdlog::info("pendulard {} ({}) serving on {} with {} worker(s), data in {}", pendular::kVersion,
@@ -163,15 +200,22 @@ int main(int argc, char** argv) {
                    kShutdownGrace.count());
       server->GetHealthCheckService()->SetServingStatus(false);
       job_queue.request_stop();
+      experiment_service.stop_streams();
       server->Shutdown(std::chrono::system_clock::now() + kShutdownGrace);
     });
     server->Wait();
     waiter.join();
     // Running jobs are interrupted and queued again; the next start runs them.
     job_queue.stop();
-    store->end_run(run_id);
-    store.reset();
-    spdlog::info("pendulard stopped cleanly; store closed");
+    try {
+      store->end_run(run_id);
+    } catch (const std::exception& e) {
+      spdlog::error("the run's end could not be recorded: {}", e.what());
+    }
+    if (opened->close_cleanly())
+      spdlog::info("pendulard stopped cleanly; store closed");
+    else
+      spdlog::warn("pendulard stopped; the store's WAL is kept and replayed at the next start");
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;

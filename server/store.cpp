@@ -1,9 +1,14 @@
 #include "store.h"
 
 #include <sqlite3.h>
+#include <zlib.h>
 
 #include <array>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
 #include <string_view>
+#include <thread>
 
 #include "store_sql.h"
 
@@ -13,7 +18,7 @@ namespace {
 // Numbered migrations. Entry i takes the schema from version i to i + 1.
 // Append only: a released migration is never edited, because databases in
 // the field have already run it.
-constexpr std::array<std::string_view, 4> kMigrations = {
+constexpr std::array<std::string_view, 5> kMigrations = {
     // 0 -> 1: key/value facts about the store itself.
     R"sql(
       CREATE TABLE meta (
@@ -89,11 +94,102 @@ constexpr std::array<std::string_view, 4> kMigrations = {
         PRIMARY KEY (job_id, seq)
       );
     )sql",
+    // 4 -> 5: checksums, so damaged rows are found at read instead of served,
+    // and the store's identity, so a lost or replaced file is told from the
+    // one the data directory held. Rows written before get theirs here.
+    R"sql(
+      ALTER TABLE jobs ADD COLUMN crc INTEGER;
+      ALTER TABLE job_results ADD COLUMN series_rows INTEGER NOT NULL DEFAULT 0;
+      ALTER TABLE job_results ADD COLUMN crc INTEGER;
+      ALTER TABLE job_series ADD COLUMN crc INTEGER;
+      UPDATE job_results SET series_rows = (SELECT COUNT(*) FROM job_series s WHERE s.job_id = job_results.job_id);
+      UPDATE jobs SET crc = pendular_crc(id, campaign_id, kind, spec, priority, idempotency_key,
+                                         theta_deg, suction_pa, confining_pa, seed);
+      UPDATE job_results SET crc = pendular_crc(job_id, summary, series_rows);
+      UPDATE job_series SET crc = pendular_crc(job_id, seq, row);
+      INSERT OR IGNORE INTO meta(key, value) VALUES ('store_id', lower(hex(randomblob(8))));
+    )sql",
 };
 
 constexpr int kBusyTimeoutMs = 5000;
 
+// pendular_crc(...): CRC-32 over each argument's storage class and bytes, so
+// 1 and '1' and x'31' differ. Integers and reals go in as 8 little-endian bytes.
+void crc_function(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
+  uLong c = crc32(0L, Z_NULL, 0);
+  auto put_u64 = [&](std::uint64_t v) {
+    unsigned char b[8];
+    for (int k = 0; k < 8; ++k) b[k] = static_cast<unsigned char>(v >> (8 * k));
+    c = crc32(c, b, 8);
+  };
+  for (int i = 0; i < argc; ++i) {
+    const int type = sqlite3_value_type(argv[i]);
+    const unsigned char tag = static_cast<unsigned char>(type);
+    c = crc32(c, &tag, 1);
+    switch (type) {
+      case SQLITE_INTEGER:
+        put_u64(static_cast<std::uint64_t>(sqlite3_value_int64(argv[i])));
+        break;
+      case SQLITE_FLOAT: {
+        const double d = sqlite3_value_double(argv[i]);
+        std::uint64_t bits = 0;
+        std::memcpy(&bits, &d, sizeof bits);
+        put_u64(bits);
+        break;
+      }
+      case SQLITE_TEXT:
+      case SQLITE_BLOB: {
+        const void* p = type == SQLITE_TEXT ? static_cast<const void*>(sqlite3_value_text(argv[i]))
+                                            : sqlite3_value_blob(argv[i]);
+        const int n = sqlite3_value_bytes(argv[i]);
+        put_u64(static_cast<std::uint64_t>(n));
+        if (n > 0) c = crc32(c, static_cast<const Bytef*>(p), static_cast<uInt>(n));
+        break;
+      }
+      default:
+        break;  // NULL: the tag alone
+    }
+  }
+  sqlite3_result_int64(ctx, static_cast<sqlite3_int64>(c));
+}
+
 }  // namespace
+
+const char* to_string(StoreFault f) {
+  switch (f) {
+    case StoreFault::other: return "other";
+    case StoreFault::corrupt: return "corrupt";
+    case StoreFault::full: return "full";
+    case StoreFault::io: return "io";
+    case StoreFault::busy: return "busy";
+    case StoreFault::constraint: return "constraint";
+  }
+  return "?";
+}
+
+StoreFault classify_sqlite(int rc, int system_errno) {
+  switch (rc & 0xff) {
+    case SQLITE_CORRUPT:
+    case SQLITE_NOTADB:
+      return StoreFault::corrupt;
+    case SQLITE_FULL:
+      return StoreFault::full;
+    case SQLITE_IOERR:
+      return system_errno == ENOSPC || system_errno == EDQUOT ? StoreFault::full : StoreFault::io;
+    case SQLITE_BUSY:
+    case SQLITE_LOCKED:
+      return StoreFault::busy;
+    case SQLITE_CONSTRAINT:
+      return StoreFault::constraint;
+    default:
+      return StoreFault::other;
+  }
+}
+
+void register_store_functions(sqlite3* db) {
+  sqlite3_create_function_v2(db, "pendular_crc", -1, SQLITE_UTF8 | SQLITE_DETERMINISTIC, nullptr, crc_function,
+                             nullptr, nullptr, nullptr);
+}
 
 int Store::latest_schema_version() { return static_cast<int>(kMigrations.size()); }
 
@@ -105,10 +201,12 @@ std::unique_ptr<Store> Store::open(const std::string& path, std::optional<int> t
   if (rc != SQLITE_OK) {
     std::string msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
     sqlite3_close(db);
-    throw StoreError("cannot open store " + path + ": " + msg);
+    throw StoreError("cannot open store " + path + ": " + msg, classify_sqlite(rc, errno));
   }
-  std::unique_ptr<Store> store(new Store(db));
+  std::unique_ptr<Store> store(new Store(db, path));
+  sqlite3_extended_result_codes(db, 1);
   sqlite3_busy_timeout(db, kBusyTimeoutMs);
+  register_store_functions(db);
   // WAL lets readers run while a worker writes results; it must be set
   // outside a transaction, before any migration.
   if (store->query_text("PRAGMA journal_mode=WAL") != "wal")
@@ -119,7 +217,7 @@ std::unique_ptr<Store> Store::open(const std::string& path, std::optional<int> t
   return store;
 }
 
-Store::Store(sqlite3* db) : db_(db) {}
+Store::Store(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
 
 Store::~Store() {
   // Checkpoint so that a clean stop leaves no -wal file to replay.
@@ -129,12 +227,7 @@ Store::~Store() {
 
 void Store::exec(const std::string& sql) {
   std::lock_guard<std::recursive_mutex> lock(mu_);
-  char* err = nullptr;
-  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-    std::string msg = err ? err : "unknown error";
-    sqlite3_free(err);
-    throw StoreError("SQL failed: " + msg);
-  }
+  sql::exec(db_, sql.c_str());
 }
 
 std::int64_t Store::query_int(const std::string& sql) const {
@@ -182,6 +275,84 @@ int Store::schema_version() const {
   std::lock_guard<std::recursive_mutex> lock(mu_);
   return static_cast<int>(query_int("SELECT version FROM schema_version"));
 }
+std::string Store::store_id() const { return query_text("SELECT value FROM meta WHERE key = 'store_id'"); }
+
+std::string Store::check(bool full) const {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
+  std::string out;
+  try {
+    sql::Stmt st(db_, full ? "PRAGMA integrity_check(10)" : "PRAGMA quick_check(10)");
+    while (st.row()) {
+      const std::string line = st.text(0);
+      if (line == "ok") continue;
+      out += (out.empty() ? "" : "; ") + line;
+    }
+  } catch (const StoreError& e) {
+    out += (out.empty() ? "" : "; ") + std::string(e.what());
+  }
+  return out;
+}
+
+bool Store::checkpoint() {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
+  return sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr) == SQLITE_OK;
+}
+
+void Store::backup_to(const std::string& path) {
+  sqlite3* dst = nullptr;
+  int rc = sqlite3_open_v2(path.c_str(), &dst, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  struct Closer {
+    sqlite3* d;
+    ~Closer() { sqlite3_close(d); }
+  } closer{dst};
+  if (rc != SQLITE_OK) sql::fail(dst, rc, "cannot create backup " + path);
+  sqlite3_extended_result_codes(dst, 1);
+  sqlite3_backup* b = nullptr;
+  {
+    std::lock_guard<std::recursive_mutex> lock(mu_);
+    b = sqlite3_backup_init(dst, "main", db_, "main");
+  }
+  if (!b) sql::fail(dst, sqlite3_errcode(dst), "backup failed");
+  // A few pages per step with the lock released in between: submits and
+  // workers are held up for one step at a time, not the whole copy.
+  constexpr int kPagesPerStep = 256;
+  for (;;) {
+    {
+      std::lock_guard<std::recursive_mutex> lock(mu_);
+      rc = sqlite3_backup_step(b, kPagesPerStep);
+    }
+    if (rc == SQLITE_DONE) break;
+    if (rc == SQLITE_OK) continue;
+    if (rc == SQLITE_BUSY || rc == SQLITE_LOCKED) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      continue;
+    }
+    break;
+  }
+  {
+    std::lock_guard<std::recursive_mutex> lock(mu_);
+    sqlite3_backup_finish(b);
+  }
+  if (rc != SQLITE_DONE) {
+    // The source's fault when the destination's own state is fine.
+    const int dst_rc = sqlite3_extended_errcode(dst);
+    throw StoreError(std::string("backup failed: ") + sqlite3_errstr(rc),
+                     classify_sqlite(dst_rc != SQLITE_OK ? dst_rc : rc, sqlite3_system_errno(dst)));
+  }
+  sql::Stmt st(dst, "PRAGMA integrity_check(10)");
+  std::string problems;
+  while (st.row())
+    if (st.text(0) != "ok") problems += (problems.empty() ? "" : "; ") + st.text(0);
+  if (!problems.empty()) throw StoreError("backup " + path + " fails integrity_check: " + problems, StoreFault::corrupt);
+}
+
+bool Store::has_run(std::int64_t run_id) const {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
+  sql::Stmt st(db_, "SELECT COUNT(*) FROM daemon_runs WHERE id = ?");
+  st.bind(1, run_id);
+  return st.row() && st.int64(0) == 1;
+}
+
 std::string Store::journal_mode() const { return query_text("PRAGMA journal_mode"); }
 bool Store::foreign_keys() const { return query_int("PRAGMA foreign_keys") == 1; }
 int Store::busy_timeout_ms() const { return static_cast<int>(query_int("PRAGMA busy_timeout")); }

@@ -14,11 +14,35 @@ struct sqlite3;
 
 namespace pendular::server {
 
+// What kind of machine fault a StoreError is: callers map each to its own
+// answer (a full disk is RESOURCE_EXHAUSTED, damage is DATA_LOSS).
+enum class StoreFault {
+  other,       // a bug or an unexpected SQLite answer
+  corrupt,     // SQLite reports a damaged file, or a row fails its checksum
+  full,        // no space left on the data directory's file system
+  io,          // another I/O error from the operating system
+  busy,        // the database stayed locked past the busy timeout
+  constraint,  // a UNIQUE or foreign-key rule refused the write
+};
+const char* to_string(StoreFault f);
+
 // Raised for any failure of the database itself (open, migrate, query).
+// `job_id` names the job whose rows failed, when the fault is about one.
 class StoreError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit StoreError(const std::string& what, StoreFault fault = StoreFault::other, std::string job_id = {})
+      : std::runtime_error(what), fault_(fault), job_id_(std::move(job_id)) {}
+  StoreFault fault() const { return fault_; }
+  const std::string& job_id() const { return job_id_; }
+
+ private:
+  StoreFault fault_;
+  std::string job_id_;
 };
+
+// The fault class of an SQLite result code (extended codes accepted);
+// `system_errno` tells a full disk from another I/O error.
+StoreFault classify_sqlite(int rc, int system_errno);
 
 // One stored bridge table: its identity and build facts, and the serialised table.
 struct TableRow {
@@ -65,6 +89,20 @@ struct JobFilter {
   int limit = 100;
 };
 
+// What insert_job and insert_campaign did.
+enum class InsertOutcome {
+  inserted,
+  existing,    // the idempotency key was seen before: the first job (or campaign) is returned
+  queue_full,  // the queue limit would be exceeded: nothing was written
+};
+
+// A job's stored results header: the serialised summary and how many series
+// rows were written with it (both covered by one checksum).
+struct StoredResults {
+  std::string summary;
+  std::int64_t series_rows = 0;
+};
+
 // Thread-safe: calls from several threads are serialised.
 class Store {
  public:
@@ -86,11 +124,34 @@ class Store {
   std::string journal_mode() const;
   bool foreign_keys() const;
   int busy_timeout_ms() const;
+  const std::string& path() const { return path_; }
+
+  // The store's identity, made once when the schema first reaches version 5
+  // and kept by backups: the data directory's state file names it, so a
+  // replaced or re-created database is told from the one that was there.
+  std::string store_id() const;
+  // SQLite's own consistency check: PRAGMA quick_check, or integrity_check
+  // when `full`. Empty when the file is sound, else its first complaints.
+  std::string check(bool full) const;
+  // Copies every committed page into the main file and empties the WAL.
+  // False when a reader or a full disk kept it from finishing.
+  bool checkpoint();
+  // A consistent copy of the whole database at `path` (SQLite's online
+  // backup API, a few pages at a time so other calls interleave), checked
+  // with integrity_check before it is reported written. Throws StoreError.
+  void backup_to(const std::string& path);
+
+  // Copies every row still readable (and whose checksum holds) from the
+  // damaged database file at `damaged_path` into this store, which should be
+  // new. Succeeded jobs whose results did not all survive become failed.
+  // Returns one line per table saying what was copied and what was lost.
+  std::vector<std::string> salvage_from(const std::string& damaged_path);
 
   // Daemon run log: one row per start, closed on a clean stop. A run left
   // open means the previous daemon died without closing the store.
   std::int64_t begin_run(const std::string& version, const std::string& listen);
   void end_run(std::int64_t run_id);
+  bool has_run(std::int64_t run_id) const;
   // Marks runs that started but never ended as crashed; returns how many.
   // Called once at start-up, before begin_run, so each crash is reported once.
   int reap_crashed_runs();
@@ -106,14 +167,20 @@ class Store {
   void corrupt_table_for_test(const std::string& id);
 
   // ---- The experiment queue ----
+  // Every job row carries a checksum of the fields fixed at submit (id, kind,
+  // spec, campaign, priority, key, grid coordinates); a row that fails it, or
+  // holds a state that is none of the five, is a StoreError(corrupt) naming it.
+  //
   // Inserts a job, or returns the existing job with the same idempotency key.
-  // `inserted` tells which happened.
-  JobRow insert_job(const JobRow& job, bool* inserted = nullptr);
-  // Inserts a campaign and its jobs in one transaction, or returns the
-  // existing campaign's job ids when the key was seen before.
-  std::vector<std::string> insert_campaign(const std::string& id, const std::string& spec,
-                                           const std::string& idempotency_key, const std::vector<JobRow>& jobs,
-                                           std::string* campaign_id);
+  // The queue limit is checked inside the insert's transaction, so concurrent
+  // submitters never push the queue past `max_queued` jobs; when it would,
+  // nothing is written and `queued_now` tells how many wait.
+  InsertOutcome insert_job(const JobRow& job, int max_queued, JobRow* out, int* queued_now = nullptr);
+  // Inserts a campaign and its jobs in one transaction (same limit rule), or
+  // returns the existing campaign's job ids when the key was seen before.
+  InsertOutcome insert_campaign(const std::string& id, const std::string& spec, const std::string& idempotency_key,
+                                const std::vector<JobRow>& jobs, int max_queued, std::string* campaign_id,
+                                std::vector<std::string>* job_ids, int* queued_now = nullptr);
   std::optional<JobRow> get_job(const std::string& id) const;
   std::optional<JobRow> job_by_idempotency_key(const std::string& key) const;
   std::vector<JobRow> list_jobs(const JobFilter& filter) const;
@@ -121,33 +188,53 @@ class Store {
   // Moves the next queued job (highest priority, then oldest) to running and
   // counts the attempt; nullopt when the queue is empty.
   std::optional<JobRow> claim_next_job();
-  // At start-up: jobs left running by a dead daemon go back to the queue.
-  int requeue_running_jobs();
+  // At start-up: jobs left running by a dead daemon go back to the queue,
+  // unless they already had `max_attempts` starts: those end failed ("crashed
+  // N times"), so a job that kills the daemon is not retried forever. Returns
+  // how many were queued again; `failed` (optional) how many were given up.
+  int requeue_running_jobs(int max_attempts = 1 << 30, int* failed = nullptr);
   void set_progress(const std::string& id, double fraction);
   // Writes results and marks the job succeeded in one transaction, only if it
   // is still running (a job cancelled meanwhile keeps no results). Returns
-  // whether the job was marked.
+  // whether the job was marked. Each row gets its checksum.
   bool complete_job(const std::string& id, const std::string& summary, const std::vector<std::string>& series);
-  // running -> failed/cancelled/queued with an error text.
+  // running -> failed/cancelled/queued with an error text. Back to queued (a
+  // clean shutdown interrupted it) does not count the attempt.
   bool end_job(const std::string& id, JobState to, const std::string& error);
   // queued -> cancelled at once; running jobs are left to their worker. Returns the state after.
   std::optional<JobState> cancel_queued_job(const std::string& id);
+  // A job's results header, checksum verified (StoreError(corrupt) naming the
+  // job when it fails); nullopt when the job has none.
+  std::optional<StoredResults> job_results(const std::string& id) const;
   std::optional<std::string> job_summary(const std::string& id) const;
+  // Series rows [offset, offset + limit), each checksum verified, and none
+  // missing: a gap is StoreError(corrupt) naming the job, never a short page.
   std::vector<std::string> job_series(const std::string& id, std::int64_t offset, int limit) const;
+  // The number of series rows the job's results were written with.
   std::int64_t job_series_count(const std::string& id) const;
+  // Overwrites one series row's bytes without updating its checksum, the way
+  // a damaged disk would: tests use it.
+  void corrupt_series_for_test(const std::string& id, std::int64_t seq);
 
  private:
-  explicit Store(sqlite3* db);
+  Store(sqlite3* db, std::string path);
   void migrate(std::optional<int> target_version);
   void exec(const std::string& sql);
   std::int64_t query_int(const std::string& sql) const;
   std::string query_text(const std::string& sql) const;
+  int queued_count_locked() const;
 
   sqlite3* db_;
+  std::string path_;
   // One connection serves every thread, and SQLite transactions belong to the
   // connection, not the thread: each public call holds this lock so one
   // caller's transaction never swallows another's statements.
   mutable std::recursive_mutex mu_;
 };
+
+// Registers pendular_crc(...) on a connection: the checksum every result and
+// job row carries (CRC-32 over each argument's type and bytes). Store::open
+// does it; tools that open a store file directly (recovery) call it too.
+void register_store_functions(sqlite3* db);
 
 }  // namespace pendular::server

@@ -4,24 +4,40 @@
 #include "store.h"
 #include "store_sql.h"
 
+#include <algorithm>
+
 namespace pendular::server {
 
 using sql::Stmt;
+using sql::Tx;
 
 namespace {
 constexpr const char* kJobColumns =
     "seq, id, COALESCE(campaign_id, ''), kind, spec, state, priority, attempts, progress, error, "
     "COALESCE(idempotency_key, ''), COALESCE(theta_deg, 0), COALESCE(suction_pa, 0), COALESCE(confining_pa, 0), "
-    "COALESCE(seed, 0), created_at, COALESCE(started_at, ''), COALESCE(finished_at, '')";
+    "COALESCE(seed, 0), created_at, COALESCE(started_at, ''), COALESCE(finished_at, ''), "
+    "COALESCE(crc = pendular_crc(id, campaign_id, kind, spec, priority, idempotency_key, theta_deg, suction_pa, "
+    "confining_pa, seed), 0)";
+
+// The checksum of a job row's fields fixed at submit, set right after the insert.
+constexpr const char* kSetJobCrc =
+    "UPDATE jobs SET crc = pendular_crc(id, campaign_id, kind, spec, priority, idempotency_key, theta_deg, "
+    "suction_pa, confining_pa, seed) WHERE id = ?";
 
 JobRow read_job(const Stmt& s) {
   JobRow j;
   j.seq = s.int64(0);
   j.id = s.text(1);
+  // A damaged row is named, never served with a guessed state or spec.
+  if (s.int64(18) != 1)
+    throw StoreError("job " + j.id.substr(0, 64) + " fails its checksum: the store is damaged", StoreFault::corrupt,
+                     j.id);
+  if (!parse_job_state(s.text(5), j.state))
+    throw StoreError("job " + j.id.substr(0, 64) + " holds an unknown state: the store is damaged",
+                     StoreFault::corrupt, j.id);
   j.campaign_id = s.text(2);
   j.kind = s.text(3);
   j.spec = s.blob(4);
-  parse_job_state(s.text(5), j.state);
   j.priority = static_cast<int>(s.int64(6));
   j.attempts = static_cast<int>(s.int64(7));
   j.progress = s.real(8);
@@ -41,31 +57,6 @@ std::string select_jobs(const std::string& where) {
   return std::string("SELECT ") + kJobColumns + " FROM jobs " + where;
 }
 
-// A transaction that rolls back unless committed.
-class Tx {
- public:
-  explicit Tx(sqlite3* db) : db_(db) { exec("BEGIN IMMEDIATE"); }
-  ~Tx() {
-    if (!done_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-  }
-  void commit() {
-    exec("COMMIT");
-    done_ = true;
-  }
-
- private:
-  void exec(const char* s) {
-    char* err = nullptr;
-    if (sqlite3_exec(db_, s, nullptr, nullptr, &err) != SQLITE_OK) {
-      std::string m = err ? err : "?";
-      sqlite3_free(err);
-      throw StoreError(std::string("SQL failed: ") + m);
-    }
-  }
-  sqlite3* db_;
-  bool done_ = false;
-};
-
 void insert_job_row(sqlite3* db, const JobRow& j) {
   Stmt s(db,
          "INSERT INTO jobs(id, campaign_id, kind, spec, priority, idempotency_key, theta_deg, suction_pa, "
@@ -74,6 +65,7 @@ void insert_job_row(sqlite3* db, const JobRow& j) {
   s.bind(5, static_cast<std::int64_t>(j.priority)).bind_or_null(6, j.idempotency_key);
   s.bind(7, j.theta_deg).bind(8, j.suction_pa).bind(9, j.confining_pa).bind(10, j.seed);
   s.run();
+  Stmt(db, kSetJobCrc).bind(1, j.id).run();
 }
 
 }  // namespace
@@ -98,29 +90,40 @@ bool parse_job_state(const std::string& name, JobState& out) {
   return false;
 }
 
-JobRow Store::insert_job(const JobRow& job, bool* inserted) {
+int Store::queued_count_locked() const {
+  Stmt s(db_, "SELECT COUNT(*) FROM jobs WHERE state = 'queued'");
+  s.row();
+  return static_cast<int>(s.int64(0));
+}
+
+InsertOutcome Store::insert_job(const JobRow& job, int max_queued, JobRow* out, int* queued_now) {
   std::lock_guard<std::recursive_mutex> lock(mu_);
   Tx tx(db_);
   if (!job.idempotency_key.empty()) {
     Stmt s(db_, select_jobs("WHERE idempotency_key = ?").c_str());
     s.bind(1, job.idempotency_key);
     if (s.row()) {
-      if (inserted) *inserted = false;
-      return read_job(s);
+      if (out) *out = read_job(s);
+      return InsertOutcome::existing;
     }
   }
+  // Counted inside the write transaction: no other submit can slip in between.
+  const int queued = queued_count_locked();
+  if (queued_now) *queued_now = queued;
+  if (queued + 1 > max_queued) return InsertOutcome::queue_full;
   insert_job_row(db_, job);
   tx.commit();
-  if (inserted) *inserted = true;
-  return *get_job(job.id);
+  if (out) *out = *get_job(job.id);
+  return InsertOutcome::inserted;
 }
 
-std::vector<std::string> Store::insert_campaign(const std::string& id, const std::string& spec,
-                                                const std::string& idempotency_key, const std::vector<JobRow>& jobs,
-                                                std::string* campaign_id) {
+InsertOutcome Store::insert_campaign(const std::string& id, const std::string& spec,
+                                     const std::string& idempotency_key, const std::vector<JobRow>& jobs,
+                                     int max_queued, std::string* campaign_id, std::vector<std::string>* job_ids,
+                                     int* queued_now) {
   std::lock_guard<std::recursive_mutex> lock(mu_);
   Tx tx(db_);
-  std::vector<std::string> ids;
+  job_ids->clear();
   if (!idempotency_key.empty()) {
     Stmt s(db_, "SELECT id FROM campaigns WHERE idempotency_key = ?");
     s.bind(1, idempotency_key);
@@ -128,10 +131,14 @@ std::vector<std::string> Store::insert_campaign(const std::string& id, const std
       *campaign_id = s.text(0);
       Stmt j(db_, "SELECT id FROM jobs WHERE campaign_id = ? ORDER BY seq");
       j.bind(1, *campaign_id);
-      while (j.row()) ids.push_back(j.text(0));
-      return ids;
+      while (j.row()) job_ids->push_back(j.text(0));
+      return InsertOutcome::existing;
     }
   }
+  const int queued = queued_count_locked();
+  if (queued_now) *queued_now = queued;
+  if (static_cast<long long>(queued) + static_cast<long long>(jobs.size()) > max_queued)
+    return InsertOutcome::queue_full;
   {
     Stmt s(db_, "INSERT INTO campaigns(id, spec, idempotency_key) VALUES (?, ?, ?)");
     s.bind(1, id).bind_blob(2, spec).bind_or_null(3, idempotency_key);
@@ -140,11 +147,11 @@ std::vector<std::string> Store::insert_campaign(const std::string& id, const std
   for (JobRow j : jobs) {
     j.campaign_id = id;  // a campaign's jobs belong to it, whatever the caller filled in
     insert_job_row(db_, j);
-    ids.push_back(j.id);
+    job_ids->push_back(j.id);
   }
   tx.commit();
   *campaign_id = id;
-  return ids;
+  return InsertOutcome::inserted;
 }
 
 std::optional<JobRow> Store::get_job(const std::string& id) const {
@@ -199,11 +206,23 @@ std::optional<JobRow> Store::claim_next_job() {
   return j;
 }
 
-int Store::requeue_running_jobs() {
+int Store::requeue_running_jobs(int max_attempts, int* failed) {
   std::lock_guard<std::recursive_mutex> lock(mu_);
+  Tx tx(db_);
+  // attempts counts the starts that did not end in a clean stop (end_job
+  // gives a shutdown-interrupted one back), so here it is the crash count.
+  Stmt f(db_, "UPDATE jobs SET state = 'failed', finished_at = strftime('%Y-%m-%dT%H:%M:%fZ','now'), "
+              "error = 'pendulard stopped uncleanly during each of its ' || attempts || ' runs (crashed ' || "
+              "attempts || ' times); not retried (pendulard --max-attempts ' || ? || ')' "
+              "WHERE state = 'running' AND attempts >= ?");
+  f.bind(1, static_cast<std::int64_t>(max_attempts)).bind(2, static_cast<std::int64_t>(max_attempts));
+  f.run();
+  if (failed) *failed = sqlite3_changes(db_);
   Stmt s(db_, "UPDATE jobs SET state = 'queued', progress = 0 WHERE state = 'running'");
   s.run();
-  return sqlite3_changes(db_);
+  const int requeued = sqlite3_changes(db_);
+  tx.commit();
+  return requeued;
 }
 
 void Store::set_progress(const std::string& id, double fraction) {
@@ -226,8 +245,12 @@ bool Store::complete_job(const std::string& id, const std::string& summary, cons
   // A re-run replaces, never adds to, what an earlier attempt wrote.
   Stmt(db_, "DELETE FROM job_series WHERE job_id = ?").bind(1, id).run();
   Stmt(db_, "DELETE FROM job_results WHERE job_id = ?").bind(1, id).run();
-  Stmt(db_, "INSERT INTO job_results(job_id, summary) VALUES (?, ?)").bind(1, id).bind_blob(2, summary).run();
-  Stmt ins(db_, "INSERT INTO job_series(job_id, seq, row) VALUES (?, ?, ?)");
+  Stmt(db_, "INSERT INTO job_results(job_id, summary, series_rows, crc) VALUES (?1, ?2, ?3, pendular_crc(?1, ?2, ?3))")
+      .bind(1, id)
+      .bind_blob(2, summary)
+      .bind(3, static_cast<std::int64_t>(series.size()))
+      .run();
+  Stmt ins(db_, "INSERT INTO job_series(job_id, seq, row, crc) VALUES (?1, ?2, ?3, pendular_crc(?1, ?2, ?3))");
   for (std::size_t i = 0; i < series.size(); ++i) {
     ins.bind(1, id).bind(2, static_cast<std::int64_t>(i)).bind_blob(3, series[i]).run();
     ins.reset();
@@ -238,10 +261,12 @@ bool Store::complete_job(const std::string& id, const std::string& summary, cons
 
 bool Store::end_job(const std::string& id, JobState to, const std::string& error) {
   std::lock_guard<std::recursive_mutex> lock(mu_);
-  Stmt s(db_, "UPDATE jobs SET state = ?, error = ?, finished_at = CASE WHEN ? = 'queued' THEN NULL ELSE "
-              "strftime('%Y-%m-%dT%H:%M:%fZ','now') END WHERE id = ? AND state = 'running'");
+  Stmt s(db_, "UPDATE jobs SET state = ?1, error = ?2, finished_at = CASE WHEN ?1 = 'queued' THEN NULL ELSE "
+              "strftime('%Y-%m-%dT%H:%M:%fZ','now') END, "
+              "attempts = CASE WHEN ?1 = 'queued' THEN MAX(attempts - 1, 0) ELSE attempts END "
+              "WHERE id = ?3 AND state = 'running'");
   const std::string st = to_string(to);
-  s.bind(1, st).bind(2, error).bind(3, st).bind(4, id);
+  s.bind(1, st).bind(2, error).bind(3, id);
   s.run();
   return sqlite3_changes(db_) == 1;
 }
@@ -257,29 +282,64 @@ std::optional<JobState> Store::cancel_queued_job(const std::string& id) {
   return j->state;
 }
 
-std::optional<std::string> Store::job_summary(const std::string& id) const {
+std::optional<StoredResults> Store::job_results(const std::string& id) const {
   std::lock_guard<std::recursive_mutex> lock(mu_);
-  Stmt s(db_, "SELECT summary FROM job_results WHERE job_id = ?");
+  Stmt s(db_, "SELECT summary, series_rows, COALESCE(crc = pendular_crc(job_id, summary, series_rows), 0) "
+              "FROM job_results WHERE job_id = ?");
   s.bind(1, id);
   if (!s.row()) return std::nullopt;
-  return s.blob(0);
+  if (s.int64(2) != 1)
+    throw StoreError("the results of job " + id + " fail their checksum: the store is damaged", StoreFault::corrupt,
+                     id);
+  return StoredResults{s.blob(0), s.int64(1)};
+}
+
+std::optional<std::string> Store::job_summary(const std::string& id) const {
+  auto r = job_results(id);
+  if (!r) return std::nullopt;
+  return r->summary;
 }
 
 std::vector<std::string> Store::job_series(const std::string& id, std::int64_t offset, int limit) const {
   std::lock_guard<std::recursive_mutex> lock(mu_);
-  Stmt s(db_, "SELECT row FROM job_series WHERE job_id = ? ORDER BY seq LIMIT ? OFFSET ?");
-  s.bind(1, id).bind(2, static_cast<std::int64_t>(limit)).bind(3, offset);
+  const auto header = job_results(id);
+  const std::int64_t total = header ? header->series_rows : 0;
+  const std::int64_t want = std::max<std::int64_t>(0, std::min<std::int64_t>(limit, total - offset));
+  Stmt s(db_, "SELECT seq, row, COALESCE(crc = pendular_crc(job_id, seq, row), 0) FROM job_series "
+              "WHERE job_id = ? AND seq >= ? ORDER BY seq LIMIT ?");
+  s.bind(1, id).bind(2, offset).bind(3, want);
   std::vector<std::string> out;
-  while (s.row()) out.push_back(s.blob(0));
+  while (s.row()) {
+    const std::int64_t seq = s.int64(0);
+    const std::int64_t expected = offset + static_cast<std::int64_t>(out.size());
+    if (seq != expected)
+      throw StoreError("result row " + std::to_string(expected) + " of job " + id + " is missing: the store is damaged",
+                       StoreFault::corrupt, id);
+    if (s.int64(2) != 1)
+      throw StoreError("result row " + std::to_string(seq) + " of job " + id +
+                           " fails its checksum: the store is damaged",
+                       StoreFault::corrupt, id);
+    out.push_back(s.blob(1));
+  }
+  if (static_cast<std::int64_t>(out.size()) != want)
+    throw StoreError("result rows " + std::to_string(offset + static_cast<std::int64_t>(out.size())) + " to " +
+                         std::to_string(offset + want - 1) + " of job " + id + " are missing: the store is damaged",
+                     StoreFault::corrupt, id);
   return out;
 }
 
 std::int64_t Store::job_series_count(const std::string& id) const {
+  auto r = job_results(id);
+  return r ? r->series_rows : 0;
+}
+
+void Store::corrupt_series_for_test(const std::string& id, std::int64_t seq) {
   std::lock_guard<std::recursive_mutex> lock(mu_);
-  Stmt s(db_, "SELECT COUNT(*) FROM job_series WHERE job_id = ?");
-  s.bind(1, id);
-  s.row();
-  return s.int64(0);
+  Stmt(db_, "UPDATE job_series SET row = substr(row, 1, length(row) / 2) || x'ff' || substr(row, length(row) / 2 + 2) "
+            "WHERE job_id = ? AND seq = ?")
+      .bind(1, id)
+      .bind(2, seq)
+      .run();
 }
 
 }  // namespace pendular::server

@@ -12,11 +12,49 @@
 
 namespace pendular::server::sql {
 
+// Throws the StoreError for a failed call on `db`, classified by its result code.
+[[noreturn]] inline void fail(sqlite3* db, int rc, const std::string& what) {
+  const int ext = sqlite3_extended_errcode(db);
+  throw StoreError(what + ": " + sqlite3_errmsg(db), classify_sqlite(ext ? ext : rc, sqlite3_system_errno(db)));
+}
+
+// Runs statements with no result rows; throws a classified StoreError.
+inline void exec(sqlite3* db, const char* text) {
+  char* err = nullptr;
+  const int rc = sqlite3_exec(db, text, nullptr, nullptr, &err);
+  if (rc != SQLITE_OK) {
+    std::string msg = err ? err : sqlite3_errstr(rc);
+    sqlite3_free(err);
+    const int ext = sqlite3_extended_errcode(db);
+    throw StoreError("SQL failed: " + msg, classify_sqlite(ext ? ext : rc, sqlite3_system_errno(db)));
+  }
+}
+
+// A transaction that rolls back unless committed. IMMEDIATE takes the write
+// lock at once, so a check made inside it (the queue limit) still holds at commit.
+class Tx {
+ public:
+  explicit Tx(sqlite3* db) : db_(db) { exec(db_, "BEGIN IMMEDIATE"); }
+  ~Tx() {
+    if (!done_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  }
+  Tx(const Tx&) = delete;
+  Tx& operator=(const Tx&) = delete;
+  void commit() {
+    exec(db_, "COMMIT");
+    done_ = true;
+  }
+
+ private:
+  sqlite3* db_;
+  bool done_ = false;
+};
+
 class Stmt {
  public:
   Stmt(sqlite3* db, const char* text) : db_(db) {
-    if (sqlite3_prepare_v2(db, text, -1, &s_, nullptr) != SQLITE_OK)
-      throw StoreError(std::string("SQL prepare failed: ") + sqlite3_errmsg(db));
+    const int rc = sqlite3_prepare_v2(db, text, -1, &s_, nullptr);
+    if (rc != SQLITE_OK) fail(db, rc, "SQL prepare failed");
   }
   ~Stmt() { sqlite3_finalize(s_); }
   Stmt(const Stmt&) = delete;
@@ -39,6 +77,10 @@ class Stmt {
     return *this;
   }
   Stmt& bind_blob(int i, const std::string& bytes) { return bind_blob(i, bytes.data(), bytes.size()); }
+  Stmt& bind_value(int i, const sqlite3_value* v) {
+    sqlite3_bind_value(s_, i, v);
+    return *this;
+  }
   Stmt& bind_null(int i) {
     sqlite3_bind_null(s_, i);
     return *this;
@@ -51,7 +93,7 @@ class Stmt {
     int rc = sqlite3_step(s_);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    throw StoreError(std::string("SQL failed: ") + sqlite3_errmsg(db_));
+    fail(db_, rc, "SQL failed");
   }
   void run() {
     while (row()) {

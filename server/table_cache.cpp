@@ -47,7 +47,13 @@ void TableCache::insert_locked(const std::string& id, std::shared_ptr<const tabl
 std::shared_ptr<const tables::BridgeTable> TableCache::load_from_store(const std::string& id, double* build_s,
                                                                        std::size_t* bytes) {
   std::optional<TableRow> row;
-  row = store_.get_table(id);
+  try {
+    row = store_.get_table(id);
+  } catch (const StoreError& e) {
+    // A damaged page is as good as no row: the table is rebuilt, never guessed at.
+    spdlog::warn("table {} cannot be read from the store ({}); it will be rebuilt", id, e.what());
+    return nullptr;
+  }
   if (!row) return nullptr;
   std::string error;
   auto t = tables::BridgeTable::deserialize(row->blob, &error);
@@ -107,7 +113,12 @@ CachedTable TableCache::get_or_build(const tables::TableSpec& spec, std::functio
       row.max_rel_err = table->stats().max_rel_err;
       row.blob = table->serialize();
       bytes = row.blob.size();
-      store_.put_table(row);
+      try {
+        store_.put_table(row);
+      } catch (const StoreError& e) {
+        // Served from memory all the same; only a restart has to rebuild it.
+        spdlog::warn("table {} built but not stored: {}", id, e.what());
+      }
       spdlog::info("table {} built in {:.2f} s: {} nodes, max rel err {:.2e}, {} KiB", id, out.build_s,
                    table->nodes(), table->stats().max_rel_err, row.blob.size() >> 10);
     }

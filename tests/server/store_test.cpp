@@ -162,12 +162,19 @@ pendular::server::JobRow job_row(const std::string& id, int priority = 0, const 
   return j;
 }
 
+using pendular::server::InsertOutcome;
+
+// insert_job with no practical queue limit.
+InsertOutcome add(Store& s, const pendular::server::JobRow& j, pendular::server::JobRow* out = nullptr) {
+  return s.insert_job(j, 1 << 30, out);
+}
+
 TEST_F(StoreTest, QueueIsFifoWithinAPriorityAndHigherPriorityFirst) {
   auto s = Store::open(path_);
-  s->insert_job(job_row("a", 0));
-  s->insert_job(job_row("b", 5));
-  s->insert_job(job_row("c", 0));
-  s->insert_job(job_row("d", 5));
+  add(*s, job_row("a", 0));
+  add(*s, job_row("b", 5));
+  add(*s, job_row("c", 0));
+  add(*s, job_row("d", 5));
   std::vector<std::string> order;
   while (auto j = s->claim_next_job()) order.push_back(j->id);
   EXPECT_EQ(order, (std::vector<std::string>{"b", "d", "a", "c"}));
@@ -176,7 +183,7 @@ TEST_F(StoreTest, QueueIsFifoWithinAPriorityAndHigherPriorityFirst) {
 
 TEST_F(StoreTest, ClaimCountsAttemptsAndKeepsSpecBytes) {
   auto s = Store::open(path_);
-  s->insert_job(job_row("a"));
+  add(*s, job_row("a"));
   auto j = s->claim_next_job();
   ASSERT_TRUE(j);
   EXPECT_EQ(j->attempts, 1);
@@ -188,11 +195,10 @@ TEST_F(StoreTest, ClaimCountsAttemptsAndKeepsSpecBytes) {
 
 TEST_F(StoreTest, IdempotencyKeyReturnsTheFirstJob) {
   auto s = Store::open(path_);
-  bool inserted = false;
-  auto first = s->insert_job(job_row("a", 0, "k"), &inserted);
-  EXPECT_TRUE(inserted);
-  auto again = s->insert_job(job_row("b", 0, "k"), &inserted);
-  EXPECT_FALSE(inserted);
+  pendular::server::JobRow first, again;
+  EXPECT_EQ(add(*s, job_row("a", 0, "k"), &first), InsertOutcome::inserted);
+  EXPECT_EQ(add(*s, job_row("b", 0, "k"), &again), InsertOutcome::existing);
+  EXPECT_EQ(first.id, "a");
   EXPECT_EQ(again.id, "a");
   EXPECT_FALSE(s->get_job("b"));
   EXPECT_EQ(s->job_by_idempotency_key("k")->id, "a");
@@ -200,7 +206,7 @@ TEST_F(StoreTest, IdempotencyKeyReturnsTheFirstJob) {
 
 TEST_F(StoreTest, ResultsAreWrittenOnceAndOnlyForRunningJobs) {
   auto s = Store::open(path_);
-  s->insert_job(job_row("a"));
+  add(*s, job_row("a"));
   EXPECT_FALSE(s->complete_job("a", "sum", {"r1"})) << "a queued job cannot complete";
   s->claim_next_job();
   EXPECT_TRUE(s->complete_job("a", "sum", {"r1", "r2"}));
@@ -213,8 +219,8 @@ TEST_F(StoreTest, ResultsAreWrittenOnceAndOnlyForRunningJobs) {
 
 TEST_F(StoreTest, CancelTakesQueuedJobsAtOnceAndLeavesRunningOnes) {
   auto s = Store::open(path_);
-  s->insert_job(job_row("run"));
-  s->insert_job(job_row("wait"));
+  add(*s, job_row("run"));
+  add(*s, job_row("wait"));
   s->claim_next_job();
   EXPECT_EQ(*s->cancel_queued_job("wait"), pendular::server::JobState::cancelled);
   EXPECT_EQ(*s->cancel_queued_job("run"), pendular::server::JobState::running);
@@ -226,21 +232,24 @@ TEST_F(StoreTest, CancelTakesQueuedJobsAtOnceAndLeavesRunningOnes) {
 TEST_F(StoreTest, CampaignInsertIsAtomicAndIdempotent) {
   auto s = Store::open(path_);
   std::string id;
-  auto ids = s->insert_campaign("c1", "spec", "key", {job_row("x"), job_row("y")}, &id);
+  std::vector<std::string> ids, again;
+  EXPECT_EQ(s->insert_campaign("c1", "spec", "key", {job_row("x"), job_row("y")}, 100, &id, &ids),
+            InsertOutcome::inserted);
   EXPECT_EQ(id, "c1");
   EXPECT_EQ(ids, (std::vector<std::string>{"x", "y"}));
-  auto again = s->insert_campaign("c2", "spec", "key", {job_row("z")}, &id);
+  EXPECT_EQ(s->insert_campaign("c2", "spec", "key", {job_row("z")}, 100, &id, &again), InsertOutcome::existing);
   EXPECT_EQ(id, "c1");
   EXPECT_EQ(again, ids);
   EXPECT_FALSE(s->get_job("z"));
   // A campaign whose jobs collide with an existing id is rolled back whole.
-  EXPECT_THROW(s->insert_campaign("c3", "spec", "", {job_row("w"), job_row("x")}, &id), StoreError);
+  std::vector<std::string> none;
+  EXPECT_THROW(s->insert_campaign("c3", "spec", "", {job_row("w"), job_row("x")}, 100, &id, &none), StoreError);
   EXPECT_FALSE(s->get_job("w"));
 }
 
 TEST_F(StoreTest, ListJobsFiltersAndPages) {
   auto s = Store::open(path_);
-  for (const char* id : {"j0", "j1", "j2", "j3", "j4"}) s->insert_job(job_row(id));
+  for (const char* id : {"j0", "j1", "j2", "j3", "j4"}) add(*s, job_row(id));
   s->claim_next_job();
   pendular::server::JobFilter f;
   f.limit = 2;
