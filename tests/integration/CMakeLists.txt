@@ -10,6 +10,16 @@ target_link_libraries(jobs_tests PRIVATE pendular_test_support pendular_proto GT
 target_compile_options(jobs_tests PRIVATE ${PENDULAR_WARNINGS})
 gtest_discover_tests(jobs_tests PROPERTIES TIMEOUT 900)
 
+add_executable(store_fault_tests store_faults_test.cpp)
+target_link_libraries(store_fault_tests PRIVATE pendular_test_support pendular_proto GTest::gtest_main)
+target_compile_options(store_fault_tests PRIVATE ${PENDULAR_WARNINGS})
+gtest_discover_tests(store_fault_tests PROPERTIES TIMEOUT 600)
+
+add_executable(limits_tests limits_test.cpp)
+target_link_libraries(limits_tests PRIVATE pendular_test_support pendular_proto GTest::gtest_main)
+target_compile_options(limits_tests PRIVATE ${PENDULAR_WARNINGS})
+gtest_discover_tests(limits_tests PROPERTIES TIMEOUT 600)
+
 # A client in another language: Python grpcio against the standard health service.
 # Debian's interpreter, which is the one that sees Debian's python3-grpcio.
 find_program(DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
