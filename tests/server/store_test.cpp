@@ -265,3 +265,140 @@ TEST_F(StoreTest, ListJobsFiltersAndPages) {
 }
 
 }  // namespace
+
+namespace {
+
+using pendular::server::JobState;
+using pendular::server::StoreFault;
+
+TEST_F(StoreTest, ResultRowsCarryChecksumsAndADamagedRowIsNamedNeverServed) {
+  auto s = Store::open(path_);
+  add(*s, job_row("a"));
+  s->claim_next_job();
+  ASSERT_TRUE(s->complete_job("a", "summary", {"row0", "row1", "row2"}));
+  EXPECT_EQ(s->job_results("a")->series_rows, 3);
+  s->corrupt_series_for_test("a", 1);
+  EXPECT_EQ(s->job_series("a", 0, 1), (std::vector<std::string>{"row0"})) << "rows before the damage still read";
+  try {
+    s->job_series("a", 0, 10);
+    ADD_FAILURE() << "a damaged row was served";
+  } catch (const StoreError& e) {
+    EXPECT_EQ(e.fault(), StoreFault::corrupt);
+    EXPECT_EQ(e.job_id(), "a");
+    EXPECT_NE(std::string(e.what()).find("row 1 of job a"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(StoreTest, AMissingResultRowIsDamageNotAShortPage) {
+  {
+    auto s = Store::open(path_);
+    add(*s, job_row("a"));
+    s->claim_next_job();
+    ASSERT_TRUE(s->complete_job("a", "summary", {"r0", "r1", "r2", "r3"}));
+  }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "DELETE FROM job_series WHERE seq = 2", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  auto s = Store::open(path_);
+  EXPECT_THROW(s->job_series("a", 0, 10), StoreError);
+  EXPECT_EQ(s->job_series("a", 0, 2).size(), 2u);
+}
+
+TEST_F(StoreTest, AJobRowChangedBehindTheStoresBackFailsItsChecksum) {
+  {
+    auto s = Store::open(path_);
+    add(*s, job_row("a"));
+  }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE jobs SET spec = x'00'", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  auto s = Store::open(path_);
+  try {
+    s->get_job("a");
+    ADD_FAILURE() << "a changed job row was served";
+  } catch (const StoreError& e) {
+    EXPECT_EQ(e.fault(), StoreFault::corrupt);
+    EXPECT_EQ(e.job_id(), "a");
+  }
+}
+
+TEST_F(StoreTest, QueueLimitIsCheckedInsideTheInsert) {
+  auto s = Store::open(path_);
+  int queued = -1;
+  EXPECT_EQ(s->insert_job(job_row("a"), 2, nullptr, &queued), InsertOutcome::inserted);
+  EXPECT_EQ(s->insert_job(job_row("b"), 2, nullptr, &queued), InsertOutcome::inserted);
+  EXPECT_EQ(s->insert_job(job_row("c"), 2, nullptr, &queued), InsertOutcome::queue_full);
+  EXPECT_EQ(queued, 2);
+  EXPECT_FALSE(s->get_job("c"));
+  std::string id;
+  std::vector<std::string> ids;
+  EXPECT_EQ(s->insert_campaign("k", "spec", "", {job_row("d")}, 2, &id, &ids), InsertOutcome::queue_full);
+  EXPECT_FALSE(s->get_job("d"));
+  s->claim_next_job();  // running jobs do not count
+  EXPECT_EQ(s->insert_job(job_row("c"), 2, nullptr), InsertOutcome::inserted);
+}
+
+TEST_F(StoreTest, RequeueGivesUpAfterMaxAttemptsAndShutdownsDoNotCount) {
+  auto s = Store::open(path_);
+  add(*s, job_row("a"));
+  s->claim_next_job();  // attempt 1, then a clean stop gives it back
+  EXPECT_TRUE(s->end_job("a", JobState::queued, ""));
+  EXPECT_EQ(s->get_job("a")->attempts, 0);
+  for (int crash = 1; crash <= 2; ++crash) {
+    ASSERT_EQ(s->claim_next_job()->attempts, crash);
+    int failed = -1;
+    EXPECT_EQ(s->requeue_running_jobs(3, &failed), 1);
+    EXPECT_EQ(failed, 0);
+  }
+  ASSERT_EQ(s->claim_next_job()->attempts, 3);
+  int failed = -1;
+  EXPECT_EQ(s->requeue_running_jobs(3, &failed), 0);
+  EXPECT_EQ(failed, 1);
+  const auto j = s->get_job("a");
+  EXPECT_EQ(j->state, JobState::failed);
+  EXPECT_NE(j->error.find("crashed 3 times"), std::string::npos) << j->error;
+}
+
+TEST_F(StoreTest, StoreIdCheckAndBackup) {
+  auto s = Store::open(path_);
+  const std::string id = s->store_id();
+  EXPECT_EQ(id.size(), 16u);
+  EXPECT_EQ(s->check(false), "");
+  EXPECT_EQ(s->check(true), "");
+  add(*s, job_row("a"));
+  s->claim_next_job();
+  ASSERT_TRUE(s->complete_job("a", "sum", {"r"}));
+  const std::string copy = (dir_ / "copy.db").string();
+  s->backup_to(copy);
+  auto b = Store::open(copy);
+  EXPECT_EQ(b->store_id(), id) << "a backup is the same store";
+  EXPECT_EQ(*b->job_summary("a"), "sum");
+  EXPECT_EQ(b->job_series("a", 0, 10), (std::vector<std::string>{"r"}));
+}
+
+TEST_F(StoreTest, SalvageCopiesIntactRowsAndFailsJobsWhoseResultsAreIncomplete) {
+  const std::string damaged = (dir_ / "damaged.db").string();
+  {
+    auto s = Store::open(damaged);
+    for (const char* id : {"good", "bad"}) {
+      add(*s, job_row(id));
+      s->claim_next_job();
+      ASSERT_TRUE(s->complete_job(id, "sum", {"r0", "r1"}));
+    }
+    s->corrupt_series_for_test("bad", 0);
+  }
+  auto fresh = Store::open(path_);
+  const auto report = fresh->salvage_from(damaged);
+  EXPECT_FALSE(report.empty());
+  EXPECT_EQ(fresh->get_job("good")->state, JobState::succeeded);
+  EXPECT_EQ(fresh->job_series("good", 0, 10), (std::vector<std::string>{"r0", "r1"}));
+  const auto bad = fresh->get_job("bad");
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->state, JobState::failed);
+  EXPECT_NE(bad->error.find("recovery"), std::string::npos);
+  EXPECT_FALSE(fresh->job_results("bad"));
+}
+
+}  // namespace
