@@ -226,30 +226,30 @@ grpc::Status ExperimentServiceImpl::GetJob(grpc::ServerContext*, const v1::GetJo
 grpc::Status ExperimentServiceImpl::ListJobs(grpc::ServerContext*, const v1::ListJobsRequest* req,
                                              v1::ListJobsResponse* resp) {
   return guarded("ListJobs", options_.data_dir, [&]() -> grpc::Status {
-  if (req->campaign_id().size() > kMaxIdBytes) return grpc::Status::OK;  // no campaign has such an id: no jobs
-  JobFilter f;
-  if (!req->state().empty()) {
-    JobState s;
-    if (!parse_job_state(req->state(), s))
-      return {grpc::StatusCode::INVALID_ARGUMENT,
-              "state must be one of queued, running, succeeded, failed, cancelled, got '" + clip(req->state()) + "'"};
-    f.state = s;
-  }
-  f.campaign_id = req->campaign_id();
-  f.limit = req->page_size() == 0 ? 100 : req->page_size();
-  if (f.limit < 1 || f.limit > 1000)
-    return {grpc::StatusCode::INVALID_ARGUMENT, "page_size must be in [1, 1000], got " + std::to_string(f.limit)};
-  if (!req->page_token().empty()) {
-    try {
-      f.after_seq = std::stoll(req->page_token());
-    } catch (...) {
-      return {grpc::StatusCode::INVALID_ARGUMENT, "page_token is not one this server gave out"};
+    if (req->campaign_id().size() > kMaxIdBytes) return grpc::Status::OK;  // no campaign has such an id: no jobs
+    JobFilter f;
+    if (!req->state().empty()) {
+      JobState s;
+      if (!parse_job_state(req->state(), s))
+        return {grpc::StatusCode::INVALID_ARGUMENT,
+                "state must be one of queued, running, succeeded, failed, cancelled, got '" + clip(req->state()) + "'"};
+      f.state = s;
     }
-  }
-  auto rows = store_.list_jobs(f);
-  for (const auto& j : rows) to_proto(j, resp->add_jobs());
-  if (static_cast<int>(rows.size()) == f.limit) resp->set_next_page_token(std::to_string(rows.back().seq));
-  return grpc::Status::OK;
+    f.campaign_id = req->campaign_id();
+    f.limit = req->page_size() == 0 ? 100 : req->page_size();
+    if (f.limit < 1 || f.limit > 1000)
+      return {grpc::StatusCode::INVALID_ARGUMENT, "page_size must be in [1, 1000], got " + std::to_string(f.limit)};
+    if (!req->page_token().empty()) {
+      try {
+        f.after_seq = std::stoll(req->page_token());
+      } catch (...) {
+        return {grpc::StatusCode::INVALID_ARGUMENT, "page_token is not one this server gave out"};
+      }
+    }
+    auto rows = store_.list_jobs(f);
+    for (const auto& j : rows) to_proto(j, resp->add_jobs());
+    if (static_cast<int>(rows.size()) == f.limit) resp->set_next_page_token(std::to_string(rows.back().seq));
+    return grpc::Status::OK;
   });
 }
 

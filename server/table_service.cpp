@@ -1,5 +1,6 @@
 #include "table_service.h"
 #include "format.h"
+#include "store_status.h"
 
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -75,6 +76,10 @@ grpc::Status TableServiceImpl::BuildTable(grpc::ServerContext* ctx, const v1::Bu
 
 grpc::Status TableServiceImpl::ListTables(grpc::ServerContext*, const v1::ListTablesRequest*,
                                           v1::ListTablesResponse* resp) {
+  return guarded("ListTables", scratch_dir_, [&] { return list_tables(resp); });
+}
+
+grpc::Status TableServiceImpl::list_tables(v1::ListTablesResponse* resp) {
   for (const auto& row : store_.list_tables()) {
     auto* t = resp->add_tables();
     t->set_id(row.id);

@@ -24,6 +24,8 @@ class TableServiceImpl final : public pendular::v1::TableService::Service {
                            pendular::v1::ExportTableResponse*) override;
 
  private:
+  grpc::Status list_tables(pendular::v1::ListTablesResponse* resp);
+
   TableCache& cache_;
   Store& store_;
   std::string scratch_dir_;

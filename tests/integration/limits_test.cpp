@@ -7,6 +7,7 @@
 #include <signal.h>
 
 #include <atomic>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -206,6 +207,9 @@ TEST(Limits, WatchStreamsAreCappedAndHoldNoThreadEach) {
     open.push_back(std::move(st));
   }
   const int during = daemon_threads(d.pid());
+  std::printf("daemon threads: %d with no stream, %d with %d WatchJob streams open\n", before, during, kMax);
+  RecordProperty("threads_before", before);
+  RecordProperty("threads_with_streams", during);
   EXPECT_LT(during - before, kMax / 3) << before << " threads before, " << during << " with " << kMax << " streams";
   // One past the cap.
   {
