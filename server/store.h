@@ -142,8 +142,8 @@ class Store {
   void backup_to(const std::string& path);
 
   // Copies every row still readable (and whose checksum holds) from the
-  // damaged database file at `damaged_path` into this store, which should be
-  // new. Succeeded jobs whose results did not all survive become failed.
+  // damaged database file at `damaged_path` (a scratch copy: SQLite may
+  // replay its WAL into it) into this store, which should be new. Succeeded jobs whose results did not all survive become failed.
   // Returns one line per table saying what was copied and what was lost.
   std::vector<std::string> salvage_from(const std::string& damaged_path);
 

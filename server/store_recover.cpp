@@ -37,7 +37,9 @@ std::vector<std::string> columns(sqlite3* db, const std::string& table) {
 std::vector<std::string> Store::salvage_from(const std::string& damaged_path) {
   std::vector<std::string> report;
   sqlite3* src = nullptr;
-  if (sqlite3_open_v2(damaged_path.c_str(), &src, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+  // Read-write: a WAL left beside it is replayed on open, which a read-only
+  // connection without its -shm file cannot do. Callers pass a scratch copy.
+  if (sqlite3_open_v2(damaged_path.c_str(), &src, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
     report.push_back("cannot open " + damaged_path + ": " + (src ? sqlite3_errmsg(src) : "?") + "; nothing copied");
     sqlite3_close(src);
     return report;

@@ -402,3 +402,23 @@ TEST_F(StoreTest, SalvageCopiesIntactRowsAndFailsJobsWhoseResultsAreIncomplete) 
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(StoreTest, SalvageReadsTheWalOfAStoreThatWasNeverClosed) {
+  const std::string crashed = (dir_ / "crashed.db").string();
+  auto live = Store::open((dir_ / "live.db").string());
+  add(*live, job_row("a"));
+  live->claim_next_job();
+  ASSERT_TRUE(live->complete_job("a", "sum", {"r0"}));
+  // A copy of the files as a kill -9 leaves them: the commits are in the WAL only.
+  std::filesystem::copy_file(dir_ / "live.db", crashed);
+  std::filesystem::copy_file(dir_ / "live.db-wal", crashed + "-wal");
+  auto fresh = Store::open(path_);
+  fresh->salvage_from(crashed);
+  ASSERT_TRUE(fresh->get_job("a"));
+  EXPECT_EQ(fresh->get_job("a")->state, pendular::server::JobState::succeeded);
+  EXPECT_EQ(fresh->job_series("a", 0, 10), (std::vector<std::string>{"r0"}));
+}
+
+}  // namespace
