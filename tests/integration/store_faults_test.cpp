@@ -114,8 +114,10 @@ std::string make_dir(const char* tag) {
 }
 
 // pendulard on `dir` that is expected to refuse: its exit code and stderr.
+// Bounded: a daemon that starts instead is stopped after 60 s (exit 124).
 pendular::testing::RunResult start_refused(const std::string& dir, std::vector<std::string> extra = {}) {
-  std::vector<std::string> argv = {pendulard_path(), "--listen", "127.0.0.1:0", "--data-dir", dir};
+  std::vector<std::string> argv = {"/usr/bin/timeout", "60", pendulard_path(), "--listen", "127.0.0.1:0",
+                                   "--data-dir", dir};
   argv.insert(argv.end(), extra.begin(), extra.end());
   return run(argv);
 }
