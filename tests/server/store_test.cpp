@@ -162,12 +162,19 @@ pendular::server::JobRow job_row(const std::string& id, int priority = 0, const 
   return j;
 }
 
+using pendular::server::InsertOutcome;
+
+// insert_job with no practical queue limit.
+InsertOutcome add(Store& s, const pendular::server::JobRow& j, pendular::server::JobRow* out = nullptr) {
+  return s.insert_job(j, 1 << 30, out);
+}
+
 TEST_F(StoreTest, QueueIsFifoWithinAPriorityAndHigherPriorityFirst) {
   auto s = Store::open(path_);
-  s->insert_job(job_row("a", 0));
-  s->insert_job(job_row("b", 5));
-  s->insert_job(job_row("c", 0));
-  s->insert_job(job_row("d", 5));
+  add(*s, job_row("a", 0));
+  add(*s, job_row("b", 5));
+  add(*s, job_row("c", 0));
+  add(*s, job_row("d", 5));
   std::vector<std::string> order;
   while (auto j = s->claim_next_job()) order.push_back(j->id);
   EXPECT_EQ(order, (std::vector<std::string>{"b", "d", "a", "c"}));
@@ -176,7 +183,7 @@ TEST_F(StoreTest, QueueIsFifoWithinAPriorityAndHigherPriorityFirst) {
 
 TEST_F(StoreTest, ClaimCountsAttemptsAndKeepsSpecBytes) {
   auto s = Store::open(path_);
-  s->insert_job(job_row("a"));
+  add(*s, job_row("a"));
   auto j = s->claim_next_job();
   ASSERT_TRUE(j);
   EXPECT_EQ(j->attempts, 1);
@@ -188,11 +195,10 @@ TEST_F(StoreTest, ClaimCountsAttemptsAndKeepsSpecBytes) {
 
 TEST_F(StoreTest, IdempotencyKeyReturnsTheFirstJob) {
   auto s = Store::open(path_);
-  bool inserted = false;
-  auto first = s->insert_job(job_row("a", 0, "k"), &inserted);
-  EXPECT_TRUE(inserted);
-  auto again = s->insert_job(job_row("b", 0, "k"), &inserted);
-  EXPECT_FALSE(inserted);
+  pendular::server::JobRow first, again;
+  EXPECT_EQ(add(*s, job_row("a", 0, "k"), &first), InsertOutcome::inserted);
+  EXPECT_EQ(add(*s, job_row("b", 0, "k"), &again), InsertOutcome::existing);
+  EXPECT_EQ(first.id, "a");
   EXPECT_EQ(again.id, "a");
   EXPECT_FALSE(s->get_job("b"));
   EXPECT_EQ(s->job_by_idempotency_key("k")->id, "a");
@@ -200,7 +206,7 @@ TEST_F(StoreTest, IdempotencyKeyReturnsTheFirstJob) {
 
 TEST_F(StoreTest, ResultsAreWrittenOnceAndOnlyForRunningJobs) {
   auto s = Store::open(path_);
-  s->insert_job(job_row("a"));
+  add(*s, job_row("a"));
   EXPECT_FALSE(s->complete_job("a", "sum", {"r1"})) << "a queued job cannot complete";
   s->claim_next_job();
   EXPECT_TRUE(s->complete_job("a", "sum", {"r1", "r2"}));
@@ -213,8 +219,8 @@ TEST_F(StoreTest, ResultsAreWrittenOnceAndOnlyForRunningJobs) {
 
 TEST_F(StoreTest, CancelTakesQueuedJobsAtOnceAndLeavesRunningOnes) {
   auto s = Store::open(path_);
-  s->insert_job(job_row("run"));
-  s->insert_job(job_row("wait"));
+  add(*s, job_row("run"));
+  add(*s, job_row("wait"));
   s->claim_next_job();
   EXPECT_EQ(*s->cancel_queued_job("wait"), pendular::server::JobState::cancelled);
   EXPECT_EQ(*s->cancel_queued_job("run"), pendular::server::JobState::running);
@@ -226,21 +232,24 @@ TEST_F(StoreTest, CancelTakesQueuedJobsAtOnceAndLeavesRunningOnes) {
 TEST_F(StoreTest, CampaignInsertIsAtomicAndIdempotent) {
   auto s = Store::open(path_);
   std::string id;
-  auto ids = s->insert_campaign("c1", "spec", "key", {job_row("x"), job_row("y")}, &id);
+  std::vector<std::string> ids, again;
+  EXPECT_EQ(s->insert_campaign("c1", "spec", "key", {job_row("x"), job_row("y")}, 100, &id, &ids),
+            InsertOutcome::inserted);
   EXPECT_EQ(id, "c1");
   EXPECT_EQ(ids, (std::vector<std::string>{"x", "y"}));
-  auto again = s->insert_campaign("c2", "spec", "key", {job_row("z")}, &id);
+  EXPECT_EQ(s->insert_campaign("c2", "spec", "key", {job_row("z")}, 100, &id, &again), InsertOutcome::existing);
   EXPECT_EQ(id, "c1");
   EXPECT_EQ(again, ids);
   EXPECT_FALSE(s->get_job("z"));
   // A campaign whose jobs collide with an existing id is rolled back whole.
-  EXPECT_THROW(s->insert_campaign("c3", "spec", "", {job_row("w"), job_row("x")}, &id), StoreError);
+  std::vector<std::string> none;
+  EXPECT_THROW(s->insert_campaign("c3", "spec", "", {job_row("w"), job_row("x")}, 100, &id, &none), StoreError);
   EXPECT_FALSE(s->get_job("w"));
 }
 
 TEST_F(StoreTest, ListJobsFiltersAndPages) {
   auto s = Store::open(path_);
-  for (const char* id : {"j0", "j1", "j2", "j3", "j4"}) s->insert_job(job_row(id));
+  for (const char* id : {"j0", "j1", "j2", "j3", "j4"}) add(*s, job_row(id));
   s->claim_next_job();
   pendular::server::JobFilter f;
   f.limit = 2;
@@ -253,6 +262,163 @@ TEST_F(StoreTest, ListJobsFiltersAndPages) {
   pendular::server::JobFilter running;
   running.state = pendular::server::JobState::running;
   EXPECT_EQ(s->list_jobs(running).size(), 1u);
+}
+
+}  // namespace
+
+namespace {
+
+using pendular::server::JobState;
+using pendular::server::StoreFault;
+
+TEST_F(StoreTest, ResultRowsCarryChecksumsAndADamagedRowIsNamedNeverServed) {
+  auto s = Store::open(path_);
+  add(*s, job_row("a"));
+  s->claim_next_job();
+  ASSERT_TRUE(s->complete_job("a", "summary", {"row0", "row1", "row2"}));
+  EXPECT_EQ(s->job_results("a")->series_rows, 3);
+  s->corrupt_series_for_test("a", 1);
+  EXPECT_EQ(s->job_series("a", 0, 1), (std::vector<std::string>{"row0"})) << "rows before the damage still read";
+  try {
+    s->job_series("a", 0, 10);
+    ADD_FAILURE() << "a damaged row was served";
+  } catch (const StoreError& e) {
+    EXPECT_EQ(e.fault(), StoreFault::corrupt);
+    EXPECT_EQ(e.job_id(), "a");
+    EXPECT_NE(std::string(e.what()).find("row 1 of job a"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(StoreTest, AMissingResultRowIsDamageNotAShortPage) {
+  {
+    auto s = Store::open(path_);
+    add(*s, job_row("a"));
+    s->claim_next_job();
+    ASSERT_TRUE(s->complete_job("a", "summary", {"r0", "r1", "r2", "r3"}));
+  }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "DELETE FROM job_series WHERE seq = 2", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  auto s = Store::open(path_);
+  EXPECT_THROW(s->job_series("a", 0, 10), StoreError);
+  EXPECT_EQ(s->job_series("a", 0, 2).size(), 2u);
+}
+
+TEST_F(StoreTest, AJobRowChangedBehindTheStoresBackFailsItsChecksum) {
+  {
+    auto s = Store::open(path_);
+    add(*s, job_row("a"));
+  }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE jobs SET spec = x'00'", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  auto s = Store::open(path_);
+  try {
+    s->get_job("a");
+    ADD_FAILURE() << "a changed job row was served";
+  } catch (const StoreError& e) {
+    EXPECT_EQ(e.fault(), StoreFault::corrupt);
+    EXPECT_EQ(e.job_id(), "a");
+  }
+}
+
+TEST_F(StoreTest, QueueLimitIsCheckedInsideTheInsert) {
+  auto s = Store::open(path_);
+  int queued = -1;
+  EXPECT_EQ(s->insert_job(job_row("a"), 2, nullptr, &queued), InsertOutcome::inserted);
+  EXPECT_EQ(s->insert_job(job_row("b"), 2, nullptr, &queued), InsertOutcome::inserted);
+  EXPECT_EQ(s->insert_job(job_row("c"), 2, nullptr, &queued), InsertOutcome::queue_full);
+  EXPECT_EQ(queued, 2);
+  EXPECT_FALSE(s->get_job("c"));
+  std::string id;
+  std::vector<std::string> ids;
+  EXPECT_EQ(s->insert_campaign("k", "spec", "", {job_row("d")}, 2, &id, &ids), InsertOutcome::queue_full);
+  EXPECT_FALSE(s->get_job("d"));
+  s->claim_next_job();  // running jobs do not count
+  EXPECT_EQ(s->insert_job(job_row("c"), 2, nullptr), InsertOutcome::inserted);
+}
+
+TEST_F(StoreTest, RequeueGivesUpAfterMaxAttemptsAndShutdownsDoNotCount) {
+  auto s = Store::open(path_);
+  add(*s, job_row("a"));
+  s->claim_next_job();  // attempt 1, then a clean stop gives it back
+  EXPECT_TRUE(s->end_job("a", JobState::queued, ""));
+  EXPECT_EQ(s->get_job("a")->attempts, 0);
+  for (int crash = 1; crash <= 2; ++crash) {
+    ASSERT_EQ(s->claim_next_job()->attempts, crash);
+    int failed = -1;
+    EXPECT_EQ(s->requeue_running_jobs(3, &failed), 1);
+    EXPECT_EQ(failed, 0);
+  }
+  ASSERT_EQ(s->claim_next_job()->attempts, 3);
+  int failed = -1;
+  EXPECT_EQ(s->requeue_running_jobs(3, &failed), 0);
+  EXPECT_EQ(failed, 1);
+  const auto j = s->get_job("a");
+  EXPECT_EQ(j->state, JobState::failed);
+  EXPECT_NE(j->error.find("crashed 3 times"), std::string::npos) << j->error;
+}
+
+TEST_F(StoreTest, StoreIdCheckAndBackup) {
+  auto s = Store::open(path_);
+  const std::string id = s->store_id();
+  EXPECT_EQ(id.size(), 16u);
+  EXPECT_EQ(s->check(false), "");
+  EXPECT_EQ(s->check(true), "");
+  add(*s, job_row("a"));
+  s->claim_next_job();
+  ASSERT_TRUE(s->complete_job("a", "sum", {"r"}));
+  const std::string copy = (dir_ / "copy.db").string();
+  s->backup_to(copy);
+  auto b = Store::open(copy);
+  EXPECT_EQ(b->store_id(), id) << "a backup is the same store";
+  EXPECT_EQ(*b->job_summary("a"), "sum");
+  EXPECT_EQ(b->job_series("a", 0, 10), (std::vector<std::string>{"r"}));
+}
+
+TEST_F(StoreTest, SalvageCopiesIntactRowsAndFailsJobsWhoseResultsAreIncomplete) {
+  const std::string damaged = (dir_ / "damaged.db").string();
+  {
+    auto s = Store::open(damaged);
+    for (const char* id : {"good", "bad"}) {
+      add(*s, job_row(id));
+      s->claim_next_job();
+      ASSERT_TRUE(s->complete_job(id, "sum", {"r0", "r1"}));
+    }
+    s->corrupt_series_for_test("bad", 0);
+  }
+  auto fresh = Store::open(path_);
+  const auto report = fresh->salvage_from(damaged);
+  EXPECT_FALSE(report.empty());
+  EXPECT_EQ(fresh->get_job("good")->state, JobState::succeeded);
+  EXPECT_EQ(fresh->job_series("good", 0, 10), (std::vector<std::string>{"r0", "r1"}));
+  const auto bad = fresh->get_job("bad");
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->state, JobState::failed);
+  EXPECT_NE(bad->error.find("recovery"), std::string::npos);
+  EXPECT_FALSE(fresh->job_results("bad"));
+}
+
+}  // namespace
+
+namespace {
+
+TEST_F(StoreTest, SalvageReadsTheWalOfAStoreThatWasNeverClosed) {
+  const std::string crashed = (dir_ / "crashed.db").string();
+  auto live = Store::open((dir_ / "live.db").string());
+  add(*live, job_row("a"));
+  live->claim_next_job();
+  ASSERT_TRUE(live->complete_job("a", "sum", {"r0"}));
+  // A copy of the files as a kill -9 leaves them: the commits are in the WAL only.
+  std::filesystem::copy_file(dir_ / "live.db", crashed);
+  std::filesystem::copy_file(dir_ / "live.db-wal", crashed + "-wal");
+  auto fresh = Store::open(path_);
+  fresh->salvage_from(crashed);
+  ASSERT_TRUE(fresh->get_job("a"));
+  EXPECT_EQ(fresh->get_job("a")->state, pendular::server::JobState::succeeded);
+  EXPECT_EQ(fresh->job_series("a", 0, 10), (std::vector<std::string>{"r0"}));
 }
 
 }  // namespace
