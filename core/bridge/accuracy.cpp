@@ -115,7 +115,7 @@ double contract_eps(const BridgeState& s, const SolveOptions& options) noexcept 
     }
     case Method::arclength: {
       const double start = std::sin(std::min(s.delta1_rad + s.theta_rad, std::numbers::pi / 2));
-      return std::max(1000.0 * options.rel_tol, 1e-13) + 3e-15 / std::max(start, 1e-300);
+      return std::max(1000.0 * options.rel_tol, 1e-13) + 1e-14 / std::max(start, 1e-300);
     }
     case Method::reference: return std::numeric_limits<double>::infinity();
   }

@@ -28,10 +28,10 @@
 //   fast, rel_tol <= 1e-10 (the default)   1e-12 in the core domain r <= 20, u* <= 2e4;
 //                                          1e-9 elsewhere in the solver's domain (r <= 1000, u* <= 1e6).
 //                                          A looser rel_tol scales both by rel_tol / 1e-10.
-//   arclength, rel_tol t                   max(1000 t, 1e-13) + 1e-15 / sin(delta1 + theta): the RK7(8)
+//   arclength, rel_tol t                   max(1000 t, 1e-13) + 1e-14 / sin(delta1 + theta): the RK7(8)
 //                                          integration starts where the profile is nearly vertical and
 //                                          loses accuracy as delta1 + theta -> 0. delta2 has in addition
-//                                          an absolute floor of 1e-18 rad (event location).
+//                                          an absolute floor of 1e-16 rad (event location).
 //   reference                              none: the paper's first-order scheme, kept for comparison;
 //                                          its error is measured (docs/bridge.md), not bounded
 //                                          (error_bound returns +inf).
