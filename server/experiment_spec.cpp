@@ -1,7 +1,8 @@
 #include "experiment_spec.h"
 
-#include "wet/meniscus_mode.h"
+#include "experiments/validate.h"
 #include "format.h"
+#include "wet/meniscus_mode.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,15 +15,89 @@ namespace v1 = pendular::v1;
 
 namespace {
 
+constexpr double kDefaultRecordStrainInterval = 0.001;
 
-// Range check that also rejects NaN and infinities.
-std::optional<SpecError> range(const std::string& field, double v, double lo, double hi, bool lo_open = false,
-                               const std::string& unit = "") {
-  const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
-  if (ok) return std::nullopt;
-  return SpecError{false, field,
-                   field + " must be in " + (lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) + "]" +
-                       (unit.empty() ? "" : " " + unit) + ", got " + format_number(v)};
+// Core's field paths (experiments/validate.h) as paths of ExperimentSpec's JSON mapping, longest
+// prefix first. "preparation.pressure_pa" is the protocol's own pressure (handled below).
+constexpr std::pair<const char*, const char*> kFieldNames[] = {
+    {"sample.psd_curve", "scene.psd.curve"},
+    {"sample.", "scene."},
+    {"material.", "scene.material."},
+    {"fluid.contact_angle_deg", "fluid.theta_deg"},
+    {"fluid.surface_tension_n_per_m", "fluid.gamma_n_per_m"},
+    {"triaxial.record_strain_interval", "outputs.record_strain_interval"},
+};
+
+std::string proto_field(const std::string& core, const v1::ExperimentSpec& s) {
+  if (core == "preparation.pressure_pa") {
+    if (s.has_triaxial()) return "triaxial.confining_pa";
+    if (s.has_swcc()) return "swcc.pressure_pa";
+    return "isotropic.pressure_pa";
+  }
+  if (core == "preparation.fluid") return "fluid";
+  for (const auto& [from, to] : kFieldNames) {
+    const std::string f = from;
+    if (core.rfind(f, 0) != 0) continue;
+    std::string out = to + core.substr(f.size());
+    const auto k = out.find(".mass_fraction_passing");
+    if (k != std::string::npos) out.replace(k, 22, ".passing_fraction");
+    return out;
+  }
+  return core;
+}
+
+SpecError from_core(const experiments::FieldError& core, const v1::ExperimentSpec& s) {
+  experiments::FieldError e = experiments::renamed(core, proto_field(core.field, s));
+  // The proto's int32 can hold what core's count cannot: say what was sent.
+  if (core.field == "sample.particles") {
+    e.got = std::to_string(s.scene().particles());
+    e = experiments::renamed(e, e.field);
+  }
+  return SpecError{false, e.field, e.range, e.got, e.message};
+}
+
+SpecError limit(std::string field, std::string range, std::string got, std::string message) {
+  return SpecError{true, std::move(field), std::move(range), std::move(got), std::move(message)};
+}
+
+SpecError invalid(std::string field, std::string range, std::string got, std::string why) {
+  std::string m = field + " must be " + range + ", got " + got + (why.empty() ? "" : " (" + why + ")");
+  return SpecError{false, std::move(field), std::move(range), std::move(got), std::move(m)};
+}
+
+// The daemon's resource limits: policy of this daemon, not domains (RESOURCE_EXHAUSTED). Sizes
+// first (they bound the cost of validating the rest).
+std::optional<SpecError> check_size_limits(const v1::ExperimentSpec& s, const ExperimentLimits& limits) {
+  const int n = s.scene().particles();
+  if (n > limits.max_particles)
+    return limit("scene.particles", "<= " + std::to_string(limits.max_particles), std::to_string(n),
+                 "scene.particles " + std::to_string(n) + " exceeds this daemon's limit of " +
+                     std::to_string(limits.max_particles) + " (pendulard --max-particles)");
+  if (s.threads() > limits.max_threads)
+    return limit("threads", "<= " + std::to_string(limits.max_threads), std::to_string(s.threads()),
+                 "threads " + std::to_string(s.threads()) + " exceeds this daemon's limit of " +
+                     std::to_string(limits.max_threads) + " threads per job");
+  return std::nullopt;
+}
+
+// Rows a job would record: checked once core has accepted the values they come from.
+std::optional<SpecError> check_row_limits(const v1::ExperimentSpec& s, const ExperimentLimits& limits) {
+  if (s.has_triaxial()) {
+    const double rows = s.triaxial().max_axial_strain() / s.outputs().record_strain_interval();
+    if (rows > limits.max_series_rows)
+      return limit("outputs.record_strain_interval", "<= " + std::to_string(limits.max_series_rows) + " rows",
+                   format_number(rows) + " rows",
+                   "triaxial.max_axial_strain / outputs.record_strain_interval = " + format_number(rows) +
+                       " rows exceeds this daemon's result limit of " + std::to_string(limits.max_series_rows) +
+                       " rows (pendulard --max-series-rows)");
+  }
+  if (s.has_swcc() && s.swcc().suctions_pa_size() > limits.max_series_rows)
+    return limit("swcc.suctions_pa", "<= " + std::to_string(limits.max_series_rows) + " rows",
+                 std::to_string(s.swcc().suctions_pa_size()),
+                 "swcc.suctions_pa holds " + std::to_string(s.swcc().suctions_pa_size()) +
+                     " suctions, over this daemon's result limit of " + std::to_string(limits.max_series_rows) +
+                     " rows (pendulard --max-series-rows)");
+  return std::nullopt;
 }
 
 }  // namespace
@@ -63,7 +138,8 @@ v1::ExperimentSpec with_defaults(v1::ExperimentSpec s) {
     case v1::ExperimentSpec::PROTOCOL_NOT_SET:
       break;
   }
-  if (s.outputs().record_strain_interval() == 0) s.mutable_outputs()->set_record_strain_interval(0.001);
+  if (s.outputs().record_strain_interval() == 0)
+    s.mutable_outputs()->set_record_strain_interval(kDefaultRecordStrainInterval);
   if (s.threads() == 0) s.set_threads(1);
   return s;
 }
@@ -79,107 +155,40 @@ std::string kind_of(const v1::ExperimentSpec& s) {
 }
 
 std::optional<SpecError> validate(const v1::ExperimentSpec& s, const ExperimentLimits& limits) {
-  const auto& sc = s.scene();
-  if (sc.particles() < 50) return range("scene.particles", sc.particles(), 50, limits.max_particles);
-  if (sc.particles() > limits.max_particles)
-    return SpecError{true, "scene.particles",
-                     "scene.particles " + std::to_string(sc.particles()) + " exceeds this daemon's limit of " +
-                         std::to_string(limits.max_particles) + " (pendulard --max-particles)"};
-  double last_d = 0, last_f = -1;
-  for (int i = 0; i < sc.psd().curve_size(); ++i) {
-    const auto& pt = sc.psd().curve(i);
-    const std::string f = "scene.psd.curve[" + std::to_string(i) + "]";
-    if (auto e = range(f + ".diameter_m", pt.diameter_m(), 1e-7, 1e-1, true, "m")) return e;
-    if (auto e = range(f + ".passing_fraction", pt.passing_fraction(), 0, 1)) return e;
-    if (pt.diameter_m() <= last_d || pt.passing_fraction() < last_f)
-      return SpecError{false, f, f + " must increase in diameter_m and not decrease in passing_fraction"};
-    last_d = pt.diameter_m();
-    last_f = pt.passing_fraction();
-  }
-  if (sc.psd().curve_size() == 1) return SpecError{false, "scene.psd.curve", "scene.psd.curve needs at least 2 points"};
-  const auto& m = sc.material();
-  if (auto e = range("scene.material.young_pa", m.young_pa(), 1e3, 1e12, true, "Pa")) return e;
-  if (auto e = range("scene.material.stiffness_ratio", m.stiffness_ratio(), 0, 10, true)) return e;
-  if (auto e = range("scene.material.friction_deg", m.friction_deg(), 0, 89, false, "deg")) return e;
-  if (auto e = range("scene.material.density_kg_m3", m.density_kg_m3(), 1, 1e5, true, "kg/m^3")) return e;
-  if (auto e = range("scene.material.local_damping", m.local_damping(), 0, 0.99)) return e;
-  const auto& f = s.fluid();
-  if (!wet::parse_meniscus_mode(f.menisci()))
-    return SpecError{false, "fluid.menisci",
-                     "fluid.menisci must be one of dry, contacts_only, contacts_then_stretched, all_admissible, got '" +
-                         f.menisci() + "'"};
-  // A suction path takes its suctions from swcc.suctions_pa, not fluid.suction_pa.
-  if (f.menisci() != "dry" && !(f.suction_pa() > 0) && s.protocol_case() != v1::ExperimentSpec::kSwcc)
-    return SpecError{false, "fluid.suction_pa",
-                     "fluid.suction_pa must be > 0 Pa with fluid.menisci " + f.menisci() + ", got " +
-                         format_number(f.suction_pa())};
-  if (auto e = range("fluid.theta_deg", f.theta_deg(), 0, 90)) return e;
-  if (f.theta_deg() >= 90) return SpecError{false, "fluid.theta_deg", "fluid.theta_deg must be in [0, 90) deg"};
-  if (auto e = range("fluid.suction_pa", f.suction_pa(), 0, 1e8, false, "Pa")) return e;
-  if (auto e = range("fluid.gamma_n_per_m", f.gamma_n_per_m(), 0, 10, true, "N/m")) return e;
-  const auto& p = s.preparation();
-  if (auto e = range("preparation.pressure_pa", p.pressure_pa(), 0, 1e7, false, "Pa")) return e;
-  if (auto e = range("preparation.compaction_friction_deg", p.compaction_friction_deg(), 0, 89, false, "deg")) return e;
-  if (auto e = range("preparation.stress_tolerance", p.stress_tolerance(), 1e-4, 0.2)) return e;
-  if (auto e = range("preparation.unbalanced_threshold", p.unbalanced_threshold(), 1e-5, 0.5)) return e;
+  if (s.protocol_case() == v1::ExperimentSpec::PROTOCOL_NOT_SET)
+    return invalid("protocol", "one of isotropic, triaxial, swcc", "none", "");
+  if (auto e = check_size_limits(s, limits)) return e;
+  if (auto e = experiments::check_meniscus_mode_name(s.fluid().menisci())) return from_core(*e, s);
+  if (s.has_triaxial())
+    if (auto e = experiments::check_wetting_name(s.triaxial().wetting())) return from_core(*e, s);
+  // preparation.pressure_pa has no meaning of its own: the protocol's pressure is the target.
+  const double target = s.has_triaxial() ? s.triaxial().confining_pa()
+                        : s.has_swcc()   ? s.swcc().pressure_pa()
+                                         : s.isotropic().pressure_pa();
+  const double prep = s.preparation().pressure_pa();
+  if (prep != 0 && prep != target)
+    return invalid("preparation.pressure_pa", "0 or " + proto_field("preparation.pressure_pa", s) + " = " +
+                                                  format_number(target) + " Pa",
+                   format_number(prep) + " Pa", "the sample is compacted to the protocol's pressure");
+  // Only a triaxial records by strain: a value set for another protocol would be ignored.
+  if (!s.has_triaxial() && s.outputs().record_strain_interval() != kDefaultRecordStrainInterval)
+    return invalid("outputs.record_strain_interval", "unset (" + kind_of(s) + " records no strain series)",
+                   format_number(s.outputs().record_strain_interval()), "");
+  std::optional<experiments::FieldError> e;
   switch (s.protocol_case()) {
-    case v1::ExperimentSpec::kIsotropic:
-      if (auto e = range("isotropic.pressure_pa", s.isotropic().pressure_pa(), 100, 1e7, false, "Pa")) return e;
-      break;
-    case v1::ExperimentSpec::kTriaxial: {
-      const auto& t = s.triaxial();
-      if (auto e = range("triaxial.confining_pa", t.confining_pa(), 100, 1e7, false, "Pa")) return e;
-      if (auto e = range("triaxial.max_axial_strain", t.max_axial_strain(), 0, 0.5, true)) return e;
-      if (auto e = range("triaxial.inertial_number", t.inertial_number(), 1e-6, 1e-1)) return e;
-      if (!experiments::parse_wetting(t.wetting()))
-        return SpecError{false, "triaxial.wetting",
-                         "triaxial.wetting must be during_compaction or before_loading, got '" + t.wetting() + "'"};
-      if (auto e = range("outputs.record_strain_interval", s.outputs().record_strain_interval(), 1e-5, 0.1, true))
-        return e;
-      const double rows = t.max_axial_strain() / s.outputs().record_strain_interval();
-      if (rows > limits.max_series_rows)
-        return SpecError{true, "outputs.record_strain_interval",
-                         "triaxial.max_axial_strain / outputs.record_strain_interval = " + format_number(rows) +
-                             " rows exceeds this daemon's result limit of " + std::to_string(limits.max_series_rows) +
-                             " rows (pendulard --max-series-rows)"};
-      break;
-    }
-    case v1::ExperimentSpec::kSwcc: {
-      const auto& w = s.swcc();
-      if (w.suctions_pa_size() == 0)
-        return SpecError{false, "swcc.suctions_pa", "swcc.suctions_pa must hold 1 to 64 distinct suctions, got none"};
-      if (w.suctions_pa_size() > limits.max_series_rows)
-        return SpecError{true, "swcc.suctions_pa",
-                         "swcc.suctions_pa holds " + std::to_string(w.suctions_pa_size()) +
-                             " suctions, over this daemon's result limit of " + std::to_string(limits.max_series_rows) +
-                             " rows (pendulard --max-series-rows)"};
-      for (int i = 0; i < w.suctions_pa_size(); ++i)
-        if (auto e = range("swcc.suctions_pa[" + std::to_string(i) + "]", w.suctions_pa(i), 0, 1e8, true, "Pa"))
-          return e;
-      std::vector<double> distinct(w.suctions_pa().begin(), w.suctions_pa().end());
-      std::sort(distinct.begin(), distinct.end());
-      distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-      if (distinct.size() > 64)
-        return SpecError{false, "swcc.suctions_pa",
-                         "swcc.suctions_pa must hold at most 64 distinct suctions (one bridge table), got " +
-                             std::to_string(distinct.size())};
-      if (auto e = range("swcc.pressure_pa", w.pressure_pa(), 100, 1e7, false, "Pa")) return e;
-      if (f.menisci() == "dry")
-        return SpecError{false, "fluid.menisci",
-                         "fluid.menisci must be contacts_only (pseudo-wetting), all_admissible (pseudo-drying) or "
-                         "contacts_then_stretched for swcc, got 'dry'"};
-      break;
-    }
-    case v1::ExperimentSpec::PROTOCOL_NOT_SET:
-      return SpecError{false, "protocol", "protocol must be one of isotropic, triaxial, swcc"};
+    case v1::ExperimentSpec::kIsotropic: e = experiments::check(to_isotropic(s)); break;
+    case v1::ExperimentSpec::kTriaxial: e = experiments::check(to_triaxial(s)); break;
+    case v1::ExperimentSpec::kSwcc: e = experiments::check(to_swcc(s)); break;
+    case v1::ExperimentSpec::PROTOCOL_NOT_SET: break;
   }
-  if (auto e = range("threads", s.threads(), 1, 64)) return e;
-  return std::nullopt;
+  if (e) return from_core(*e, s);
+  return check_row_limits(s, limits);
 }
 
 experiments::IsotropicSpec to_isotropic(const v1::ExperimentSpec& s) {
   experiments::IsotropicSpec out;
-  out.sample.particles = static_cast<std::size_t>(s.scene().particles());
+  // A negative count becomes 0, which core rejects (validate() then reports the value sent).
+  out.sample.particles = static_cast<std::size_t>(std::max(0, s.scene().particles()));
   out.sample.seed = s.scene().seed();
   for (const auto& pt : s.scene().psd().curve()) out.sample.psd_curve.push_back({pt.diameter_m(), pt.passing_fraction()});
   const auto& m = s.scene().material();
@@ -196,6 +205,7 @@ experiments::IsotropicSpec to_isotropic(const v1::ExperimentSpec& s) {
   out.fluid.suction_pa = f.suction_pa();
   out.fluid.contact_angle_deg = f.theta_deg();
   out.fluid.surface_tension_n_per_m = f.gamma_n_per_m();
+  // An unknown name is refused by validate() before any run; the fallback only keeps this total.
   out.fluid.menisci = wet::parse_meniscus_mode(f.menisci()).value_or(wet::kDefaultMeniscusMode);
   out.pressure_pa = s.has_isotropic() ? s.isotropic().pressure_pa()
                                       : (s.preparation().pressure_pa() > 0 ? s.preparation().pressure_pa() : 10e3);
@@ -221,8 +231,7 @@ experiments::SwccSpec to_swcc(const v1::ExperimentSpec& s) {
   experiments::SwccSpec out;
   out.preparation = to_isotropic(s);
   out.fluid = out.preparation.fluid;
-  out.fluid.enabled = true;
-  out.fluid.suction_pa = 0;  // unused: the path's suctions
+  out.fluid.enabled = true;  // a dry mode stays dry here, and core refuses it for a path
   out.preparation.fluid = experiments::FluidSpec{};  // the sample is prepared dry
   out.suctions_pa.assign(s.swcc().suctions_pa().begin(), s.swcc().suctions_pa().end());
   out.pressure_pa = s.swcc().pressure_pa();

@@ -1,6 +1,9 @@
-// Experiment specs at the service boundary: defaults, validation against
-// each field's range, and translation to core/experiments specs. Pure
-// functions; the worker and the submit path share them.
+// Experiment specs at the service boundary: defaults, translation to core/experiments specs, and
+// validation. Every domain is core's (experiments/validate.h): validate() translates the spec and
+// asks core, then names the failing field by its path in the spec's JSON mapping. Only this
+// daemon's resource limits (policy, not domain) and the shape of the message (a known meniscus
+// mode name, one protocol) are checked here. Pure functions; the worker and the submit path share
+// them.
 #pragma once
 
 #include <optional>
@@ -18,17 +21,22 @@ struct ExperimentLimits {
   int max_particles = 20000;
   int max_queued_jobs = 1000;
   int max_series_rows = 100000;  // rows a job may record
+  int max_threads = 64;          // OpenMP threads one job may take
 };
 
 struct SpecError {
   bool resource = false;  // a limit (RESOURCE_EXHAUSTED) rather than a bad value (INVALID_ARGUMENT)
-  std::string field;
-  std::string message;
+  std::string field;      // JSON path in the spec, e.g. "triaxial.max_axial_strain"
+  std::string range;      // what is allowed, with unit (for a limit: the limit)
+  std::string got;        // the value given
+  std::string message;    // one line naming the field, its range and the value given
 };
 
 // Fills unset fields with their defaults (the paper's Table 1 and the protocol defaults).
 pendular::v1::ExperimentSpec with_defaults(pendular::v1::ExperimentSpec spec);
-// Checks every field of a defaulted spec; the first failure names the field and its range.
+// Checks a defaulted spec: the daemon's limits first, then core's validator (experiments::check)
+// on the translated spec. The first failure names the field and its range. A spec that passes runs
+// (the worker's to_* and run_* accept it).
 std::optional<SpecError> validate(const pendular::v1::ExperimentSpec& spec, const ExperimentLimits& limits);
 // isotropic, triaxial or swcc.
 std::string kind_of(const pendular::v1::ExperimentSpec& spec);

@@ -23,6 +23,7 @@
 #include "experiments/swcc.h"
 #include "experiments/triaxial.h"
 #include "experiments/units.h"
+#include "experiments/validate.h"
 
 namespace ex = pendular::experiments;
 
@@ -61,23 +62,19 @@ struct Common {
 };
 
 void add_common(CLI::App* c, Common& o) {
-  c->add_option("--particles", o.particles, "number of spheres")->check(CLI::Range(50, 2000000));
+  c->add_option("--particles", o.particles, "number of spheres");
   c->add_option("--seed", o.seed, "RNG seed of the loose cloud (same seed, same sample)");
-  c->add_option("--threads", o.threads, "OpenMP threads")->check(CLI::Range(1, 256));
-  c->add_option("--compaction-friction", o.compaction_friction_deg, "contact friction angle during compaction, deg")
-      ->check(CLI::Range(0.0, 89.0));
-  c->add_option("--friction", o.friction_deg, "contact friction angle during loading, deg")
-      ->check(CLI::Range(0.0, 89.0));
+  c->add_option("--threads", o.threads, "OpenMP threads");
+  c->add_option("--compaction-friction", o.compaction_friction_deg, "contact friction angle during compaction, deg");
+  c->add_option("--friction", o.friction_deg, "contact friction angle during loading, deg");
   c->add_option("--suction", o.suction, "matric suction with unit, e.g. 20kPa: enables capillary bridges");
-  c->add_option("--theta", o.theta_deg, "liquid contact angle, deg (wet)")->check(CLI::Range(0.0, 85.0));
-  c->add_option("--gamma", o.gamma_n_per_m, "surface tension, N/m (wet)")->check(CLI::Range(1e-6, 1.0));
+  c->add_option("--theta", o.theta_deg, "liquid contact angle, deg (wet)");
+  c->add_option("--gamma", o.gamma_n_per_m, "surface tension, N/m (wet)");
   c->add_option("--menisci", o.menisci, "meniscus mode (wet)")
       ->check(CLI::IsMember({"contacts_only", "contacts_then_stretched", "all_admissible"}));
   c->add_option("--table-accuracy", o.table_accuracy, "relative accuracy of the scene bridge table (wet)")
-      ->check(CLI::Range(1e-6, 0.1))
       ->capture_default_str();
   c->add_option("--timestep-safety", o.timestep_safety, "time step as a fraction of the critical step")
-      ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
 }
 
@@ -87,6 +84,43 @@ pendular::wet::MeniscusMode meniscus_mode(const std::string& name) {
   if (name == "contacts_then_stretched") return MeniscusMode::contacts_then_stretched;
   if (name == "all_admissible") return MeniscusMode::all_admissible;
   throw std::invalid_argument("--menisci: unknown mode " + name);
+}
+
+// Core's validator (experiments/validate.h) is the one that decides; its fields are named here by
+// the flags that set them. Bad input: one line, exit code 2.
+struct BadInput : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+std::string flag_of(const std::string& field, const char* pressure_flag) {
+  static const std::pair<const char*, const char*> names[] = {
+      {"sample.particles", "--particles"},
+      {"sample.psd_curve", "the size distribution (Table 1)"},
+      {"material.friction_deg", "--friction"},
+      {"material.timestep_safety", "--timestep-safety"},
+      {"preparation.compaction_friction_deg", "--compaction-friction"},
+      {"fluid.suction_pa", "--suction"},
+      {"fluid.contact_angle_deg", "--theta"},
+      {"fluid.surface_tension_n_per_m", "--gamma"},
+      {"fluid.menisci", "--menisci"},
+      {"fluid.table_accuracy", "--table-accuracy"},
+      {"triaxial.confining_pa", "--confining"},
+      {"triaxial.max_axial_strain", "--max-strain"},
+      {"triaxial.inertial_number", "--inertial-number"},
+      {"triaxial.wetting", "--wetting"},
+      {"swcc.pressure_pa", "--pressure"},
+      {"threads", "--threads"},
+  };
+  if (field == "preparation.pressure_pa") return pressure_flag;
+  if (field.rfind("swcc.suctions_pa", 0) == 0) return "--suctions" + field.substr(16);
+  for (const auto& [core, flag] : names)
+    if (field == core) return flag;
+  return field;
+}
+
+template <class Spec>
+void check_or_exit2(const Spec& spec, const char* pressure_flag) {
+  if (auto e = ex::check(spec)) throw BadInput(ex::renamed(*e, flag_of(e->field, pressure_flag)).message);
 }
 
 ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
@@ -124,8 +158,10 @@ std::string wet_fields(const ex::WetSummary& w) {
 
 int run_isotropic_cmd(const Common& o, const std::string& pressure, const std::string& save) {
   const double p = ex::parse_pressure_pa(pressure, "--pressure", 100.0, 10e6);
+  const ex::IsotropicSpec spec = isotropic_spec(o, p);
+  check_or_exit2(spec, "--pressure");
   StderrProgress obs;
-  ex::IsotropicResult r = ex::run_isotropic(isotropic_spec(o, p), obs);
+  ex::IsotropicResult r = ex::run_isotropic(spec, obs);
   if (!save.empty()) pendular::dem::save_packing(save, r.scene->cell(), r.scene->particles());
   std::printf(
       "{\"particles\": %zu, \"porosity\": %.5f, \"p_pa\": %.2f, \"coordination\": %.4f, \"unbalanced\": %.5f, "
@@ -149,7 +185,7 @@ int run_triaxial_cmd(const Common& o, const std::string& confining, double max_s
   spec.max_axial_strain = max_strain;
   spec.inertial_number = inertial;
   spec.threads = o.threads;
-  ex::validate(spec);
+  check_or_exit2(spec, "--confining");
   if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
   StderrProgress obs;
   const ex::TriaxialResult r = ex::run_triaxial(spec, obs);
@@ -213,7 +249,7 @@ int run_swcc_cmd(const Common& o, const std::string& pressure, const std::string
   spec.fluid.contact_angle_deg = o.theta_deg;
   spec.fluid.surface_tension_n_per_m = o.gamma_n_per_m;
   spec.fluid.menisci = meniscus_mode(o.menisci);
-  ex::validate(spec);
+  check_or_exit2(spec, "--pressure");
   if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
   StderrProgress obs;
   const ex::SwccResult r = ex::run_swcc(spec, obs);
@@ -287,8 +323,8 @@ int main(int argc, char** argv) {
   CLI::App* tri = app.add_subcommand("triaxial", "prepare at sigma3 then drained triaxial compression");
   add_common(tri, tri_o);
   tri->add_option("--confining", confining, "sigma3 with unit, e.g. 20kPa (100 Pa to 10 MPa)");
-  tri->add_option("--max-strain", max_strain, "final axial strain")->check(CLI::Range(0.001, 0.5));
-  tri->add_option("--inertial-number", inertial, "sets the axial strain rate")->check(CLI::Range(1e-6, 0.1));
+  tri->add_option("--max-strain", max_strain, "final axial strain");
+  tri->add_option("--inertial-number", inertial, "sets the axial strain rate");
   tri->add_option("--wetting", wetting,
                   "wet: when menisci form: before_loading (compacted dry as the dry test of this seed, then "
                   "wetted and re-balanced at sigma3) or during_compaction (the sample is compacted wet)")
@@ -309,20 +345,18 @@ int main(int argc, char** argv) {
   bool swcc_table = false;
   CLI::App* swcc = app.add_subcommand(
       "swcc", "soil-water characteristic curve: dry compaction to p, then one equilibrium per suction at constant p");
-  swcc->add_option("--particles", swcc_o.particles, "number of spheres")->check(CLI::Range(50, 2000000));
+  swcc->add_option("--particles", swcc_o.particles, "number of spheres");
   swcc->add_option("--seed", swcc_o.seed, "RNG seed of the loose cloud (same seed, same sample)");
-  swcc->add_option("--threads", swcc_o.threads, "OpenMP threads")->check(CLI::Range(1, 256));
+  swcc->add_option("--threads", swcc_o.threads, "OpenMP threads");
   swcc->add_option("--compaction-friction", swcc_o.compaction_friction_deg,
-                   "contact friction angle during compaction, deg")
-      ->check(CLI::Range(0.0, 89.0));
-  swcc->add_option("--friction", swcc_o.friction_deg, "contact friction angle along the suction path, deg")
-      ->check(CLI::Range(0.0, 89.0));
+                   "contact friction angle during compaction, deg");
+  swcc->add_option("--friction", swcc_o.friction_deg, "contact friction angle along the suction path, deg");
   swcc->add_option("--pressure", swcc_pressure, "constant mean total stress with unit, e.g. 10kPa (100 Pa to 10 MPa)");
   swcc->add_option("--suctions", suctions, "the suction path, in order, with units: e.g. 1kPa,2kPa,5kPa (1 Pa to 100 MPa, "
                                            "at most 64 distinct)")
       ->required();
-  swcc->add_option("--theta", swcc_o.theta_deg, "liquid contact angle, deg")->check(CLI::Range(0.0, 85.0));
-  swcc->add_option("--gamma", swcc_o.gamma_n_per_m, "surface tension, N/m")->check(CLI::Range(1e-6, 1.0));
+  swcc->add_option("--theta", swcc_o.theta_deg, "liquid contact angle, deg");
+  swcc->add_option("--gamma", swcc_o.gamma_n_per_m, "surface tension, N/m");
   swcc->add_option("--menisci", swcc_o.menisci,
                    "contacts_only (pseudo-wetting), all_admissible (pseudo-drying) or contacts_then_stretched")
       ->required()
@@ -336,7 +370,7 @@ int main(int argc, char** argv) {
   bench->add_option("--packing", bs.packing_path, "xyzr packing file")->required()->check(CLI::ExistingFile);
   bench->add_option("--steps", bs.steps, "timed steps")->check(CLI::Range(1, 100000000));
   bench->add_option("--warmup", bs.warmup_steps, "untimed steps first")->check(CLI::Range(0, 100000000));
-  bench->add_option("--threads", bs.threads, "OpenMP threads")->check(CLI::Range(1, 256));
+  bench->add_option("--threads", bs.threads, "OpenMP threads");
   bench->add_option("--law", law, "peer: kn=1450 N/m, viscous damping; paper: kn=2YR1R2/(R1+R2), local damping")
       ->check(CLI::IsMember({"peer", "paper"}));
   bench->add_option("--dt", bs.timestep_s, "time step, s")->check(CLI::Range(1e-12, 1e-3));
@@ -360,6 +394,9 @@ int main(int argc, char** argv) {
     if (*swcc) return run_swcc_cmd(swcc_o, swcc_pressure, suctions, swcc_out, swcc_table);
     bs.sort_particles = !no_sort;
     return run_bench_cmd(bs, law);
+  } catch (const BadInput& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

@@ -8,6 +8,7 @@ add_library(pendular_experiments STATIC
   bench_run.cpp
   csv.cpp
   units.cpp
+  validate.cpp
 )
 target_include_directories(pendular_experiments PUBLIC ${CMAKE_SOURCE_DIR}/core)
 target_link_libraries(pendular_experiments PUBLIC pendular_dem)

@@ -1,4 +1,5 @@
 #include "experiments/isotropic.h"
+#include "experiments/validate.h"
 
 #if PENDULAR_EXPERIMENTS_WET
 #include "wet/scene_state.h"
@@ -16,21 +17,7 @@
 namespace pendular::experiments {
 
 void validate(const IsotropicSpec& spec) {
-  validate(spec.material);
-  validate(spec.sample);
-  validate(spec.fluid);
-  const auto require = [](bool ok, const char* what) {
-    if (!ok) throw std::invalid_argument(what);
-  };
-  require(spec.pressure_pa >= 100 && spec.pressure_pa <= 10e6, "pressure must be in [100 Pa, 10 MPa]");
-  require(spec.compaction_friction_deg >= 0 && spec.compaction_friction_deg < 90,
-          "compaction_friction_deg must be in [0, 90)");
-  require(spec.stress_tolerance > 0 && spec.stress_tolerance < 0.5, "stress_tolerance must be in (0, 0.5)");
-  require(spec.unbalanced_threshold > 0 && spec.unbalanced_threshold < 1, "unbalanced_threshold must be in (0, 1)");
-  require(spec.max_inertial_number > 0 && spec.max_inertial_number <= 0.1, "max_inertial_number must be in (0, 0.1]");
-  require(spec.max_steps > 0, "max_steps must be > 0");
-  require(spec.check_interval > 0, "check_interval must be > 0");
-  require(spec.threads >= 1 && spec.threads <= 256, "threads must be in [1, 256]");
+  if (auto e = check(spec)) throw_field_error(*e);
 }
 
 double compaction_max_rate_per_s(const IsotropicSpec& spec) {

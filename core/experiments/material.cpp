@@ -1,4 +1,5 @@
 #include "experiments/material.h"
+#include "experiments/validate.h"
 
 #include <algorithm>
 #include <cmath>
@@ -34,33 +35,15 @@ void require(bool ok, const char* what) {
 }  // namespace
 
 void validate(const MaterialSpec& m) {
-  require(m.young_pa > 0 && m.young_pa < 1e12, "young_pa must be in (0, 1e12) Pa");
-  require(m.stiffness_ratio >= 0 && m.stiffness_ratio <= 1, "stiffness_ratio must be in [0, 1]");
-  require(m.friction_deg >= 0 && m.friction_deg < 90, "friction_deg must be in [0, 90)");
-  require(m.density_kg_m3 > 0, "density_kg_m3 must be > 0");
-  require(m.local_damping >= 0 && m.local_damping < 1, "local_damping must be in [0, 1)");
-  require(m.timestep_safety > 0 && m.timestep_safety <= 1, "timestep_safety must be in (0, 1]");
+  if (auto e = check(m)) throw_field_error(*e);
 }
 
 void validate(const SampleSpec& s) {
-  require(s.particles >= 50 && s.particles <= 2000000, "particles must be in [50, 2000000]");
-  require(s.cloud_solid_fraction > 0.01 && s.cloud_solid_fraction < 0.4, "cloud_solid_fraction must be in (0.01, 0.4)");
-  if (!s.psd_curve.empty()) (void)make_psd(s);  // throws on a bad curve
+  if (auto e = check(s)) throw_field_error(*e);
 }
 
 void validate(const FluidSpec& f) {
-  if (!f.enabled) return;
-#if !PENDULAR_EXPERIMENTS_WET
-  require(false, "fluid.enabled: this build has no core/wet (PENDULAR_CORE_PARTS)");
-#endif
-  require(std::isfinite(f.suction_pa) && f.suction_pa > 0 && f.suction_pa <= 1e8,
-          "fluid.suction_pa must be in (0, 1e8] Pa when the fluid is enabled");
-  require(std::isfinite(f.surface_tension_n_per_m) && f.surface_tension_n_per_m > 0 &&
-              f.surface_tension_n_per_m <= 10,
-          "fluid.surface_tension_n_per_m must be in (0, 10] N/m");
-  require(f.contact_angle_deg >= 0 && f.contact_angle_deg < 90, "fluid.contact_angle_deg must be in [0, 90) deg");
-  require(std::isfinite(f.table_accuracy) && f.table_accuracy >= 1e-6 && f.table_accuracy <= 0.1,
-          "fluid.table_accuracy must be in [1e-6, 0.1] (relative)");
+  if (auto e = check(f)) throw_field_error(*e);
 }
 
 tables::TableSpec fluid_table_spec(const FluidSpec& f, const std::vector<double>& suctions_pa, double rmin_m,

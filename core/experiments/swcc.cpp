@@ -1,4 +1,5 @@
 #include "experiments/swcc.h"
+#include "experiments/validate.h"
 
 #include <algorithm>
 #include <chrono>
@@ -13,15 +14,6 @@
 namespace pendular::experiments {
 
 namespace {
-
-constexpr std::size_t kMaxDistinctSuctions = 64;  // a scene table holds at most 64 suctions
-constexpr std::size_t kMaxPathPoints = 1000;
-
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
 
 // Maps a phase's progress onto the whole path: the preparation is the first of n + 1 points.
 class PathObserver final : public Observer {
@@ -57,47 +49,7 @@ class PathObserver final : public Observer {
 }  // namespace
 
 void validate(const SwccSpec& spec) {
-  const auto require = [](bool ok, const std::string& what) {
-    if (!ok) throw std::invalid_argument(what);
-  };
-  require(!spec.suctions_pa.empty(), "suctions_pa must hold 1 to 64 distinct suctions, got none");
-  require(spec.suctions_pa.size() <= kMaxPathPoints,
-          "suctions_pa must hold at most " + std::to_string(kMaxPathPoints) + " path points, got " +
-              std::to_string(spec.suctions_pa.size()));
-  for (std::size_t i = 0; i < spec.suctions_pa.size(); ++i) {
-    const double u = spec.suctions_pa[i];
-    require(std::isfinite(u) && u > 0 && u <= 1e8,
-            "suctions_pa[" + std::to_string(i) + "] must be in (0, 1e8] Pa, got " + num(u));
-  }
-  std::vector<double> distinct = spec.suctions_pa;
-  std::sort(distinct.begin(), distinct.end());
-  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-  require(distinct.size() <= kMaxDistinctSuctions,
-          "suctions_pa must hold at most 64 distinct suctions (one scene table), got " + std::to_string(distinct.size()));
-  require(std::isfinite(spec.pressure_pa) && spec.pressure_pa >= 100 && spec.pressure_pa <= 10e6,
-          "pressure_pa must be in [100 Pa, 10 MPa], got " + num(spec.pressure_pa) + " Pa");
-  require(spec.threads >= 1 && spec.threads <= 256, "threads must be in [1, 256], got " + std::to_string(spec.threads));
-  require(spec.fluid.enabled, "fluid.enabled must be true: a suction path needs a liquid");
-  require(spec.fluid.menisci != wet::MeniscusMode::dry,
-          "fluid.menisci must be contacts_only (pseudo-wetting), all_admissible (pseudo-drying) or "
-          "contacts_then_stretched, got dry");
-  require(!spec.preparation.fluid.enabled, "preparation.fluid.enabled must be false: the sample is prepared dry");
-  FluidSpec f = spec.fluid;
-  f.suction_pa = spec.suctions_pa.front();  // unused by the path; validate the other fields
-  validate(f);
-  IsotropicSpec prep = spec.preparation;
-  prep.pressure_pa = spec.pressure_pa;
-  prep.threads = spec.threads;
-  validate(prep);
-#if PENDULAR_EXPERIMENTS_WET
-  // The path's table before the compaction, over the size distribution's radii (the sample's lie
-  // inside them), so that e.g. a suction beyond the tables' u* range fails at once.
-  const dem::ParticleSizeDistribution psd = make_psd(prep.sample);
-  const tables::TableSpec ts =
-      fluid_table_spec(f, spec.suctions_pa, 0.5 * psd.min_diameter_m(), 0.5 * psd.max_diameter_m());
-  if (const auto e = tables::validate(ts))
-    throw std::invalid_argument("fluid: bridge table spec: " + e->field + ": " + e->message);
-#endif
+  if (auto e = check(spec)) throw_field_error(*e);
 }
 
 SwccResult run_swcc(const SwccSpec& spec, Observer& observer) {

@@ -1,4 +1,5 @@
 #include "experiments/triaxial.h"
+#include "experiments/validate.h"
 
 #include <algorithm>
 #include <chrono>
@@ -29,31 +30,7 @@ std::optional<Wetting> parse_wetting(std::string_view text) noexcept {
 }
 
 void validate(const TriaxialSpec& spec) {
-  const auto require = [](bool ok, const char* what) {
-    if (!ok) throw std::invalid_argument(what);
-  };
-  require(spec.confining_pa >= 100 && spec.confining_pa <= 10e6, "confining must be in [100 Pa, 10 MPa]");
-  require(spec.max_axial_strain > 0 && spec.max_axial_strain <= 0.5, "max-strain must be in (0, 0.5]");
-  require(spec.inertial_number > 0 && spec.inertial_number <= 0.1, "inertial_number must be in (0, 0.1]");
-  require(spec.record_strain_interval > 0 && spec.record_strain_interval <= spec.max_axial_strain,
-          "record_strain_interval must be in (0, max_axial_strain]");
-  require(spec.residual_window > 0 && spec.residual_window <= 1, "residual_window must be in (0, 1]");
-  require(spec.threads >= 1 && spec.threads <= 256, "threads must be in [1, 256]");
-  validate(spec.fluid);
-  IsotropicSpec prep = spec.preparation;
-  prep.pressure_pa = spec.confining_pa;
-  prep.threads = spec.threads;
-  if (spec.fluid.enabled) {
-    const FluidSpec& a = spec.fluid;
-    const FluidSpec& b = spec.preparation.fluid;
-    require(!b.enabled || (a.suction_pa == b.suction_pa && a.contact_angle_deg == b.contact_angle_deg &&
-                           a.surface_tension_n_per_m == b.surface_tension_n_per_m && a.menisci == b.menisci),
-            "fluid and preparation.fluid are both enabled and differ");
-    require(spec.wetting == Wetting::during_compaction || !b.enabled,
-            "wetting before_loading needs a dry preparation (preparation.fluid disabled)");
-    prep.fluid = spec.fluid;
-  }
-  validate(prep);
+  if (auto e = check(spec)) throw_field_error(*e);
 }
 
 TriaxialSummary summarise(const std::vector<TriaxialRecord>& records, double confining_pa, double residual_window) {
