@@ -4,3 +4,7 @@ foreach(part IN LISTS PENDULAR_CORE_PARTS)
     add_subdirectory(${part})
   endif()
 endforeach()
+# The long fuzz run needs the service layer and the test harness's targets.
+if(PENDULAR_BUILD_SERVICE AND PENDULAR_BUILD_TESTS)
+  add_subdirectory(fuzz)
+endif()
