@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
     const auto r = pendular::fuzz::run_target(name, make, seed, inputs, deadline);
     std::printf("%s\n", pendular::fuzz::summary_line(r).c_str());
     for (const auto& f : r.findings) std::printf("  finding: %s\n", f.c_str());
+    for (const auto& [kind, count] : r.known_by_kind)
+      std::printf("  known, %llu x: %s...\n", static_cast<unsigned long long>(count), kind.c_str());
     for (const auto& k : r.known_findings) std::printf("  known: %s\n", k.c_str());
     std::fflush(stdout);
     clean = clean && r.crashes == 0 && r.hangs == 0 && r.bad == 0;

@@ -147,6 +147,7 @@ Report run_target(const std::string& name, const std::function<std::unique_ptr<T
           break;
         default:
           ++rep.known;
+          ++rep.known_by_kind[what.substr(0, 60)];
           note(rep.known_findings, 5, "input " + std::to_string(i) + ": " + what);
       }
       in_flight = -1;

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,6 +40,7 @@ struct Report {
   double wall_s = 0;
   std::vector<std::string> findings;  // crashes, hangs and bad outcomes (the first 20), with their index
   std::vector<std::string> known_findings;  // the first 5 known ones
+  std::map<std::string, std::uint64_t> known_by_kind;  // known findings by the first 60 characters
 };
 
 // Runs inputs [0, n) of the target made by `make` (called in each child), each within

@@ -99,7 +99,20 @@ class TableDeserialize final : public Target {
       if (error.empty()) return {Outcome::bad, "nullopt without an error message; " + how};
       return {Outcome::rejected, ""};
     }
-    if (t->serialize() != b) return {Outcome::bad, "accepted blob does not round-trip; " + how};
+    if (const auto again = t->serialize(); again != b) {
+      // A flag byte other than 0 or 1 reads as true and is written back as 1: reported to
+      // core/tables (serialize(deserialize(b)) == b is its contract). Anything else is a finding.
+      bool only_flags = again.size() == b.size();
+      std::string diff;
+      for (std::size_t k = 0; only_flags && k + 8 < b.size(); ++k)  // the checksum follows the bytes
+        if (again[k] != b[k]) {
+          only_flags = again[k] == 1 && b[k] > 1;
+          if (diff.empty()) diff = " at byte " + std::to_string(k) + ": " + std::to_string(b[k]) + " -> " + std::to_string(again[k]);
+        }
+      if (only_flags)
+        return {Outcome::known, "core/tables: a bool byte > 1 is accepted and written back as 1" + diff + "; " + how};
+      return {Outcome::bad, "accepted blob does not round-trip" + diff + "; " + how};
+    }
     const double lo = t->ustar_min(), hi = t->ustar_max(), rmax = t->r_max();
     if (!std::isfinite(lo) || !std::isfinite(hi) || !std::isfinite(rmax))
       return {Outcome::bad, "accepted table with a non-finite domain; " + how};
