@@ -190,6 +190,7 @@ experiments::IsotropicSpec to_isotropic(const v1::ExperimentSpec& s) {
   // A negative count becomes 0, which core rejects (validate() then reports the value sent).
   out.sample.particles = static_cast<std::size_t>(std::max(0, s.scene().particles()));
   out.sample.seed = s.scene().seed();
+  if (s.scene().particles_per_chunk() > 0) out.sample.particles_per_chunk = s.scene().particles_per_chunk();
   for (const auto& pt : s.scene().psd().curve()) out.sample.psd_curve.push_back({pt.diameter_m(), pt.passing_fraction()});
   const auto& m = s.scene().material();
   out.material.young_pa = m.young_pa();

@@ -377,6 +377,10 @@ int main(int argc, char** argv) {
   bench->add_option("--skin", bs.skin_m, "Verlet skin, m")->check(CLI::Range(1e-9, 1e-2));
   bool no_sort = false;
   bench->add_flag("--no-sort", no_sort, "keep the file's particle order (no spatial sorting)");
+  bench->add_option("--chunk-particles", bs.particles_per_chunk,
+                    "particles per chunk of the step's fixed decomposition (results depend on it, not on --threads)")
+      ->check(CLI::Range(1, 100000000))
+      ->capture_default_str();
 
   try {
     app.parse(argc, argv);

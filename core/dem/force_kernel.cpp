@@ -54,12 +54,19 @@ namespace {
   return true;
 }
 
+// A pair's contribution to a particle of a later chunk, into the pair's halo slot (force_kernel.h).
+inline void store_slot(double* slots, std::uint32_t slot, double fx, double fy, double fz, double tx, double ty,
+                       double tz) {
+  double* v = slots + kSlotDoubles * slot;
+  v[0] = fx; v[1] = fy; v[2] = fz;
+  v[3] = tx; v[4] = ty; v[5] = tz;
+}
+
 // kWet: the capillary law on top of Law (in.capillary non-null, mode != dry). kWet = false is the
 // dry kernel, unchanged: every wet statement is behind `if constexpr (kWet)`.
 template <class Law, bool kMeasure, bool kWet>
 [[gnu::always_inline]] inline void rows(const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
-                                         std::size_t ihi, std::size_t own_hi,
-                                         std::vector<ForeignContribution>& foreign, RowSums& sums) {
+                                         std::size_t ihi, std::size_t own_hi, RowSums& sums) {
   const double *x = in.x, *y = in.y, *z = in.z, *vx = in.vx, *vy = in.vy, *vz = in.vz;
   const double *wx = in.wx, *wy = in.wy, *wz = in.wz, *rad = in.radius, *im = in.inv_mass;
   const std::uint32_t* first = in.first;
@@ -122,7 +129,7 @@ template <class Law, bool kMeasure, bool kWet>
             if (j < own_hi) {
               fx[j] -= fc.x; fy[j] -= fc.y; fz[j] -= fc.z;
             } else {
-              foreign.push_back({j, {-fc.x, -fc.y, -fc.z, 0.0, 0.0, 0.0}});
+              store_slot(in.slots, in.slot_of[q], -fc.x, -fc.y, -fc.z, 0.0, 0.0, 0.0);
             }
           }
         } else {
@@ -151,8 +158,8 @@ template <class Law, bool kMeasure, bool kWet>
         fx[j] -= ftot.x; fy[j] -= ftot.y; fz[j] -= ftot.z;
         tx[j] += rj * pf.n_cross_ft.x; ty[j] += rj * pf.n_cross_ft.y; tz[j] += rj * pf.n_cross_ft.z;
       } else {
-        foreign.push_back(
-            {j, {-ftot.x, -ftot.y, -ftot.z, rj * pf.n_cross_ft.x, rj * pf.n_cross_ft.y, rj * pf.n_cross_ft.z}});
+        store_slot(in.slots, in.slot_of[q], -ftot.x, -ftot.y, -ftot.z, rj * pf.n_cross_ft.x, rj * pf.n_cross_ft.y,
+                   rj * pf.n_cross_ft.z);
       }
       if constexpr (kMeasure) {
         // Love-Weber: force on 2 (= -f) times branch 1->2.
@@ -246,21 +253,21 @@ template <class Law, bool kWet>
   }
 }
 
-// The rare partner of another thread (pass 2): its share of buffered pair k, unless zero. Out of
-// line, so that the hot loop keeps no copies of the pair's values for it.
-[[gnu::noinline, gnu::cold]] void push_foreign(const PairBuffer& b, std::uint32_t k, std::uint32_t j, double rj,
-                                                std::vector<ForeignContribution>& foreign) {
-  const double gx = b.fx[k], gy = b.fy[k], gz = b.fz[k], ux = b.tx[k], uy = b.ty[k], uz = b.tz[k];
-  if (gx != 0.0 || gy != 0.0 || gz != 0.0 || ux != 0.0 || uy != 0.0 || uz != 0.0)
-    foreign.push_back({j, {-gx, -gy, -gz, rj * ux, rj * uy, rj * uz}});
+// The rare partner in a later chunk (pass 2): pair q's share of buffered pair k, to its halo slot.
+// Out of line, so that the hot loop keeps no copies of the pair's values for it.
+[[gnu::noinline, gnu::cold]] void push_slot(const PairBuffer& b, std::uint32_t k, std::uint32_t q, double rj,
+                                             const ForceInputs& in) {
+  store_slot(in.slots, in.slot_of[q], -b.fx[k], -b.fy[k], -b.fz[k], rj * b.tx[k], rj * b.ty[k], rj * b.tz[k]);
 }
 
 // Pass 2 of a block: rows [i, iend), their buffered forces summed on i and scattered to j, as the
 // scalar kernel does, in the same order. Out of line on purpose: inlined into the kernel, this
 // loop kept its sums and output pointers on the stack (measured: a third of the dry step).
-[[gnu::noinline]] void scatter_block(const PairBuffer& b, const std::uint32_t* first, const std::uint32_t* packed,
-                                     const double* rad, const ForceOutputs& out, std::size_t i, std::size_t iend,
-                                     std::uint32_t q0, std::size_t own_hi, std::vector<ForeignContribution>& foreign) {
+[[gnu::noinline]] void scatter_block(const PairBuffer& b, const ForceInputs& in, const ForceOutputs& out, std::size_t i,
+                                     std::size_t iend, std::uint32_t q0, std::size_t own_hi) {
+  const std::uint32_t* first = in.first;
+  const std::uint32_t* packed = in.packed;
+  const double* rad = in.radius;
   double* __restrict fx = out.fx;
   double* __restrict fy = out.fy;
   double* __restrict fz = out.fz;
@@ -280,7 +287,7 @@ template <class Law, bool kWet>
         fx[j] -= gx; fy[j] -= gy; fz[j] -= gz;
         tx[j] += rj * ux; ty[j] += rj * uy; tz[j] += rj * uz;
       } else {
-        push_foreign(b, k, j, rj, foreign);
+        push_slot(b, k, q, rj, in);
       }
     }
     const double ri = rad[i];
@@ -304,7 +311,9 @@ void integrate_fused(FusedIntegration& fi, std::size_t& d, std::size_t lo, std::
       end = fi.deferred[d].first;
     }
     double u2 = 0.0;
-    fi.integrate(*fi.particles, *fi.pairs, *fi.consts, lo, end, false, fi.kin, u2, force_sum);
+    Particles& P = *fi.particles;
+    add_halo(*fi.halo, P.fx.data(), P.fy.data(), P.fz.data(), P.tx.data(), P.ty.data(), P.tz.data(), lo, end);
+    fi.integrate(P, *fi.pairs, *fi.consts, lo, end, false, fi.kin, u2, force_sum);
     fi.max_u2 = std::max(fi.max_u2, u2);
     lo = end;
   }
@@ -312,12 +321,9 @@ void integrate_fused(FusedIntegration& fi, std::size_t& d, std::size_t lo, std::
 
 template <class Law, bool kWet>
 [[gnu::always_inline]] inline void rows_blocked(const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
-                                                 std::size_t ihi, std::size_t own_hi,
-                                                 std::vector<ForeignContribution>& foreign, RowSums& sums,
+                                                 std::size_t ihi, std::size_t own_hi, RowSums& sums,
                                                  FusedIntegration* fused) {
   const std::uint32_t* first = in.first;
-  const std::uint32_t* packed = in.packed;
-  const double* rad = in.radius;
   PairBuffer b;
   std::size_t d = 0;  // cursor in fused->deferred
   std::size_t i = ilo;
@@ -326,12 +332,12 @@ template <class Law, bool kWet>
     std::size_t iend = i;
     while (iend < ihi && first[iend + 1] - q0 <= kBlock) ++iend;
     if (iend == i) {  // one row longer than a block: the scalar kernel
-      rows<Law, false, kWet>(in, out, i, i + 1, own_hi, foreign, sums);
+      rows<Law, false, kWet>(in, out, i, i + 1, own_hi, sums);
       iend = i + 1;
     } else {
       pair_pass<Law, kWet>(in, q0, first[iend], b);
       if constexpr (kWet) capillary_pass(in, q0, b, sums);
-      scatter_block(b, first, packed, rad, out, i, iend, q0, own_hi, foreign);
+      scatter_block(b, in, out, i, iend, q0, own_hi);
     }
     if (fused != nullptr) integrate_fused(*fused, d, i, iend);
     i = iend;
@@ -345,17 +351,16 @@ std::uint32_t blocked_min_pairs(Simd simd) { return simd == Simd::avx512 ? kBloc
 
 // Dry unmeasured steps: the blocked kernel; measuring and wet steps: the scalar one.
 void accumulate_rows(KernelLaw law, bool measure, const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
-                     std::size_t ihi, std::size_t own_hi, std::vector<ForeignContribution>& foreign,
-                     RowSums& sums, FusedIntegration* fused) {
+                     std::size_t ihi, std::size_t own_hi, RowSums& sums, FusedIntegration* fused) {
   if (fused != nullptr) fused->done = false;
 #if PENDULAR_DEM_WET
   if (in.capillary != nullptr) {
     if (law == KernelLaw::kPaper) {
-      measure ? rows<PaperLaw, true, true>(in, out, ilo, ihi, own_hi, foreign, sums)
-              : rows_blocked<PaperLaw, true>(in, out, ilo, ihi, own_hi, foreign, sums, nullptr);
+      measure ? rows<PaperLaw, true, true>(in, out, ilo, ihi, own_hi, sums)
+              : rows_blocked<PaperLaw, true>(in, out, ilo, ihi, own_hi, sums, nullptr);
     } else {
-      measure ? rows<PeerLaw, true, true>(in, out, ilo, ihi, own_hi, foreign, sums)
-              : rows_blocked<PeerLaw, true>(in, out, ilo, ihi, own_hi, foreign, sums, nullptr);
+      measure ? rows<PeerLaw, true, true>(in, out, ilo, ihi, own_hi, sums)
+              : rows_blocked<PeerLaw, true>(in, out, ilo, ihi, own_hi, sums, nullptr);
     }
     return;
   }
@@ -366,13 +371,13 @@ void accumulate_rows(KernelLaw law, bool measure, const ForceInputs& in, const F
   const bool blocked = !measure && (in.dry_kernel == 2 ||
                                     (in.dry_kernel == 0 && in.first[ihi] - in.first[ilo] >= blocked_min_pairs(in.simd)));
   if (law == KernelLaw::kPaper) {
-    blocked ? rows_blocked<PaperLaw, false>(in, out, ilo, ihi, own_hi, foreign, sums, fused)
-    : measure ? rows<PaperLaw, true, false>(in, out, ilo, ihi, own_hi, foreign, sums)
-              : rows<PaperLaw, false, false>(in, out, ilo, ihi, own_hi, foreign, sums);
+    blocked ? rows_blocked<PaperLaw, false>(in, out, ilo, ihi, own_hi, sums, fused)
+    : measure ? rows<PaperLaw, true, false>(in, out, ilo, ihi, own_hi, sums)
+              : rows<PaperLaw, false, false>(in, out, ilo, ihi, own_hi, sums);
   } else {
-    blocked ? rows_blocked<PeerLaw, false>(in, out, ilo, ihi, own_hi, foreign, sums, fused)
-    : measure ? rows<PeerLaw, true, false>(in, out, ilo, ihi, own_hi, foreign, sums)
-              : rows<PeerLaw, false, false>(in, out, ilo, ihi, own_hi, foreign, sums);
+    blocked ? rows_blocked<PeerLaw, false>(in, out, ilo, ihi, own_hi, sums, fused)
+    : measure ? rows<PeerLaw, true, false>(in, out, ilo, ihi, own_hi, sums)
+              : rows<PeerLaw, false, false>(in, out, ilo, ihi, own_hi, sums);
   }
 }
 

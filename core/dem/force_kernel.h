@@ -47,6 +47,9 @@ struct ForceInputs {
   int dry_kernel = 0;
   // The scene's lanes (resolved: never automatic; the CPU has them).
   Simd simd = Simd::sse2;
+  // Parallel to packed: the pair's halo slot, or kNoSlot when its partner is in the row's chunk.
+  const std::uint32_t* slot_of = nullptr;
+  double* slots = nullptr;  // kSlotDoubles per slot, written by the rows that own them
 };
 
 struct ForceOutputs {
@@ -68,12 +71,40 @@ struct RowSums {
   std::uint32_t error_i = 0, error_j = 0;  // particle indices
 };
 
-// A force/torque contribution to a particle owned by another thread, applied by its owner after
-// the pair phase (in fixed thread order, so sums are reproducible for a given thread count).
-struct ForeignContribution {
-  std::uint32_t j;
-  double f[6];  // fx, fy, fz, tx, ty, tz
+// The halo of a chunk (Scene's fixed decomposition): a row's contribution to a particle of a later
+// chunk goes, whole, to the pair's slot (six doubles: force and torque on that particle), and the
+// particle adds its slots in ascending slot order after its own chunk's contributions. Slots are
+// numbered in pair order, so that order is chunk order, then row order: fixed by the list alone.
+inline constexpr std::uint32_t kNoSlot = 0xffffffffu;
+inline constexpr std::size_t kSlotDoubles = 6;
+
+struct HaloView {
+  // The particles with slots, ascending, and theirs: list[first[k] .. first[k+1]) for targets[k].
+  const std::uint32_t* targets = nullptr;
+  std::size_t ntargets = 0;
+  const std::uint32_t* first = nullptr;   // ntargets + 1
+  const std::uint32_t* list = nullptr;    // slot numbers, ascending per target
+  const double* slots = nullptr;          // kSlotDoubles per slot: fx fy fz tx ty tz
 };
+
+// Adds their slots to the particles of [lo, hi) that have some.
+inline void add_halo(const HaloView& h, double* fx, double* fy, double* fz, double* tx, double* ty, double* tz,
+                     std::size_t lo, std::size_t hi) {
+  if (h.ntargets == 0) return;
+  std::size_t a = 0, b = h.ntargets;  // first target >= lo
+  while (a < b) {
+    const std::size_t m = (a + b) / 2;
+    if (h.targets[m] < lo) a = m + 1; else b = m;
+  }
+  for (; a < h.ntargets && h.targets[a] < hi; ++a) {
+    const std::uint32_t p = h.targets[a];
+    for (std::uint32_t k = h.first[a]; k < h.first[a + 1]; ++k) {
+      const double* v = h.slots + kSlotDoubles * h.list[k];
+      fx[p] += v[0]; fy[p] += v[1]; fz[p] += v[2];
+      tx[p] += v[3]; ty[p] += v[4]; tz[p] += v[5];
+    }
+  }
+}
 
 enum class KernelLaw { kPaper, kPeer };
 
@@ -122,11 +153,12 @@ void integrate_range_avx2(Particles& P, const PairList& pl, const StepConsts& k,
                           bool measure, double* kin, double& max_u2, double& force_sum);
 
 
-// A particle's force is complete once its own row is done (every contribution comes from rows
-// <= i, the list being half with j > i), and no later row reads it. So the dry blocked kernel
-// integrates each block's particles right after the block's scatter pass, while their data are in
-// L1, except those in `deferred`: the particles of this thread's range that another thread's rows
-// read (and add to), which are integrated after the barrier.
+// A particle's force is complete once its own row is done (every contribution of its chunk comes
+// from rows <= i, the list being half with j > i) and its halo slots are written, and no later row
+// reads it. So the dry blocked kernel integrates each block's particles right after the block's
+// scatter pass, halo added, while their data are in L1, except those in `deferred`: particles with a
+// slot from another thread's chunk, which are integrated after the barrier. (A thread takes its
+// chunks in order, so slots from its own earlier chunks are written by then.)
 struct FusedIntegration {
   using Integrate = void (*)(Particles&, const PairList&, const StepConsts&, std::size_t lo, std::size_t hi,
                              bool measure, double* kin, double& max_u2, double& force_sum);
@@ -135,6 +167,7 @@ struct FusedIntegration {
   const PairList* pairs = nullptr;
   const StepConsts* consts = nullptr;
   double* kin = nullptr;
+  const HaloView* halo = nullptr;
   // Sorted, disjoint runs [first, second) of particles to leave for after the barrier.
   const std::pair<std::uint32_t, std::uint32_t>* deferred = nullptr;
   std::size_t ndeferred = 0;
@@ -143,13 +176,13 @@ struct FusedIntegration {
 };
 
 // Accumulates forces and torques of rows [ilo, ihi) into out (zeroed by the caller over
-// [ilo, own_hi)). Partners j >= own_hi belong to other threads: their share goes to `foreign`.
+// [ilo, own_hi)). Partners j >= own_hi belong to later chunks: their share goes to the pair's halo
+// slot (in.slot_of, in.slots), written for every such pair listed, zero when apart.
 // With in.capillary set, the wet instantiation adds the capillary force of every listed pair
 // (see docs/wet.md); an out-of-domain pair sets sums.domain_error (its force is not applied).
 // fused (optional, dry unmeasured steps only): see FusedIntegration; fused->done says whether
 // the kernel integrated (the blocked kernel does; the scalar one leaves it to the caller).
 void accumulate_rows(KernelLaw law, bool measure, const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
-                     std::size_t ihi, std::size_t own_hi, std::vector<ForeignContribution>& foreign,
-                     RowSums& sums, FusedIntegration* fused = nullptr);
+                     std::size_t ihi, std::size_t own_hi, RowSums& sums, FusedIntegration* fused = nullptr);
 
 }  // namespace pendular::dem::detail

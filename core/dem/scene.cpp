@@ -85,31 +85,90 @@ void Scene::rebuild_neighbors() {
   kin_valid_ = false;  // wrapped and sorted
 }
 
-void Scene::find_deferred(const std::vector<std::size_t>& bounds) {
-  const std::size_t n = particles_.size();
-  const int nt = static_cast<int>(bounds.size()) - 1;
-  std::vector<char> read_by_other(n, 0);
-  for (int t = 0; t < nt; ++t) {
-    for (std::size_t i = bounds[t]; i < bounds[t + 1]; ++i) {
-      for (std::uint32_t q = pairs_.first[i]; q < pairs_.first[i + 1]; ++q) {
-        const std::uint32_t j = pairs_.packed[q] & PairList::kIndexMask;
-        if (j >= bounds[t + 1]) read_by_other[j] = 1;
-      }
+std::size_t chunk_count(std::size_t particles, std::size_t particles_per_chunk) {
+  return std::clamp<std::size_t>(particles / std::max<std::size_t>(1, particles_per_chunk), 1, kMaxChunks);
+}
+
+void Scene::make_chunks() {
+  const std::size_t n = particles_.size(), np = pairs_.pairs.size();
+  const std::size_t nc = chunk_count(n, settings_.particles_per_chunk);
+  const std::uint32_t* first = pairs_.first.data();
+  Chunks& ch = chunks_;
+  ch.bounds.assign(nc + 1, n);
+  ch.bounds[0] = 0;
+  for (std::size_t c = 1; c < nc; ++c)
+    ch.bounds[c] =
+        static_cast<std::size_t>(std::lower_bound(first, first + n, static_cast<std::uint32_t>(np * c / nc)) - first);
+  // Slots in pair order: a pair whose partner lies beyond its row's chunk (the half list has
+  // j > i: a later chunk, never an earlier one).
+  ch.slot_of.assign(np, detail::kNoSlot);
+  ch.slot_base.assign(nc + 1, 0);
+  std::vector<std::uint32_t> count(n + 1, 0);
+  std::uint32_t next = 0;
+  for (std::size_t c = 0; c < nc; ++c) {
+    ch.slot_base[c] = next;
+    const std::size_t hi = ch.bounds[c + 1];
+    for (std::uint32_t q = first[ch.bounds[c]]; q < first[hi]; ++q) {
+      const std::uint32_t j = pairs_.packed[q] & PairList::kIndexMask;
+      if (j < hi) continue;
+      ch.slot_of[q] = next++;
+      ++count[j + 1];
     }
   }
-  deferred_.assign(nt, {});
-  for (int t = 0; t < nt; ++t) {
-    for (std::size_t i = bounds[t]; i < bounds[t + 1]; ++i) {
-      if (!read_by_other[i]) continue;
-      auto& runs = deferred_[t];
-      if (!runs.empty() && runs.back().second == i) {
+  ch.slot_base[nc] = next;
+  // Per target particle, its slots (CSR over the targets only).
+  ch.halo_targets.clear();
+  ch.halo_first.assign(1, 0);
+  std::vector<std::uint32_t> target_index(n, 0);
+  for (std::size_t p = 0; p < n; ++p) {
+    if (count[p + 1] == 0) continue;
+    target_index[p] = static_cast<std::uint32_t>(ch.halo_targets.size());
+    ch.halo_targets.push_back(static_cast<std::uint32_t>(p));
+    ch.halo_first.push_back(ch.halo_first.back() + count[p + 1]);
+  }
+  ch.halo_list.assign(next, 0);
+  std::vector<std::uint32_t> fill(ch.halo_first.begin(), ch.halo_first.end() - 1);
+  for (std::uint32_t q = 0; q < np; ++q) {
+    if (ch.slot_of[q] == detail::kNoSlot) continue;
+    const std::uint32_t j = pairs_.packed[q] & PairList::kIndexMask;
+    ch.halo_list[fill[target_index[j]]++] = ch.slot_of[q];  // q ascending: each target's slots ascending
+  }
+  ch.slots.assign(detail::kSlotDoubles * next, 0.0);
+  ch.build = pairs_.rebuild_count;
+}
+
+void Scene::make_deferred(int threads) {
+  Chunks& ch = chunks_;
+  const std::size_t nc = ch.bounds.size() - 1, nt = static_cast<std::size_t>(threads);
+  const auto owner = [&](std::size_t c) {  // the thread of chunk c: chunks [nc t / nt, nc (t+1) / nt)
+    std::size_t t = c * nt / nc;
+    while (nc * (t + 1) / nt <= c) ++t;
+    while (nc * t / nt > c) --t;
+    return t;
+  };
+  std::vector<std::size_t> slot_thread(ch.slot_base[nc]);
+  for (std::size_t c = 0; c < nc; ++c)
+    for (std::uint32_t s = ch.slot_base[c]; s < ch.slot_base[c + 1]; ++s) slot_thread[s] = owner(c);
+  ch.deferred.assign(nc, {});
+  for (std::size_t c = 0; c < nc; ++c) {
+    const std::size_t t = owner(c);
+    auto& runs = ch.deferred[c];
+    const auto b0 = std::lower_bound(ch.halo_targets.begin(), ch.halo_targets.end(), ch.bounds[c]);
+    for (auto it = b0; it != ch.halo_targets.end() && *it < ch.bounds[c + 1]; ++it) {
+      const std::size_t a = static_cast<std::size_t>(it - ch.halo_targets.begin()), p = *it;
+      bool other = false;
+      for (std::uint32_t k = ch.halo_first[a]; k < ch.halo_first[a + 1] && !other; ++k)
+        other = slot_thread[ch.halo_list[k]] != t;
+      if (!other) continue;
+      if (!runs.empty() && runs.back().second == p) {
         ++runs.back().second;
       } else {
-        runs.emplace_back(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1));
+        runs.emplace_back(static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(p + 1));
       }
     }
   }
-  deferred_build_ = pairs_.rebuild_count;
+  ch.deferred_threads = threads;
+  ch.deferred_build = ch.build;
 }
 
 void Scene::refresh_kin() {
@@ -148,7 +207,6 @@ detail::FusedIntegration::Integrate integrator(Simd simd) {
 
 void Scene::step(bool measure) {
   Particles& P = particles_;
-  const std::size_t n = P.size();
   const int nt = settings_.threads;
   detail::ForceInputs in;
   in.x = P.x.data(); in.y = P.y.data(); in.z = P.z.data();
@@ -197,8 +255,17 @@ void Scene::step(bool measure) {
   const detail::FusedIntegration::Integrate integrate_range = integrator(simd_);
   const detail::KernelLaw law = settings_.law == LawKind::kPaper ? detail::KernelLaw::kPaper : detail::KernelLaw::kPeer;
 
-  std::vector<detail::RowSums> sums(nt);
-  const std::size_t np = pairs_.pairs.size();
+  if (chunks_.build != pairs_.rebuild_count) make_chunks();
+  Chunks& ch = chunks_;
+  const std::vector<std::size_t>& cb = ch.bounds;
+  const std::size_t nc = cb.size() - 1;
+  in.slot_of = ch.slot_of.data();
+  in.slots = ch.slots.data();
+  const detail::HaloView halo{ch.halo_targets.data(), ch.halo_targets.size(), ch.halo_first.data(),
+                              ch.halo_list.data(), ch.slots.data()};
+  // Everything summed is summed per chunk, then in chunk order (see kParticlesPerChunk).
+  std::vector<detail::RowSums> sums(nc);
+  std::vector<double> max_u2(nc, 0.0), fsum(nc, 0.0);
   StepConsts k;
   k.dt = dt_;
   k.alpha = settings_.local_damping;
@@ -210,67 +277,61 @@ void Scene::step(bool measure) {
         k.m[3 * r + c] = mn(r, c);
       }
   }
-  std::vector<double> max_u2(nt, 0.0), fsum(nt, 0.0);
-
-  // Ownership: thread t owns rows (and particles) [bounds[t], bounds[t+1]), split by pair count.
-  // In the half list j > i, and particles are in bin order, so partners nearly always fall in the
-  // owner's range or just above it; those above go to a short per-thread list applied by their
-  // owner after a barrier, in fixed thread order (reproducible for a given thread count).
-  std::vector<std::size_t> bounds(nt + 1, n);
-  bounds[0] = 0;
-  for (int t = 1; t < nt; ++t) {
-    bounds[t] = static_cast<std::size_t>(
-        std::lower_bound(in.first, in.first + n, static_cast<std::uint32_t>(np * t / nt)) - in.first);
-  }
-  if (static_cast<int>(foreign_.size()) != nt) foreign_.assign(nt, {});
-  // Dry unmeasured steps integrate inside the kernel (FusedIntegration); a wet step integrates
-  // after the pair phase, which may stop it (an out-of-table pair must not advance the scene).
+  // Dry unmeasured steps integrate inside the kernel (FusedIntegration), but for the particles
+  // with a slot from another thread's chunk; a wet step integrates after the pair phase, which
+  // may stop it (an out-of-table pair must not advance the scene).
   const bool fuse = !measure && in.capillary == nullptr;
-  if (fuse && nt > 1 && (deferred_build_ != pairs_.rebuild_count || static_cast<int>(deferred_.size()) != nt))
-    find_deferred(bounds);
+  if (fuse && (ch.deferred_build != ch.build || ch.deferred_threads != nt)) make_deferred(nt);
+  std::vector<detail::FusedIntegration> fused(nc);
   detail::ForceOutputs out{P.fx.data(), P.fy.data(), P.fz.data(), P.tx.data(), P.ty.data(), P.tz.data()};
+  const auto add_halo = [&](std::size_t lo, std::size_t hi) {
+    detail::add_halo(halo, out.fx, out.fy, out.fz, out.tx, out.ty, out.tz, lo, hi);
+  };
+  // Thread t takes chunks [nc t / nt, nc (t + 1) / nt): whole chunks, so no sum depends on nt.
   const auto body = [&](int t) {
-    const std::size_t lo = bounds[t], hi = bounds[t + 1];
-    for (double* a : {out.fx, out.fy, out.fz, out.tx, out.ty, out.tz}) std::fill(a + lo, a + hi, 0.0);
-    foreign_[t].clear();
-    detail::FusedIntegration fi;
-    if (fuse) {
-      fi.integrate = integrate_range;
-      fi.particles = &P;
-      fi.pairs = &pairs_;
-      fi.consts = &k;
-      fi.kin = kin;
-      if (nt > 1) {
-        fi.deferred = deferred_[t].data();
-        fi.ndeferred = deferred_[t].size();
+    const std::size_t c0 = nc * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
+    const std::size_t c1 = nc * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
+    for (std::size_t c = c0; c < c1; ++c) {
+      const std::size_t lo = cb[c], hi = cb[c + 1];
+      for (double* a : {out.fx, out.fy, out.fz, out.tx, out.ty, out.tz}) std::fill(a + lo, a + hi, 0.0);
+      // Slots of pairs apart are not written by every kernel path: zero for a pair without force.
+      std::fill(ch.slots.begin() + static_cast<std::ptrdiff_t>(detail::kSlotDoubles * ch.slot_base[c]),
+                ch.slots.begin() + static_cast<std::ptrdiff_t>(detail::kSlotDoubles * ch.slot_base[c + 1]), 0.0);
+      detail::FusedIntegration& fi = fused[c];
+      if (fuse) {
+        fi.integrate = integrate_range;
+        fi.particles = &P;
+        fi.pairs = &pairs_;
+        fi.consts = &k;
+        fi.kin = kin;
+        fi.halo = &halo;
+        fi.deferred = ch.deferred[c].data();
+        fi.ndeferred = ch.deferred[c].size();
       }
+      detail::accumulate_rows(law, measure, in, out, lo, hi, hi, sums[c], fuse ? &fi : nullptr);
     }
-    detail::accumulate_rows(law, measure, in, out, lo, hi, hi, foreign_[t], sums[t], fuse ? &fi : nullptr);
     if (nt > 1) {
 #pragma omp barrier
-      if (in.capillary != nullptr) {  // every thread sees the same flags after the barrier
-        for (int u = 0; u < nt; ++u)
-          if (sums[u].domain_error) return;
-      }
-      for (int u = 0; u < nt; ++u) {
-        for (const detail::ForeignContribution& c : foreign_[u]) {
-          if (c.j < lo || c.j >= hi) continue;
-          out.fx[c.j] += c.f[0]; out.fy[c.j] += c.f[1]; out.fz[c.j] += c.f[2];
-          out.tx[c.j] += c.f[3]; out.ty[c.j] += c.f[4]; out.tz[c.j] += c.f[5];
-        }
-      }
     }
-    if (nt == 1 && sums[0].domain_error) return;
-    if (!fi.done) {
-      integrate_range(P, pairs_, k, lo, hi, measure, kin, max_u2[t], fsum[t]);
-    } else {
-      double u2 = fi.max_u2, unused = 0.0;
-      for (std::size_t r = 0; r < fi.ndeferred; ++r) {
-        double m = 0.0;
-        integrate_range(P, pairs_, k, fi.deferred[r].first, fi.deferred[r].second, false, kin, m, unused);
-        u2 = std::max(u2, m);
+    if (in.capillary != nullptr) {  // every thread sees the same flags after the barrier
+      for (std::size_t c = 0; c < nc; ++c)
+        if (sums[c].domain_error) return;
+    }
+    for (std::size_t c = c0; c < c1; ++c) {
+      const detail::FusedIntegration& fi = fused[c];
+      if (!fi.done) {
+        add_halo(cb[c], cb[c + 1]);
+        integrate_range(P, pairs_, k, cb[c], cb[c + 1], measure, kin, max_u2[c], fsum[c]);
+      } else {
+        double u2 = fi.max_u2, unused = 0.0;
+        for (std::size_t r = 0; r < fi.ndeferred; ++r) {
+          double m = 0.0;
+          add_halo(fi.deferred[r].first, fi.deferred[r].second);
+          integrate_range(P, pairs_, k, fi.deferred[r].first, fi.deferred[r].second, false, kin, m, unused);
+          u2 = std::max(u2, m);
+        }
+        max_u2[c] = u2;
       }
-      max_u2[t] = u2;
     }
   };
   if (nt == 1) {
@@ -280,7 +341,7 @@ void Scene::step(bool measure) {
     body(omp_get_thread_num());
   }
   if (in.capillary != nullptr) {
-    for (const detail::RowSums& r : sums) {  // fixed thread order: the first pair in row order
+    for (const detail::RowSums& r : sums) {  // chunk order: the first pair in row order
       if (!r.domain_error) continue;
 #if PENDULAR_DEM_WET
       std::string why = wet::pair_domain_error(*in.capillary, P.radius[r.error_i], P.radius[r.error_j],
@@ -295,7 +356,7 @@ void Scene::step(bool measure) {
   if (measure) {
     measure_ = StepMeasure{};
     Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
-    for (const detail::RowSums& r : sums) {  // fixed thread order
+    for (const detail::RowSums& r : sums) {  // chunk order
       for (int c = 0; c < 9; ++c) m(c / 3, c % 3) += r.moment[c];
       measure_.affine_stiffness_n_m += Eigen::Vector3d(r.stiffness[0], r.stiffness[1], r.stiffness[2]);
       measure_.contacts += r.contacts;
@@ -313,9 +374,9 @@ void Scene::step(bool measure) {
     }
   }
   double u2 = 0.0, f_total = 0.0;
-  for (int t = 0; t < nt; ++t) {
-    u2 = std::max(u2, max_u2[t]);
-    f_total += fsum[t];
+  for (std::size_t c = 0; c < nc; ++c) {
+    u2 = std::max(u2, max_u2[c]);
+    f_total += fsum[c];
   }
   if (measure) measure_.net_force_sum_n = f_total;
   cell_.advance(dt_);

@@ -29,6 +29,17 @@ enum class LawKind {
 // least detail::blocked_min_pairs() pairs, else the scalar one (faster on small lists).
 enum class DryKernel { automatic, scalar, blocked };
 
+// Every sum of a step (a particle's force and torque, the stresses and energies of a measuring
+// step, the unbalanced force) is taken in an order fixed by the pair list alone: the rows are cut
+// into chunk_count(n, SceneSettings::particles_per_chunk) chunks of about equal pair count; a chunk's rows add to its own particles in
+// row order, and their contributions to particles of later chunks are added after every chunk's
+// own, in chunk order, then row order. Threads take whole chunks, so a step gives the same bits on
+// any number of threads (and on every SIMD width: Scene tests). Threads beyond the chunk count
+// add no speed to the pair phase.
+inline constexpr std::size_t kParticlesPerChunk = 8192;
+inline constexpr std::size_t kMaxChunks = 64;
+std::size_t chunk_count(std::size_t particles, std::size_t particles_per_chunk = kParticlesPerChunk);
+
 struct SceneSettings {
   LawKind law = LawKind::kPaper;
   LawParams params;
@@ -42,6 +53,9 @@ struct SceneSettings {
   // tests run each). automatic: the widest the CPU has. A set the CPU lacks is refused at
   // construction (std::invalid_argument naming it).
   Simd simd = Simd::automatic;
+  // The step's fixed decomposition (chunk_count above): a property of the scene, like its law, so
+  // results depend on it and not on `threads`. Tests lower it to cut small scenes into chunks.
+  std::size_t particles_per_chunk = kParticlesPerChunk;
   // Capillary bridges (core/wet): nullopt or mode dry = a dry scene (the dry kernel, unchanged).
   // Otherwise validated at construction (wet::validate, wet::check_radii on the radii); the
   // neighbour range_factor is raised to wet::interaction_range_factor. The table is not owned
@@ -123,8 +137,26 @@ class Scene {
   std::int64_t steps_ = 0;
   Simd simd_ = Simd::sse2;
   std::optional<wet::CapillaryParams> capillary_;  // validated, mode != dry; nullopt: dry kernel
-  // Per-thread contributions to particles owned by other threads (see step()).
-  std::vector<std::vector<detail::ForeignContribution>> foreign_;
+  // The step's fixed decomposition (see kParticlesPerChunk): chunks of whole rows, by pair count,
+  // and their halo slots (detail::HaloView), fixed by the pair list alone, never by the thread
+  // count. Recomputed at each list build.
+  struct Chunks {
+    std::vector<std::size_t> bounds;       // chunk c holds rows and particles [bounds[c], bounds[c+1])
+    std::vector<std::uint32_t> slot_of;    // parallel to the pairs: halo slot or detail::kNoSlot
+    std::vector<std::uint32_t> slot_base;  // chunk c's slots are [slot_base[c], slot_base[c+1])
+    std::vector<std::uint32_t> halo_targets;  // particles with slots, ascending
+    std::vector<std::uint32_t> halo_first, halo_list;  // per target, its slots ascending
+    std::vector<double> slots;             // detail::kSlotDoubles per slot
+    std::int64_t build = -1;               // PairList::rebuild_count they were made for
+    // Per chunk, the runs [first, second) of its particles with a slot from a chunk of another
+    // thread: the fused integration leaves them for after the barrier. For `threads` threads.
+    std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> deferred;
+    int deferred_threads = 0;
+    std::int64_t deferred_build = -1;
+  };
+  Chunks chunks_;
+  void make_chunks();
+  void make_deferred(int threads);
   // The blocked kernel's copy of positions, velocities, radii and 1/m (detail::kKinStride doubles
   // per particle from a 32-byte boundary): refilled after a rebuild or a mutable particles() call,
   // kept current by the integration otherwise.
@@ -132,11 +164,6 @@ class Scene {
   double* kin_ = nullptr;
   bool kin_valid_ = false;
   void refresh_kin();
-  // Per thread, the runs of its particles that other threads' rows read (FusedIntegration), for
-  // the list build deferred_build_ and deferred_.size() threads.
-  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> deferred_;
-  std::int64_t deferred_build_ = -1;
-  void find_deferred(const std::vector<std::size_t>& bounds);
 };
 
 }  // namespace pendular::dem

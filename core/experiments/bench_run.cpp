@@ -26,6 +26,7 @@ BenchResult run_bench(const BenchSpec& spec, Observer& observer) {
   dem::SceneSettings set;
   set.law = spec.law;
   set.threads = spec.threads;
+  set.particles_per_chunk = spec.particles_per_chunk;
   set.timestep_s = spec.timestep_s;
   set.neighbor.skin_m = spec.skin_m;
   set.neighbor.sort_particles = spec.sort_particles;

@@ -23,6 +23,8 @@ struct BenchSpec {
   double skin_m = 8.7e-6;
   double density_kg_m3 = 2650.0;
   bool sort_particles = true;
+  // The step's fixed decomposition (dem::SceneSettings::particles_per_chunk), a benchmark knob.
+  std::size_t particles_per_chunk = dem::kParticlesPerChunk;
 };
 
 struct BenchResult {

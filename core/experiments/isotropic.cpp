@@ -95,7 +95,7 @@ IsotropicResult run_isotropic(const IsotropicSpec& spec, Observer& observer) {
   cloud.seed = spec.sample.seed;
   dem::Packing pk = dem::make_loose_cloud(cloud, make_psd(spec.sample));
   IsotropicResult res;
-  dem::SceneSettings set = paper_scene_settings(spec.material, spec.compaction_friction_deg, spec.threads);
+  dem::SceneSettings set = paper_scene_settings(spec.material, spec.sample, spec.compaction_friction_deg, spec.threads);
   if (spec.fluid.enabled) {
     const auto [lo, hi] = std::minmax_element(pk.particles.radius.begin(), pk.particles.radius.end());
     res.bridge_table = build_fluid_table(spec.fluid, *lo, *hi, spec.threads);

@@ -28,6 +28,14 @@ dem::SceneSettings paper_scene_settings(const MaterialSpec& m, double friction_d
   return set;
 }
 
+dem::SceneSettings paper_scene_settings(const MaterialSpec& m, const SampleSpec& sample, double friction_deg,
+                                        int threads) {
+  dem::SceneSettings set = paper_scene_settings(m, friction_deg, threads);
+  set.particles_per_chunk = sample.particles_per_chunk;
+  set.simd = sample.simd;
+  return set;
+}
+
 namespace {
 void require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(what);

@@ -29,6 +29,12 @@ struct SampleSpec {
   // Size distribution: empty = Table 1 (D50 = 0.058 mm, Dmax/Dmin = 3, linear by mass).
   std::vector<dem::PsdPoint> psd_curve;
   double cloud_solid_fraction = 0.25;  // of the random loose cloud before compaction
+  // Engine settings of the sample's scene. The step's fixed decomposition
+  // (dem::SceneSettings::particles_per_chunk) is part of what determines a run's bits, unlike the
+  // thread count; tests lower it to cut small samples into several chunks. The SIMD lanes give the
+  // same bits whatever they are (tests run each).
+  std::size_t particles_per_chunk = dem::kParticlesPerChunk;
+  dem::Simd simd = dem::Simd::automatic;
 };
 
 // Supplies the bridge table for a spec that tables::validate accepted (a daemon passes one backed by
@@ -57,8 +63,11 @@ struct FluidSpec {
 
 dem::ParticleSizeDistribution make_psd(const SampleSpec& s);
 double median_diameter_m(const SampleSpec& s);
-// Scene settings for the paper's law with the given contact friction.
+// Scene settings for the paper's law with the given contact friction (and the sample's engine
+// settings).
 dem::SceneSettings paper_scene_settings(const MaterialSpec& m, double friction_deg, int threads);
+dem::SceneSettings paper_scene_settings(const MaterialSpec& m, const SampleSpec& sample, double friction_deg,
+                                        int threads);
 // Throws std::invalid_argument naming the field if a parameter is out of range.
 void validate(const MaterialSpec& m);
 void validate(const SampleSpec& s);

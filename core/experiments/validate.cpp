@@ -205,6 +205,13 @@ std::optional<FieldError> check(const SampleSpec& s) {
                       2000000))
     return e;
   if (auto e = in("sample.cloud_solid_fraction", s.cloud_solid_fraction, 0.01, 0.4, "", true, true)) return e;
+  if (auto e = in_int("sample.particles_per_chunk",
+                      static_cast<long long>(std::min<std::size_t>(s.particles_per_chunk, 1ULL << 62)), 1, 100000000))
+    return e;
+  if (!dem::cpu_supports(s.simd))
+    return make("sample.simd", "lanes this CPU has (automatic, sse2" + std::string(dem::cpu_supports(dem::Simd::avx2) ? ", avx2" : "") +
+                                   ")",
+                dem::to_string(s.simd));
   const auto& c = s.psd_curve;
   if (c.empty()) return std::nullopt;  // Table 1
   if (c.size() < 2 || c.size() > kMaxPsdPoints)
@@ -381,7 +388,7 @@ DryRun construct(const IsotropicSpec& s, const FluidSpec* wet, const std::vector
     throw std::invalid_argument("fluid.enabled: this build has no core/wet (PENDULAR_CORE_PARTS)");
 #endif
   }
-  const dem::SceneSettings set = paper_scene_settings(s.material, s.compaction_friction_deg, s.threads);
+  const dem::SceneSettings set = paper_scene_settings(s.material, s.sample, s.compaction_friction_deg, s.threads);
   const dem::Scene scene(std::move(pk.particles), pk.cell, set);  // dry: the table is not built here
   out.timestep_s = scene.timestep_s();
   out.pairs = scene.pair_list().pairs.size();

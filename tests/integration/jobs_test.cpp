@@ -543,3 +543,44 @@ TEST(Jobs, WetCampaignMergesWithItsDryReferenceAndPlotsCapillaryAndFailureFigure
 }
 
 }  // namespace
+
+namespace {
+
+// Same spec, same result through the daemon: a dry and a wet triaxial, cut into 3 chunks
+// (scene.particles_per_chunk), on 1 and on 2 threads, give the same series and summary bytes
+// (timings aside).
+TEST(Jobs, SameSpecSameResultOnOneAndTwoThreads) {
+  Daemon d;
+  for (bool wet : {false, true}) {
+    std::string first;
+    for (int threads : {1, 2}) {
+      v1::ExperimentSpec s = small_triaxial(300, 0.004, 4);
+      s.mutable_scene()->set_particles_per_chunk(100);
+      s.mutable_preparation()->set_compaction_friction_deg(2);
+      s.set_threads(threads);
+      if (wet) {
+        s.mutable_fluid()->set_menisci("contacts_then_stretched");
+        s.mutable_fluid()->set_suction_pa(20e3);
+        s.mutable_fluid()->set_theta_deg(20);
+      }
+      const std::string id = submit(d, s);
+      ASSERT_EQ(watch(d, id), "succeeded") << job(d, id).error();
+      v1::GetResultsResponse r = results(d, id);
+      ASSERT_GT(r.series_size(), 4);
+      if (wet) {
+        ASSERT_GT(r.summary().saturation(), 0.0);
+      }
+      r.mutable_summary()->clear_wall_s();
+      r.mutable_summary()->clear_particle_steps_per_s();
+      std::string bytes;
+      ASSERT_TRUE(r.SerializeToString(&bytes));
+      if (threads == 1) {
+        first = bytes;
+      } else {
+        EXPECT_EQ(bytes, first) << (wet ? "wet" : "dry") << " triaxial on 2 threads differs from 1 thread";
+      }
+    }
+  }
+}
+
+}  // namespace

@@ -8,11 +8,13 @@ add_executable(dem_tests
 target_link_libraries(dem_tests PRIVATE pendular_dem GTest::gtest_main)
 target_compile_options(dem_tests PRIVATE ${PENDULAR_WARNINGS})
 target_compile_definitions(dem_tests PRIVATE PENDULAR_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
-gtest_discover_tests(dem_tests)
+# Passive OpenMP waits: ctest runs tests side by side on few cores, where spinning threads of a
+# two-thread scene would starve each other (results do not depend on it, only time).
+gtest_discover_tests(dem_tests PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 # The wet kernel's lookup caches (needs core/wet's law and core/tables).
 if(TARGET pendular_wet_law)
   add_executable(dem_wet_tests wet_kernel_test.cpp)
   target_link_libraries(dem_wet_tests PRIVATE pendular_dem pendular_wet_law GTest::gtest_main)
   target_compile_options(dem_wet_tests PRIVATE ${PENDULAR_WARNINGS})
-  gtest_discover_tests(dem_wet_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(dem_wet_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 endif()

@@ -160,6 +160,58 @@ TEST(Scene, LanesTheCpuLacksAreRefused) {
   }
 }
 
+// The step's sums run in an order fixed by the pair list's chunks, never by the thread count:
+// 1, 2, 3 and 5 threads (5 > the 4 chunks) follow the same trajectory bit for bit, and measure the
+// same stresses, energies and unbalanced forces, with blocked (fused) and scalar dry steps,
+// rebuilds and a sheared cell.
+void expect_same_bits_on_any_thread_count(LawKind law, DryKernel kernel) {
+  const auto make = [&](int threads) {
+    Scene s = compressed_cloud(threads);
+    s.settings().law = law;
+    s.settings().dry_kernel = kernel;
+    s.settings().particles_per_chunk = 64;  // 300 particles: 4 chunks
+    Eigen::Matrix3d l = -500.0 * Eigen::Matrix3d::Identity();
+    l(0, 1) = 300.0;
+    s.cell().set_velocity_gradient(l);
+    return s;
+  };
+  Scene one = make(1);
+  std::vector<Scene> many;
+  for (int t : {2, 3, 5}) many.push_back(make(t));
+  for (int k = 0; k < 2400; ++k) {
+    const bool measure = k % 50 == 49;
+    one.step(measure);
+    for (Scene& s : many) s.step(measure);
+    if (!measure) continue;
+    for (const Scene& s : many) {
+      const StepMeasure &a = one.last_measure(), &b = s.last_measure();
+      ASSERT_EQ(a.contacts, b.contacts) << "step " << k << ", " << s.settings().threads << " threads";
+      ASSERT_EQ(a.elastic_energy_j, b.elastic_energy_j) << "step " << k;
+      ASSERT_EQ(a.net_force_sum_n, b.net_force_sum_n) << "step " << k;
+      ASSERT_EQ(a.contact_force_sum_n, b.contact_force_sum_n) << "step " << k;
+      ASSERT_EQ(stress_pa(one, ForceType::kContact), stress_pa(s, ForceType::kContact)) << "step " << k;
+    }
+  }
+  ASSERT_GT(one.last_measure().contacts, 0);
+  EXPECT_GT(one.pair_list().rebuild_count, 2);
+  for (const Scene& s : many) {
+    EXPECT_EQ(one.particles().x, s.particles().x) << s.settings().threads << " threads";
+    EXPECT_EQ(one.particles().vy, s.particles().vy) << s.settings().threads << " threads";
+    EXPECT_EQ(one.particles().wz, s.particles().wz) << s.settings().threads << " threads";
+    EXPECT_EQ(one.particles().fx, s.particles().fx) << s.settings().threads << " threads";
+  }
+}
+
+TEST(Scene, SameBitsOnAnyThreadCountBlockedKernel) {
+  expect_same_bits_on_any_thread_count(LawKind::kPaper, DryKernel::blocked);
+  expect_same_bits_on_any_thread_count(LawKind::kPeer, DryKernel::blocked);
+}
+TEST(Scene, SameBitsOnAnyThreadCountScalarKernel) {
+  expect_same_bits_on_any_thread_count(LawKind::kPaper, DryKernel::scalar);
+}
+
+// With the default decomposition a small scene is one chunk: its second thread has no rows, and
+// the bits are those of one thread.
 TEST(Scene, OneAndTwoThreadsAgreeOnForces) {
   Scene a = compressed_cloud(1), b = compressed_cloud(2);
   for (int k = 0; k < 1500; ++k) {
@@ -169,9 +221,8 @@ TEST(Scene, OneAndTwoThreadsAgreeOnForces) {
   a.step(true);
   b.step(true);
   EXPECT_EQ(a.last_measure().contacts, b.last_measure().contacts);
-  const double s1 = mean_stress_pa(total_stress_pa(a)), s2 = mean_stress_pa(total_stress_pa(b));
-  ASSERT_GT(s1, 0.0);
-  EXPECT_NEAR(s1, s2, 1e-6 * s1);
+  EXPECT_EQ(stress_pa(a, ForceType::kContact), stress_pa(b, ForceType::kContact));
+  EXPECT_EQ(a.particles().x, b.particles().x);
 }
 
 // Pair forces are equal and opposite: the net force over all particles vanishes.

@@ -114,6 +114,43 @@ TEST_P(WetLanes, BlockedKernelMatchesScalarOtherModes) {
   expect_blocked_matches_scalar(wet::MeniscusMode::all_admissible, 1, GetParam());
 }
 
+// Wet steps sum in chunk order too: 1, 2 and 3 threads give the same bits, menisci and capillary
+// stresses included (4 chunks of a 300-particle cloud).
+void expect_same_wet_bits_on_any_thread_count(wet::MeniscusMode mode) {
+  const auto make = [&](int threads) {
+    Scene s = cloud(mode, threads);
+    s.settings().particles_per_chunk = 64;
+    return s;
+  };
+  Scene one = make(1), two = make(2), three = make(3);
+  for (int k = 0; k < 1200; ++k) {
+    const bool measure = k % 100 == 99;
+    one.step(measure);
+    two.step(measure);
+    three.step(measure);
+    if (!measure) continue;
+    for (const Scene* s : {&two, &three}) {
+      ASSERT_EQ(one.last_measure().menisci, s->last_measure().menisci) << "step " << k;
+      ASSERT_EQ(one.last_measure().stress.moment_nm[1], s->last_measure().stress.moment_nm[1])
+          << "step " << k;
+      ASSERT_EQ(one.last_measure().stress.moment_nm[0], s->last_measure().stress.moment_nm[0])
+          << "step " << k;
+    }
+  }
+  EXPECT_GT(one.last_measure().menisci, 0);
+  for (const Scene* s : {&two, &three}) {
+    EXPECT_EQ(one.particles().x, s->particles().x) << s->settings().threads << " threads";
+    EXPECT_EQ(one.particles().wy, s->particles().wy) << s->settings().threads << " threads";
+  }
+}
+
+TEST(WetKernel, SameBitsOnAnyThreadCountDefaultMode) {
+  expect_same_wet_bits_on_any_thread_count(wet::MeniscusMode::contacts_then_stretched);
+}
+TEST(WetKernel, SameBitsOnAnyThreadCountAllAdmissible) {
+  expect_same_wet_bits_on_any_thread_count(wet::MeniscusMode::all_admissible);
+}
+
 INSTANTIATE_TEST_SUITE_P(Lanes, WetLanes, ::testing::Values(Simd::sse2, Simd::avx2, Simd::avx512),
                          [](const ::testing::TestParamInfo<Simd>& i) { return std::string(to_string(i.param)); });
 
