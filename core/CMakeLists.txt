@@ -3,4 +3,8 @@ foreach(part IN LISTS PENDULAR_CORE_PARTS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
+  # Files for other tools (VTK records): part of the engine, built whenever core/dem is.
+  if(part STREQUAL "dem")
+    add_subdirectory(io)
+  endif()
 endforeach()

@@ -7,7 +7,9 @@
 //     one JSON object per suction on stdout (--table: an aligned table with units), swcc.csv in DIR
 //   pendular-run bench --packing FILE --steps K [--threads T] [--law peer|paper]
 // Bad input: exit code 2 and one line on stderr naming the field and its allowed range.
+#include <algorithm>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -24,6 +26,7 @@
 #include "experiments/triaxial.h"
 #include "experiments/units.h"
 #include "experiments/validate.h"
+#include "experiments/vtk_recorder.h"
 
 namespace ex = pendular::experiments;
 
@@ -86,6 +89,19 @@ pendular::wet::MeniscusMode meniscus_mode(const std::string& name) {
   throw std::invalid_argument("--menisci: unknown mode " + name);
 }
 
+// --vtk DIR [--vtk-every X]: VTK records of the run (core/experiments/vtk_recorder.h). X is an
+// axial strain for triaxial (its loading records), a step count for isotropic and swcc (the
+// servo's checks; without it only the states at rest).
+struct VtkFlags {
+  std::string dir;
+  std::string every;
+};
+
+void add_vtk(CLI::App* c, VtkFlags& v, const char* every_help) {
+  c->add_option("--vtk", v.dir, "write VTK records for ParaView into DIR (particles, contacts, menisci, cell, .pvd)");
+  c->add_option("--vtk-every", v.every, every_help)->needs("--vtk");
+}
+
 // Core's validator (experiments/validate.h) is the one that decides; its fields are named here by
 // the flags that set them. Bad input: one line, exit code 2.
 struct BadInput : std::invalid_argument {
@@ -123,6 +139,38 @@ void check_or_exit2(const Spec& spec, const char* pressure_flag) {
   if (auto e = ex::check(spec)) throw BadInput(ex::renamed(*e, flag_of(e->field, pressure_flag)).message);
 }
 
+// The recorder for --vtk (nullptr without it); `strain`: --vtk-every is an axial strain, else steps.
+std::unique_ptr<ex::VtkRecorder> vtk_recorder(const VtkFlags& v, bool strain, ex::Observer& inner) {
+  if (v.dir.empty()) return nullptr;
+  ex::VtkOutput out;
+  out.dir = v.dir;
+  if (!v.every.empty()) {
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(v.every, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != v.every.size() || (!strain && x != std::floor(x)))
+      throw BadInput("--vtk-every must be " + std::string(strain ? "an axial strain, e.g. 0.01" : "a step count, e.g. 5000") +
+                     ", got '" + v.every + "'");
+    if (strain) {
+      out.every_strain = x;
+    } else {
+      out.every_steps = static_cast<std::int64_t>(std::clamp(x, -1.0, 2e9));
+    }
+  }
+  if (auto e = ex::check(out)) throw BadInput(ex::renamed(*e, e->field == "outputs.vtk_dir" ? "--vtk" : "--vtk-every").message);
+  return std::make_unique<ex::VtkRecorder>(inner, out);
+}
+
+// ", \"vtk_dir\": ..., \"vtk_records\": N" for a run with --vtk.
+std::string vtk_fields(const ex::VtkRecorder* v) {
+  if (!v) return "";
+  return ", \"vtk_dir\": \"" + v->dir() + "\", \"vtk_records\": " + std::to_string(v->records().size());
+}
+
 ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
   ex::IsotropicSpec s;
   s.sample.particles = o.particles;
@@ -156,24 +204,26 @@ std::string wet_fields(const ex::WetSummary& w) {
   return buf;
 }
 
-int run_isotropic_cmd(const Common& o, const std::string& pressure, const std::string& save) {
+int run_isotropic_cmd(const Common& o, const std::string& pressure, const std::string& save, const VtkFlags& vf) {
   const double p = ex::parse_pressure_pa(pressure, "--pressure", 100.0, 10e6);
   const ex::IsotropicSpec spec = isotropic_spec(o, p);
   check_or_exit2(spec, "--pressure");
-  StderrProgress obs;
+  StderrProgress progress;
+  const auto vtk = vtk_recorder(vf, false, progress);
+  ex::Observer& obs = vtk ? static_cast<ex::Observer&>(*vtk) : progress;
   ex::IsotropicResult r = ex::run_isotropic(spec, obs);
   if (!save.empty()) pendular::dem::save_packing(save, r.scene->cell(), r.scene->particles());
   std::printf(
       "{\"particles\": %zu, \"porosity\": %.5f, \"p_pa\": %.2f, \"coordination\": %.4f, \"unbalanced\": %.5f, "
-      "\"converged\": %s, \"timestep_s\": %.4e, \"critical_timestep_s\": %.4e, \"steps\": %lld, \"wall_s\": %.3f%s}\n",
+      "\"converged\": %s, \"timestep_s\": %.4e, \"critical_timestep_s\": %.4e, \"steps\": %lld, \"wall_s\": %.3f%s%s}\n",
       o.particles, r.porosity, r.p_pa, r.coordination, r.unbalanced, r.converged ? "true" : "false", r.timestep_s,
       r.critical_timestep_s,
-      static_cast<long long>(r.steps), r.wall_s, wet_fields(r.wet).c_str());
+      static_cast<long long>(r.steps), r.wall_s, wet_fields(r.wet).c_str(), vtk_fields(vtk.get()).c_str());
   return r.converged ? 0 : 1;
 }
 
 int run_triaxial_cmd(const Common& o, const std::string& confining, double max_strain, double inertial,
-                     const std::string& wetting, const std::string& out_dir) {
+                     const std::string& wetting, const std::string& out_dir, const VtkFlags& vf) {
   ex::TriaxialSpec spec;
   spec.confining_pa = ex::parse_pressure_pa(confining, "--confining", 100.0, 10e6);
   spec.preparation = isotropic_spec(o, spec.confining_pa);
@@ -187,7 +237,9 @@ int run_triaxial_cmd(const Common& o, const std::string& confining, double max_s
   spec.threads = o.threads;
   check_or_exit2(spec, "--confining");
   if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
-  StderrProgress obs;
+  StderrProgress progress;
+  const auto vtk = vtk_recorder(vf, true, progress);
+  ex::Observer& obs = vtk ? static_cast<ex::Observer&>(*vtk) : progress;
   const ex::TriaxialResult r = ex::run_triaxial(spec, obs);
   std::string csv;
   if (!out_dir.empty()) {
@@ -202,14 +254,14 @@ int run_triaxial_cmd(const Common& o, const std::string& confining, double max_s
       "\"inertial_number\": %.3g, \"timestep_s\": %.4e, \"critical_timestep_s\": %.4e, \"preparation_steps\": %lld, \"loading_steps\": %lld, "
       "\"steps\": %lld, \"wall_s\": %.3f, \"particle_steps_per_s\": %.4g, \"contacts_per_particle\": %.4f, "
       "\"eta_cont_peak\": %.5f, \"p_cont_at_peak_pa\": %.2f, \"q_cont_at_peak_pa\": %.2f, "
-      "\"preparation_converged\": %s, \"completed\": %s, \"csv\": \"%s\"%s}\n",
+      "\"preparation_converged\": %s, \"completed\": %s, \"csv\": \"%s\"%s%s}\n",
       o.particles, r.porosity_initial, s.peak_q_pa, s.peak_p_pa, s.phi_peak_deg, s.strain_at_peak, s.residual_q_pa,
       s.residual_p_pa, s.phi_residual_deg, s.max_lateral_error, r.axial_strain_rate_per_s, r.inertial_number,
       r.timestep_s, r.preparation.critical_timestep_s, static_cast<long long>(r.preparation.steps + r.stabilisation_steps),
       static_cast<long long>(r.loading_steps), static_cast<long long>(r.steps), r.wall_s, r.particle_steps_per_s,
       r.contacts_per_particle, s.eta_cont_peak, s.p_cont_at_peak_pa, s.q_cont_at_peak_pa,
       r.preparation.converged ? "true" : "false", r.completed ? "true" : "false", csv.c_str(),
-      wet_fields(r.wet_initial).c_str());
+      wet_fields(r.wet_initial).c_str(), vtk_fields(vtk.get()).c_str());
   return r.completed ? 0 : 1;
 }
 
@@ -239,7 +291,7 @@ std::string jnum(const char* fmt, double v) {
 }
 
 int run_swcc_cmd(const Common& o, const std::string& pressure, const std::string& suctions, const std::string& out_dir,
-                 bool table) {
+                 bool table, const VtkFlags& vf) {
   ex::SwccSpec spec;
   spec.pressure_pa = ex::parse_pressure_pa(pressure, "--pressure", 100.0, 10e6);
   spec.suctions_pa = parse_suctions(suctions);
@@ -251,7 +303,9 @@ int run_swcc_cmd(const Common& o, const std::string& pressure, const std::string
   spec.fluid.menisci = meniscus_mode(o.menisci);
   check_or_exit2(spec, "--pressure");
   if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
-  StderrProgress obs;
+  StderrProgress progress;
+  const auto vtk = vtk_recorder(vf, false, progress);
+  ex::Observer& obs = vtk ? static_cast<ex::Observer&>(*vtk) : progress;
   const ex::SwccResult r = ex::run_swcc(spec, obs);
   if (table) {
     std::printf("%10s %10s %8s %9s %7s %9s %11s %11s %11s %13s %13s %10s %8s %s\n", "u_c[kPa]", "S_r[%]", "menisci",
@@ -284,9 +338,10 @@ int run_swcc_cmd(const Common& o, const std::string& pressure, const std::string
     ex::write_swcc_csv(csv, r.records);
   }
   std::fprintf(stderr,
-               "swcc: %zu of %zu suctions, preparation porosity %.4f, %lld steps, %.1f s%s%s%s\n", r.records.size(),
+               "swcc: %zu of %zu suctions, preparation porosity %.4f, %lld steps, %.1f s%s%s%s%s%s\n", r.records.size(),
                spec.suctions_pa.size(), r.preparation.porosity, static_cast<long long>(r.steps), r.wall_s,
-               r.converged ? "" : ", NOT all converged", csv.empty() ? "" : ", csv ", csv.c_str());
+               r.converged ? "" : ", NOT all converged", csv.empty() ? "" : ", csv ", csv.c_str(),
+               vtk ? ", vtk " : "", vtk ? (vtk->dir() + " (" + std::to_string(vtk->records().size()) + " records)").c_str() : "");
   return r.converged ? 0 : 1;
 }
 
@@ -331,6 +386,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"during_compaction", "before_loading"}))
       ->capture_default_str();
   tri->add_option("--out", out_dir, "directory for triaxial.csv");
+  VtkFlags tri_vtk;
+  add_vtk(tri, tri_vtk, "axial strain between VTK loading records (default 0.01); the prepared sample is recorded too");
 
   Common iso_o;
   std::string pressure = "10kPa", save;
@@ -338,6 +395,8 @@ int main(int argc, char** argv) {
   add_common(iso, iso_o);
   iso->add_option("--pressure", pressure, "target mean stress with unit, e.g. 10kPa (100 Pa to 10 MPa)");
   iso->add_option("--save", save, "write the packing (# cell Lx Ly Lz, then x y z r)");
+  VtkFlags iso_vtk;
+  add_vtk(iso, iso_vtk, "steps between VTK records during compaction (default: only the compacted sample)");
 
   Common swcc_o;
   swcc_o.menisci.clear();
@@ -363,6 +422,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"contacts_only", "contacts_then_stretched", "all_admissible"}));
   swcc->add_option("--out", swcc_out, "directory for swcc.csv");
   swcc->add_flag("--table", swcc_table, "print an aligned table with units instead of one JSON object per suction");
+  VtkFlags swcc_vtk;
+  add_vtk(swcc, swcc_vtk, "steps between VTK records while the servo works (default: the prepared sample and each suction)");
 
   ex::BenchSpec bs;
   std::string law = "peer";
@@ -389,9 +450,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (*tri) return run_triaxial_cmd(tri_o, confining, max_strain, inertial, wetting, out_dir);
-    if (*iso) return run_isotropic_cmd(iso_o, pressure, save);
-    if (*swcc) return run_swcc_cmd(swcc_o, swcc_pressure, suctions, swcc_out, swcc_table);
+    if (*tri) return run_triaxial_cmd(tri_o, confining, max_strain, inertial, wetting, out_dir, tri_vtk);
+    if (*iso) return run_isotropic_cmd(iso_o, pressure, save, iso_vtk);
+    if (*swcc) return run_swcc_cmd(swcc_o, swcc_pressure, suctions, swcc_out, swcc_table, swcc_vtk);
     bs.sort_particles = !no_sort;
     return run_bench_cmd(bs, law);
   } catch (const BadInput& e) {

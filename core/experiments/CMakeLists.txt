@@ -9,9 +9,10 @@ add_library(pendular_experiments STATIC
   csv.cpp
   units.cpp
   validate.cpp
+  vtk_recorder.cpp
 )
 target_include_directories(pendular_experiments PUBLIC ${CMAKE_SOURCE_DIR}/core)
-target_link_libraries(pendular_experiments PUBLIC pendular_dem)
+target_link_libraries(pendular_experiments PUBLIC pendular_dem pendular_io)
 target_compile_options(pendular_experiments PRIVATE ${PENDULAR_WARNINGS} $<$<CONFIG:Release>:-O3>)
 # Wet protocols (FluidSpec.enabled) need the bridge tables and the capillary law.
 if("wet" IN_LIST PENDULAR_CORE_PARTS)

@@ -53,6 +53,7 @@ HoldResult hold_isotropic(dem::Scene& scene, double pressure_pa, double max_rate
     pr.fraction = std::min(1.0, std::max(0.0, p / pressure_pa));
     pr.eta_s = -1.0;  // convergence time of a servo is not predictable from progress so far
     observer.on_progress(pr);
+    observer.on_record(scene, {phase, pr.strain, false, ok});
     if (ok) {
       r.converged = true;
       break;
@@ -103,6 +104,7 @@ IsotropicResult run_isotropic(const IsotropicSpec& spec, Observer& observer) {
   }
   res.scene = std::make_unique<dem::Scene>(std::move(pk.particles), pk.cell, set);
   dem::Scene& scene = *res.scene;
+  const double v0 = scene.cell().volume_m3();
   const HoldResult h = hold_isotropic(scene, spec.pressure_pa, compaction_max_rate_per_s(spec), spec.stress_tolerance,
                                       spec.unbalanced_threshold, spec.max_steps, spec.check_interval,
                                       "compaction", observer);
@@ -119,6 +121,7 @@ IsotropicResult run_isotropic(const IsotropicSpec& spec, Observer& observer) {
   res.timestep_s = scene.timestep_s();
   res.critical_timestep_s = scene.critical_timestep_s();
   res.wet = wet_summary(scene);
+  observer.on_record(scene, {"prepared", 1.0 - scene.cell().volume_m3() / v0, true, true});
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

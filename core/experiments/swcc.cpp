@@ -37,6 +37,11 @@ class PathObserver final : public Observer {
     inner_.on_progress(out);
   }
   bool cancel_requested() override { return inner_.cancel_requested(); }
+  void on_record(const dem::Scene& scene, const RecordPoint& r) override {
+    RecordPoint out = r;
+    if (index_ > 0 && !r.at_rest) out.phase = phase_;
+    inner_.on_record(scene, out);
+  }
 
  private:
   Observer& inner_;
@@ -118,6 +123,8 @@ SwccResult run_swcc(const SwccSpec& spec, Observer& observer) {
     r.converged = h.converged;
     all_converged = all_converged && h.converged;
     res.records.push_back(r);
+    const std::string phase = "suction " + std::to_string(i + 1) + "/" + std::to_string(n);
+    observer.on_record(scene, {phase, 0.0, true, i + 1 == n});
   }
   res.completed = !res.cancelled && res.records.size() == n;
   res.converged = res.completed && all_converged;

@@ -148,6 +148,7 @@ TriaxialResult load_triaxial(dem::Scene& scene, const TriaxialSpec& spec, Observ
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       pr.eta_s = pr.fraction > 0 ? wall * (1.0 - pr.fraction) / pr.fraction : -1.0;
       observer.on_progress(pr);
+      observer.on_record(scene, {"loading", ea, false, done});
       if (observer.cancel_requested()) {
         res.cancelled = true;
         break;

@@ -344,6 +344,12 @@ std::optional<FieldError> check(const SwccSpec& s) {
   return check_cell(prep.sample, 0);
 }
 
+std::optional<FieldError> check(const VtkOutput& v) {
+  if (v.dir.empty()) return make("outputs.vtk_dir", "a directory", "''");
+  if (auto e = in("outputs.vtk_every_strain", v.every_strain, 0, 0.5, "", true)) return e;
+  return in_int("outputs.vtk_every_steps", v.every_steps, 0, 1000000000);
+}
+
 std::optional<FieldError> check_meniscus_mode_name(std::string_view name) {
   if (wet::parse_meniscus_mode(name)) return std::nullopt;
   return make("fluid.menisci", "{dry, contacts_only, contacts_then_stretched, all_admissible}",

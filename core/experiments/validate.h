@@ -14,6 +14,7 @@
 //   triaxial.{confining_pa, max_axial_strain, inertial_number, record_strain_interval,
 //             residual_window, wetting}
 //   swcc.{suctions_pa, suctions_pa[i], pressure_pa}
+//   outputs.{vtk_dir, vtk_every_strain, vtk_every_steps}
 //   threads
 // An adapter renames them for its users (renamed(): the service's JSON paths, pendular-run's flags).
 #pragma once
@@ -27,6 +28,7 @@
 #include "experiments/material.h"
 #include "experiments/swcc.h"
 #include "experiments/triaxial.h"
+#include "experiments/vtk_recorder.h"
 
 namespace pendular::experiments {
 
@@ -54,6 +56,8 @@ std::optional<FieldError> check(const FluidSpec& f);
 std::optional<FieldError> check(const IsotropicSpec& s);
 std::optional<FieldError> check(const TriaxialSpec& s);
 std::optional<FieldError> check(const SwccSpec& s);
+// VTK output settings (experiments/vtk_recorder.h).
+std::optional<FieldError> check(const VtkOutput& v);
 
 // Text inputs of an adapter: a meniscus mode name ("fluid.menisci") and a wetting name
 // ("triaxial.wetting"); the range lists the accepted names.
