@@ -12,6 +12,7 @@ packages=(
   libgtest-dev
   gnuplot-nox
   python3 python3-grpcio python3-protobuf
+  python3-vtk9
 )
 if [[ "${1:-}" == "--peers" ]]; then
   packages+=(lammps liggghts openmpi-bin)
