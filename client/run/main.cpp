@@ -62,11 +62,28 @@ struct Common {
   std::string menisci = "contacts_then_stretched";
   double table_accuracy = 1e-4;
   double timestep_safety = 0.5;
+  // A given packing (xyzr or LAMMPS data) instead of the loose cloud.
+  std::string packing;
+  bool as_prepared = false;
 };
 
+// --packing FILE [--as-prepared], exclusive with the cloud's --particles and --seed.
+void add_packing(CLI::App* c, Common& o, CLI::Option* particles, CLI::Option* seed) {
+  CLI::Option* p = c->add_option("--packing", o.packing,
+                                 "start from this packing instead of a loose cloud: xyzr ('# cell Lx Ly Lz', then x y z r "
+                                 "in m, as --save writes) or a LAMMPS data file (atom_style sphere)")
+                       ->check(CLI::ExistingFile);
+  p->excludes(particles);
+  p->excludes(seed);
+  c->add_flag("--as-prepared", o.as_prepared,
+              "with --packing: no compaction; the packing must already be at the protocol's stress")
+      ->needs(p);
+}
+
 void add_common(CLI::App* c, Common& o) {
-  c->add_option("--particles", o.particles, "number of spheres");
-  c->add_option("--seed", o.seed, "RNG seed of the loose cloud (same seed, same sample)");
+  CLI::Option* particles = c->add_option("--particles", o.particles, "number of spheres");
+  CLI::Option* seed = c->add_option("--seed", o.seed, "RNG seed of the loose cloud (same seed, same sample)");
+  add_packing(c, o, particles, seed);
   c->add_option("--threads", o.threads, "OpenMP threads");
   c->add_option("--compaction-friction", o.compaction_friction_deg, "contact friction angle during compaction, deg");
   c->add_option("--friction", o.friction_deg, "contact friction angle during loading, deg");
@@ -111,6 +128,9 @@ struct BadInput : std::invalid_argument {
 std::string flag_of(const std::string& field, const char* pressure_flag) {
   static const std::pair<const char*, const char*> names[] = {
       {"sample.particles", "--particles"},
+      {"sample.packing", "--packing"},
+      {"sample.as_prepared", "--as-prepared"},
+      {"material.density_kg_m3", "the material density (pendular-run: 2650 kg/m^3)"},
       {"sample.psd_curve", "the size distribution (Table 1)"},
       {"material.friction_deg", "--friction"},
       {"material.timestep_safety", "--timestep-safety"},
@@ -175,6 +195,15 @@ ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
   ex::IsotropicSpec s;
   s.sample.particles = o.particles;
   s.sample.seed = o.seed;
+  if (!o.packing.empty()) {
+    try {
+      s.sample.packing = std::make_shared<const pendular::dem::Packing>(pendular::dem::load_packing(o.packing));
+    } catch (const std::runtime_error& e) {
+      throw BadInput(std::string("--packing: ") + e.what());
+    }
+    s.sample.particles = s.sample.packing->particles.size();
+    s.sample.as_prepared = o.as_prepared;
+  }
   s.material.friction_deg = o.friction_deg;
   s.material.timestep_safety = o.timestep_safety;
   s.compaction_friction_deg = o.compaction_friction_deg;
@@ -216,7 +245,7 @@ int run_isotropic_cmd(const Common& o, const std::string& pressure, const std::s
   std::printf(
       "{\"particles\": %zu, \"porosity\": %.5f, \"p_pa\": %.2f, \"coordination\": %.4f, \"unbalanced\": %.5f, "
       "\"converged\": %s, \"timestep_s\": %.4e, \"critical_timestep_s\": %.4e, \"steps\": %lld, \"wall_s\": %.3f%s%s}\n",
-      o.particles, r.porosity, r.p_pa, r.coordination, r.unbalanced, r.converged ? "true" : "false", r.timestep_s,
+      spec.sample.particles, r.porosity, r.p_pa, r.coordination, r.unbalanced, r.converged ? "true" : "false", r.timestep_s,
       r.critical_timestep_s,
       static_cast<long long>(r.steps), r.wall_s, wet_fields(r.wet).c_str(), vtk_fields(vtk.get()).c_str());
   return r.converged ? 0 : 1;
@@ -255,7 +284,7 @@ int run_triaxial_cmd(const Common& o, const std::string& confining, double max_s
       "\"steps\": %lld, \"wall_s\": %.3f, \"particle_steps_per_s\": %.4g, \"contacts_per_particle\": %.4f, "
       "\"eta_cont_peak\": %.5f, \"p_cont_at_peak_pa\": %.2f, \"q_cont_at_peak_pa\": %.2f, "
       "\"preparation_converged\": %s, \"completed\": %s, \"csv\": \"%s\"%s%s}\n",
-      o.particles, r.porosity_initial, s.peak_q_pa, s.peak_p_pa, s.phi_peak_deg, s.strain_at_peak, s.residual_q_pa,
+      spec.preparation.sample.particles, r.porosity_initial, s.peak_q_pa, s.peak_p_pa, s.phi_peak_deg, s.strain_at_peak, s.residual_q_pa,
       s.residual_p_pa, s.phi_residual_deg, s.max_lateral_error, r.axial_strain_rate_per_s, r.inertial_number,
       r.timestep_s, r.preparation.critical_timestep_s, static_cast<long long>(r.preparation.steps + r.stabilisation_steps),
       static_cast<long long>(r.loading_steps), static_cast<long long>(r.steps), r.wall_s, r.particle_steps_per_s,
@@ -404,8 +433,9 @@ int main(int argc, char** argv) {
   bool swcc_table = false;
   CLI::App* swcc = app.add_subcommand(
       "swcc", "soil-water characteristic curve: dry compaction to p, then one equilibrium per suction at constant p");
-  swcc->add_option("--particles", swcc_o.particles, "number of spheres");
-  swcc->add_option("--seed", swcc_o.seed, "RNG seed of the loose cloud (same seed, same sample)");
+  CLI::Option* swcc_particles = swcc->add_option("--particles", swcc_o.particles, "number of spheres");
+  CLI::Option* swcc_seed = swcc->add_option("--seed", swcc_o.seed, "RNG seed of the loose cloud (same seed, same sample)");
+  add_packing(swcc, swcc_o, swcc_particles, swcc_seed);
   swcc->add_option("--threads", swcc_o.threads, "OpenMP threads");
   swcc->add_option("--compaction-friction", swcc_o.compaction_friction_deg,
                    "contact friction angle during compaction, deg");

@@ -27,7 +27,7 @@ Packing make_loose_cloud(const CloudSpec& spec, const ParticleSizeDistribution& 
   const int nb = std::max(1, static_cast<int>(len / (2.0 * rmax)));
   const double bw = len / nb;
   std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(nb) * nb * nb);
-  Packing out{PeriodicCell::box(len, len, len), {}};
+  Packing out{PeriodicCell::box(len, len, len), {}, {}, false, std::nullopt};
   Particles& p = out.particles;
   const auto wrapd = [len](double a) { return a - len * std::round(a / len); };
   for (double di : d) {

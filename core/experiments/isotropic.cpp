@@ -89,12 +89,7 @@ WetSummary wet_summary([[maybe_unused]] const dem::Scene& scene) {
 IsotropicResult run_isotropic(const IsotropicSpec& spec, Observer& observer) {
   validate(spec);
   const auto t0 = std::chrono::steady_clock::now();
-  dem::CloudSpec cloud;
-  cloud.particles = spec.sample.particles;
-  cloud.solid_fraction = spec.sample.cloud_solid_fraction;
-  cloud.density_kg_m3 = spec.material.density_kg_m3;
-  cloud.seed = spec.sample.seed;
-  dem::Packing pk = dem::make_loose_cloud(cloud, make_psd(spec.sample));
+  dem::Packing pk = starting_packing(spec.sample, spec.material);
   IsotropicResult res;
   dem::SceneSettings set = paper_scene_settings(spec.material, spec.compaction_friction_deg, spec.threads);
   if (spec.fluid.enabled) {
@@ -105,9 +100,12 @@ IsotropicResult run_isotropic(const IsotropicSpec& spec, Observer& observer) {
   res.scene = std::make_unique<dem::Scene>(std::move(pk.particles), pk.cell, set);
   dem::Scene& scene = *res.scene;
   const double v0 = scene.cell().volume_m3();
-  const HoldResult h = hold_isotropic(scene, spec.pressure_pa, compaction_max_rate_per_s(spec), spec.stress_tolerance,
-                                      spec.unbalanced_threshold, spec.max_steps, spec.check_interval,
-                                      "compaction", observer);
+  // As prepared: the packing is taken as it is (validate() checked its stress at rest).
+  const HoldResult h = spec.sample.as_prepared
+                           ? HoldResult{0, true, false}
+                           : hold_isotropic(scene, spec.pressure_pa, compaction_max_rate_per_s(spec),
+                                            spec.stress_tolerance, spec.unbalanced_threshold, spec.max_steps,
+                                            spec.check_interval, "compaction", observer);
   res.converged = h.converged;
   res.cancelled = h.cancelled;
   res.steps = h.steps;

@@ -1,6 +1,8 @@
 #include "experiments/material.h"
 #include "experiments/validate.h"
 
+#include "dem/loose_cloud.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -14,7 +16,36 @@ dem::ParticleSizeDistribution make_psd(const SampleSpec& s) {
   return dem::ParticleSizeDistribution(s.psd_curve);
 }
 
-double median_diameter_m(const SampleSpec& s) { return make_psd(s).diameter_at_mass_fraction(0.5); }
+double median_diameter_m(const SampleSpec& s) {
+  if (s.packing) return dem::median_diameter_m(s.packing->particles);
+  return make_psd(s).diameter_at_mass_fraction(0.5);
+}
+
+std::pair<double, double> sample_radius_range_m(const SampleSpec& s) {
+  if (s.packing && s.packing->particles.size() > 0) {
+    const auto [lo, hi] = std::minmax_element(s.packing->particles.radius.begin(), s.packing->particles.radius.end());
+    return {*lo, *hi};
+  }
+  const dem::ParticleSizeDistribution psd = make_psd(s);
+  return {0.5 * psd.min_diameter_m(), 0.5 * psd.max_diameter_m()};
+}
+
+dem::Packing starting_packing(const SampleSpec& s, const MaterialSpec& m) {
+  if (s.packing) {
+    dem::Packing p = *s.packing;
+    dem::Particles fresh;
+    const dem::Particles& g = s.packing->particles;
+    for (std::size_t i = 0; i < g.size(); ++i) fresh.add(g.x[i], g.y[i], g.z[i], g.radius[i], m.density_kg_m3);
+    p.particles = std::move(fresh);
+    return p;
+  }
+  dem::CloudSpec cloud;
+  cloud.particles = s.particles;
+  cloud.solid_fraction = s.cloud_solid_fraction;
+  cloud.density_kg_m3 = m.density_kg_m3;
+  cloud.seed = s.seed;
+  return dem::make_loose_cloud(cloud, make_psd(s));
+}
 
 dem::SceneSettings paper_scene_settings(const MaterialSpec& m, double friction_deg, int threads) {
   dem::SceneSettings set;

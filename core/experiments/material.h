@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/packing_io.h"
 #include "dem/psd.h"
 #include "dem/scene.h"
 #include "tables/bridge_table.h"
@@ -29,7 +30,21 @@ struct SampleSpec {
   // Size distribution: empty = Table 1 (D50 = 0.058 mm, Dmax/Dmin = 3, linear by mass).
   std::vector<dem::PsdPoint> psd_curve;
   double cloud_solid_fraction = 0.25;  // of the random loose cloud before compaction
+  // A given packing instead of the loose cloud (pendular-run --packing, a spec's scene.packing):
+  // the protocol compacts from it (or, as_prepared, starts from it as it is). Its own radii make
+  // the scene's bridge table; seed, psd_curve and cloud_solid_fraction are not used, and
+  // `particles` must equal its count. Checked by check(SampleSpec) (validate.h).
+  std::shared_ptr<const dem::Packing> packing;
+  // With a packing: no compaction. The packing must already be at the protocol's stress (checked
+  // at rest with the material's contact law: mean within preparation.stress_tolerance, each axis
+  // within 5 times it) and dry.
+  bool as_prepared = false;
 };
+
+// Deepest overlap a given packing may hold, as a fraction of the smaller radius of the pair: deep
+// enough for packings compacted with a softer law (the peer-bench packings, made with a constant
+// kn of 1450 N/m, reach 0.19), shallow enough to refuse duplicates and spheres inside spheres.
+inline constexpr double kMaxPackingOverlap = 0.25;
 
 // Supplies the bridge table for a spec that tables::validate accepted (a daemon passes one backed by
 // its table cache). Must return a non-null table built for exactly that spec, or throw
@@ -56,7 +71,14 @@ struct FluidSpec {
 };
 
 dem::ParticleSizeDistribution make_psd(const SampleSpec& s);
+// d50 by mass: of the size distribution, or of the given packing.
 double median_diameter_m(const SampleSpec& s);
+// Smallest and largest radius the sample can hold (the size distribution's bounds, or the
+// packing's radii), m: what the scene's bridge table must cover.
+std::pair<double, double> sample_radius_range_m(const SampleSpec& s);
+// The starting packing of a preparation: the random loose cloud, or a copy of the given packing
+// with masses from the material's density.
+dem::Packing starting_packing(const SampleSpec& s, const MaterialSpec& m);
 // Scene settings for the paper's law with the given contact friction.
 dem::SceneSettings paper_scene_settings(const MaterialSpec& m, double friction_deg, int threads);
 // Throws std::invalid_argument naming the field if a parameter is out of range.

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "dem/loose_cloud.h"
+#include "dem/measurements.h"
 #include "dem/pair_list.h"
 #if PENDULAR_EXPERIMENTS_WET
 #include "bridge/validate.h"
@@ -106,8 +107,7 @@ double max_table_suction(tables::TableSpec ts, double rejected) {
 // `suction_field(i)` names suction i of `suctions`.
 template <class Name>
 Err check_table(const FluidSpec& f, const std::vector<double>& suctions, const SampleSpec& sample, Name suction_field) {
-  const dem::ParticleSizeDistribution psd = make_psd(sample);
-  const double rmin = 0.5 * psd.min_diameter_m(), rmax = 0.5 * psd.max_diameter_m();
+  const auto [rmin, rmax] = sample_radius_range_m(sample);
   const tables::TableSpec ts = fluid_table_spec(f, suctions, rmin, rmax);
   const auto e = tables::validate(ts);
   if (!e) return std::nullopt;
@@ -117,6 +117,9 @@ Err check_table(const FluidSpec& f, const std::vector<double>& suctions, const S
   if (e->field == "gamma_n_per_m")
     return make("fluid.surface_tension_n_per_m", range_of(e->message) + " N/m", given(f.surface_tension_n_per_m));
   if (e->field == "rel_accuracy") return make("fluid.table_accuracy", range_of(e->message), given(f.table_accuracy));
+  if ((e->field == "rmin_m" || e->field == "rmax_m") && sample.packing)
+    return make("sample.packing", "radii the bridge table covers", "rmin " + given(rmin) + " m, rmax " + given(rmax) + " m",
+                owner);
   if (e->field == "rmin_m" || e->field == "rmax_m")
     return make("sample.psd_curve", "a grading the bridge table covers", "Dmin " + given(2 * rmin) + " m, Dmax " +
                                                                               given(2 * rmax) + " m", owner);
@@ -154,6 +157,19 @@ std::vector<double> sample_diameters(const SampleSpec& s) {
 // least (sum of sphere volumes)^(1/3) (solid fraction <= 1), and an axial strain e shortens it by
 // (1 - e). The wet reach is larger still (it depends on the built table): this is the dry bound.
 Err check_cell(const SampleSpec& s, double strain) {
+  if (s.packing) {
+    // The given cell itself; an axial strain shortens its z edge.
+    const auto [rmin, rmax] = sample_radius_range_m(s);
+    dem::NeighborSettings ns;
+    ns.skin_m = 0.4 * rmin;
+    const double reach = dem::PairList::list_cutoff(rmax, rmax, ns);
+    Eigen::Vector3d w = s.packing->cell.perpendicular_widths_m();
+    w.z() *= 1 - strain;
+    if (w.minCoeff() >= reach) return std::nullopt;
+    return make("sample.packing", "a cell wider than the neighbour reach " + num(reach) + " m",
+                "a cell " + num(w.minCoeff()) + " m wide" + (strain > 0 ? " at the final axial strain" : ""),
+                "two largest spheres plus skin must fit across the periodic cell");
+  }
   const std::vector<double> d = sample_diameters(s);
   double vs = 0, dmin = d.front(), dmax = d.front();
   for (double x : d) {
@@ -175,9 +191,38 @@ Err check_cell(const SampleSpec& s, double strain) {
                   num(reach) + " m (two largest spheres plus skin); the lower bound is an estimate");
 }
 
+// A packing taken as prepared must be at the target stress now: one measuring step at rest with the
+// material's contact law. The mean must be within the servo's tolerance, as hold_isotropic accepts
+// a state; each axis within 5 times it (hold_isotropic: 2 times), because a file carries no
+// tangential springs and their loss moves a few percent of the stress between the axes (2.6 % on
+// one axis for a 120-sphere sample saved at convergence).
+Err check_as_prepared(const IsotropicSpec& s) {
+  dem::Packing pk = starting_packing(s.sample, s.material);
+  dem::Scene scene(std::move(pk.particles), pk.cell, paper_scene_settings(s.material, s.compaction_friction_deg, 1));
+  scene.step(true);
+  const Eigen::Matrix3d st = dem::total_stress_pa(scene);
+  const double p = dem::mean_stress_pa(st), target = s.pressure_pa, tol = s.stress_tolerance;
+  bool ok = std::abs(p - target) <= tol * target;
+  for (int a = 0; a < 3; ++a) ok = ok && std::abs(st(a, a) - target) <= 5 * tol * target;
+  if (ok) return std::nullopt;
+  return make("sample.as_prepared",
+              "a packing at the target stress " + num(target) + " Pa (mean within " + num(100 * tol) + " %, each axis within " +
+                  num(500 * tol) + " %)",
+              "p = " + num(p) + " Pa (" + num(st(0, 0)) + ", " + num(st(1, 1)) + ", " + num(st(2, 2)) + " Pa on x, y, z)",
+              "measured at rest with the material's contact law; compact it instead (without as_prepared)");
+}
+
 Err check_preparation_fields(const IsotropicSpec& s) {
   if (auto e = check(s.sample)) return e;
   if (auto e = check(s.material)) return e;
+  if (s.sample.packing && s.sample.packing->file_density_kg_m3 &&
+      std::abs(*s.sample.packing->file_density_kg_m3 - s.material.density_kg_m3) >
+          1e-9 * s.material.density_kg_m3)
+    return make("material.density_kg_m3", num(*s.sample.packing->file_density_kg_m3) + " kg/m^3",
+                given(s.material.density_kg_m3) + " kg/m^3", "the packing file gives its atoms that density");
+  if (s.sample.as_prepared && s.fluid.enabled)
+    return make("sample.as_prepared", "false with a wet preparation", "true",
+                "a packing taken as prepared is dry; wet it before loading (triaxial wetting before_loading)");
   if (auto e = in("preparation.pressure_pa", s.pressure_pa, 100, 1e7, "Pa")) return e;
   if (auto e = in("preparation.compaction_friction_deg", s.compaction_friction_deg, 0, 89, "deg")) return e;
   if (auto e = in("preparation.stress_tolerance", s.stress_tolerance, 1e-4, 0.2)) return e;
@@ -205,6 +250,25 @@ std::optional<FieldError> check(const SampleSpec& s) {
                       2000000))
     return e;
   if (auto e = in("sample.cloud_solid_fraction", s.cloud_solid_fraction, 0.01, 0.4, "", true, true)) return e;
+  if (s.as_prepared && !s.packing)
+    return make("sample.as_prepared", "false without a packing", "true", "only a given packing can be taken as prepared");
+  if (s.packing) {
+    const dem::Packing& pk = *s.packing;
+    if (auto e = in_int("sample.packing", static_cast<long long>(pk.particles.size()), 50, 2000000))
+      return make("sample.packing", "[50, 2000000] particles", std::to_string(pk.particles.size()) + " particles");
+    if (s.particles != pk.particles.size())
+      return make("sample.particles", std::to_string(pk.particles.size()), std::to_string(s.particles),
+                  "the packing's count");
+    if (!s.psd_curve.empty())
+      return make("sample.psd_curve", "empty", std::to_string(s.psd_curve.size()) + " points",
+                  "the packing's own radii are the grading");
+    if (auto why = dem::check_packing(pk, kMaxPackingOverlap))
+      return make("sample.packing",
+                  "spheres inside the cell, radii > 0, overlaps at most " + num(100 * kMaxPackingOverlap) +
+                      " % of the smaller radius",
+                  *why);
+    return std::nullopt;
+  }
   const auto& c = s.psd_curve;
   if (c.empty()) return std::nullopt;  // Table 1
   if (c.size() < 2 || c.size() > kMaxPsdPoints)
@@ -272,7 +336,9 @@ std::optional<FieldError> check(const IsotropicSpec& s) {
   if (s.fluid.enabled)
     if (auto e = check_table(s.fluid, {s.fluid.suction_pa}, s.sample, [](std::size_t) { return "fluid.suction_pa"; }))
       return e;
-  return check_cell(s.sample, 0);
+  if (auto e = check_cell(s.sample, 0)) return e;
+  if (s.sample.as_prepared) return check_as_prepared(s);
+  return std::nullopt;
 }
 
 std::optional<FieldError> check(const TriaxialSpec& s) {
@@ -306,7 +372,9 @@ std::optional<FieldError> check(const TriaxialSpec& s) {
   if (wet.enabled)
     if (auto e = check_table(wet, {wet.suction_pa}, prep.sample, [](std::size_t) { return "fluid.suction_pa"; }))
       return e;
-  return check_cell(prep.sample, s.max_axial_strain);
+  if (auto e = check_cell(prep.sample, s.max_axial_strain)) return e;
+  if (prep.sample.as_prepared) return check_as_prepared(prep);
+  return std::nullopt;
 }
 
 std::optional<FieldError> check(const SwccSpec& s) {
@@ -341,7 +409,9 @@ std::optional<FieldError> check(const SwccSpec& s) {
   if (auto e = check_preparation_fields(prep)) return e;
   if (auto e = check_table(f, u, prep.sample, [](std::size_t i) { return "swcc.suctions_pa[" + std::to_string(i) + "]"; }))
     return e;
-  return check_cell(prep.sample, 0);
+  if (auto e = check_cell(prep.sample, 0)) return e;
+  if (prep.sample.as_prepared) return check_as_prepared(prep);
+  return std::nullopt;
 }
 
 std::optional<FieldError> check(const VtkOutput& v) {
@@ -366,12 +436,7 @@ namespace {
 
 // What run_isotropic constructs before its first step; `table_suctions` non-empty: a wet table.
 DryRun construct(const IsotropicSpec& s, const FluidSpec* wet, const std::vector<double>& table_suctions) {
-  dem::CloudSpec cloud;
-  cloud.particles = s.sample.particles;
-  cloud.solid_fraction = s.sample.cloud_solid_fraction;
-  cloud.density_kg_m3 = s.material.density_kg_m3;
-  cloud.seed = s.sample.seed;
-  dem::Packing pk = dem::make_loose_cloud(cloud, make_psd(s.sample));
+  dem::Packing pk = starting_packing(s.sample, s.material);
   DryRun out;
   out.particles = pk.particles.size();
   const auto [lo, hi] = std::minmax_element(pk.particles.radius.begin(), pk.particles.radius.end());

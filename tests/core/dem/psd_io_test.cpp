@@ -1,4 +1,5 @@
 // Size distribution sampling, reproducibility, and the xyzr packing format.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -109,6 +110,98 @@ TEST(PackingIo, LoadsPeerBenchPacking) {
   EXPECT_EQ(p.particles.size(), 1000u);
   const double phi = p.particles.total_volume_m3() / p.cell.volume_m3();
   EXPECT_NEAR(phi, 0.61, 0.02);  // the README states solid fraction 0.61
+}
+
+
+// A LAMMPS data file of atom_style sphere: box moved to the origin, tilt factors, atoms in id
+// order, the file's density reported (not applied), other sections skipped.
+TEST(PackingIo, ParsesLammpsSphereData) {
+  const std::string text =
+      "LAMMPS data file via write_data\n\n3 atoms\n1 atom types\n\n"
+      "-1e-4 3e-4 xlo xhi\n0 4e-4 ylo yhi\n1e-4 5e-4 zlo zhi\n1e-5 0 0 xy xz yz\n\n"
+      "Atoms # sphere\n\n"
+      "7 1 4e-5 2500 0 1e-4 2e-4 0 0 0\n"
+      "2 1 6e-5 2500 1e-4 1e-4 2e-4 0 0 1\n"
+      "5 1 5e-5 2500 2e-4 3e-4 4e-4\n\n"
+      "Velocities\n\n7 0 0 0 0 0 0\n2 0 0 0 0 0 0\n5 0 0 0 0 0 0\n";
+  const Packing p = parse_packing(text, "t.data", 2650.0);
+  ASSERT_EQ(p.particles.size(), 3u);
+  EXPECT_TRUE(p.lammps);
+  ASSERT_TRUE(p.file_density_kg_m3);
+  EXPECT_EQ(*p.file_density_kg_m3, 2500.0);
+  EXPECT_EQ(p.source, (std::vector<std::int64_t>{2, 5, 7}));  // id order
+  EXPECT_EQ(p.name_of(2), "atom 7");
+  EXPECT_DOUBLE_EQ(p.particles.radius[0], 3e-5);
+  EXPECT_DOUBLE_EQ(p.particles.x[0], 2e-4);   // 1e-4 - xlo
+  EXPECT_DOUBLE_EQ(p.particles.z[0], 1e-4);   // 2e-4 - zlo
+  EXPECT_DOUBLE_EQ(p.cell.h()(0, 0), 4e-4);
+  EXPECT_DOUBLE_EQ(p.cell.h()(0, 1), 1e-5);   // xy
+  EXPECT_DOUBLE_EQ(p.cell.h()(2, 2), 4e-4);
+  const double m = 2650.0 * 4.0 / 3.0 * std::numbers::pi * std::pow(3e-5, 3);
+  EXPECT_NEAR(p.particles.mass(0), m, 1e-12 * m);
+}
+
+TEST(PackingIo, LammpsErrorsNameTheLine) {
+  const std::string head = "title\n2 atoms\n0 1e-3 xlo xhi\n0 1e-3 ylo yhi\n0 1e-3 zlo zhi\n\n";
+  const auto error = [](const std::string& text) {
+    try {
+      parse_packing(text, "f.data");
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error(head + "Atoms # atomic\n\n1 1 0 0 0\n2 1 0 0 0\n").find("f.data:7: atom style 'atomic'"),
+            std::string::npos);
+  EXPECT_NE(error(head + "Atoms # sphere\n\n1 1 0 2650 0 0 0\n2 1 1e-5 2650 0 0 0\n").find("f.data:9: atom 1: diameter"),
+            std::string::npos);
+  EXPECT_NE(error(head + "Atoms\n\n1 1 1e-5 2650 0 0 0\n").find("holds 1 of 2 atoms"), std::string::npos);
+  EXPECT_NE(error(head + "Atoms\n\n1 1 1e-5 2650 0 0 0\n1 1 1e-5 2650 1e-4 0 0\n").find("atom id 1 twice"),
+            std::string::npos);
+  EXPECT_NE(error(head + "Atoms\n\n1 1 1e-5 2650 0 0 0\n2 1 1e-5 1000 1e-4 0 0\n").find("one material"),
+            std::string::npos);
+  EXPECT_NE(error("hello\nworld\n").find("nor a LAMMPS data file"), std::string::npos);
+  EXPECT_NE(error("").find("empty file"), std::string::npos);
+}
+
+TEST(PackingIo, LoadsPeerBenchLammpsFileAsTheXyzrTwin) {
+  const std::string dir = std::string(PENDULAR_SHARED_DIR) + "/peer-bench/packings/";
+  if (!std::filesystem::exists(dir + "pack_1000.data")) GTEST_SKIP() << "peer-bench packings not present at " << dir;
+  const Packing a = load_packing(dir + "pack_1000.data"), b = load_packing(dir + "dense_1000.xyzr");
+  ASSERT_EQ(a.particles.size(), 1000u);
+  // The README: the same packings in both formats. Same cell, same solid volume.
+  EXPECT_NEAR(a.cell.volume_m3(), b.cell.volume_m3(), 1e-6 * b.cell.volume_m3());
+  EXPECT_NEAR(a.particles.total_volume_m3(), b.particles.total_volume_m3(), 1e-6 * b.particles.total_volume_m3());
+  EXPECT_EQ(check_packing(a, 0.25), std::nullopt);
+}
+
+// The checker: outside the cell, deep overlaps across the periodic boundary, and a clean packing.
+TEST(PackingCheck, NamesTheFirstProblem) {
+  const auto packing = [](std::vector<std::array<double, 4>> rows) {
+    std::string t = "# cell 1e-3 1e-3 1e-3\n";
+    for (const auto& r : rows)
+      t += std::to_string(r[0]) + " " + std::to_string(r[1]) + " " + std::to_string(r[2]) + " " + std::to_string(r[3]) + "\n";
+    return parse_packing(t, "p.xyzr");
+  };
+  EXPECT_EQ(check_packing(packing({{1e-4, 1e-4, 1e-4, 5e-5}, {3e-4, 1e-4, 1e-4, 5e-5}}), 0.25), std::nullopt);
+  const auto outside = check_packing(packing({{1e-4, 1e-4, 1e-4, 5e-5}, {1.2e-3, 5e-4, 5e-4, 5e-5}}), 0.25);
+  ASSERT_TRUE(outside);
+  EXPECT_NE(outside->find("line 3: centre"), std::string::npos) << *outside;
+  // 2e-5 from x = 0 and 1e-3 - 2e-5: 4e-5 apart through the boundary, radii 5e-5: overlap 1.2 R.
+  const auto deep = check_packing(packing({{2e-5, 5e-4, 5e-4, 5e-5}, {9.8e-4, 5e-4, 5e-4, 5e-5}, {5e-4, 5e-4, 5e-4, 5e-5}}), 0.25);
+  ASSERT_TRUE(deep);
+  EXPECT_NE(deep->find("line 2 and line 3 overlap by 1.2 of the smaller radius"), std::string::npos) << *deep;
+  // A shallow overlap passes a loose bound and fails a tight one.
+  const Packing shallow = packing({{1e-4, 1e-4, 1e-4, 5e-5}, {1.95e-4, 1e-4, 1e-4, 5e-5}});
+  EXPECT_EQ(check_packing(shallow, 0.25), std::nullopt);
+  EXPECT_TRUE(check_packing(shallow, 0.05));
+}
+
+TEST(PackingIo, MedianDiameterByMass) {
+  Particles p;
+  p.add(0, 0, 0, 1e-5, 2650);  // mass 1
+  p.add(0, 0, 0, 2e-5, 2650);  // mass 8: holds most of the mass
+  EXPECT_DOUBLE_EQ(median_diameter_m(p), 4e-5);
 }
 
 }  // namespace

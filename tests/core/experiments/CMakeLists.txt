@@ -1,6 +1,7 @@
 add_executable(experiments_tests
   isotropic_test.cpp
   triaxial_test.cpp
+  packing_test.cpp
   units_test.cpp
 )
 target_link_libraries(experiments_tests PRIVATE pendular_experiments GTest::gtest_main)
@@ -12,4 +13,12 @@ if("wet" IN_LIST PENDULAR_CORE_PARTS)
   target_link_libraries(swcc_tests PRIVATE pendular_experiments GTest::gtest_main)
   target_compile_options(swcc_tests PRIVATE ${PENDULAR_WARNINGS})
   gtest_discover_tests(swcc_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+# pendular-run --packing as a user runs it (a peer-bench packing, its LAMMPS twin, bad files).
+if(TARGET pendular-run)
+  find_program(DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+  add_test(NAME packing_cli COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/packing_cli.py
+                                    $<TARGET_FILE:pendular-run> ${PROJECT_SOURCE_DIR}/../shared)
+  set_tests_properties(packing_cli PROPERTIES TIMEOUT 900)
 endif()
