@@ -13,20 +13,22 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # The service layer (gRPC, SQLite) can be switched off to build and test core/ alone.
 option(PENDULAR_BUILD_SERVICE "Build proto/, server/, client/ (needs gRPC)" ON)
-option(PENDULAR_BUILD_TESTS "Build the test suite" ON)
-option(PENDULAR_BUILD_BENCH "Build benchmark programs in bench/" ON)
+# As a subproject (add_subdirectory, FetchContent) only the libraries and programs by default.
+option(PENDULAR_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(PENDULAR_BUILD_BENCH "Build benchmark programs in bench/" ${PROJECT_IS_TOP_LEVEL})
 # Which core parts to build (and test and bench); a developer working on one part can narrow it.
 set(PENDULAR_CORE_PARTS "bridge;tables;dem;wet;experiments" CACHE STRING "core/ parts to build")
 
 set(PENDULAR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
+include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(Threads REQUIRED)
 
 # Git revision, baked into the daemon's ServerInfo.
 execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   OUTPUT_VARIABLE PENDULAR_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT PENDULAR_GIT_REVISION)
   set(PENDULAR_GIT_REVISION "unknown")
@@ -35,7 +37,7 @@ endif()
 add_subdirectory(core)
 add_subdirectory(client/units)
 # pendular-run is the in-process batch runner: it needs core/ only, never gRPC.
-if(EXISTS ${CMAKE_SOURCE_DIR}/client/run/CMakeLists.txt AND "experiments" IN_LIST PENDULAR_CORE_PARTS)
+if(EXISTS ${PROJECT_SOURCE_DIR}/client/run/CMakeLists.txt AND "experiments" IN_LIST PENDULAR_CORE_PARTS)
   add_subdirectory(client/run)
 endif()
 if(PENDULAR_BUILD_SERVICE)
@@ -50,6 +52,9 @@ if(PENDULAR_BUILD_SERVICE)
   add_subdirectory(server)
   add_subdirectory(client)
 endif()
+# cmake --install: programs, core libraries, headers under include/pendular/, exported targets
+# pendular::bridge, ::tables, ::dem, ::wet, ::io, ::experiments and PendularConfig.cmake.
+include(cmake/PendularInstall.cmake)
 if(PENDULAR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

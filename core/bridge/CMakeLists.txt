@@ -15,7 +15,8 @@ add_library(pendular_bridge STATIC
   closed_forms.cpp
   meniscus_stress.cpp
 )
-target_include_directories(pendular_bridge PUBLIC ${CMAKE_SOURCE_DIR}/core)
+target_include_directories(pendular_bridge PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/core>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/pendular>)
 target_link_libraries(pendular_bridge PUBLIC Boost::headers Eigen3::Eigen)
 # -fno-math-errno: the solver never reads errno; without it GCC keeps a library call behind every
 # sqrt and cannot fuse sin/cos pairs, which costs ~15% of a fast solve.

@@ -13,7 +13,8 @@ add_library(pendular_dem STATIC
   measurements.cpp
   loose_cloud.cpp
 )
-target_include_directories(pendular_dem PUBLIC ${CMAKE_SOURCE_DIR}/core)
+target_include_directories(pendular_dem PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/core>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/pendular>)
 target_link_libraries(pendular_dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # -O3 and -fno-math-errno let sqrt inline in the pair loop; no -march (CI hardware may differ).
 target_compile_options(pendular_dem PRIVATE ${PENDULAR_WARNINGS}

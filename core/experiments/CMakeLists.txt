@@ -11,7 +11,8 @@ add_library(pendular_experiments STATIC
   validate.cpp
   vtk_recorder.cpp
 )
-target_include_directories(pendular_experiments PUBLIC ${CMAKE_SOURCE_DIR}/core)
+target_include_directories(pendular_experiments PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/core>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/pendular>)
 target_link_libraries(pendular_experiments PUBLIC pendular_dem pendular_io)
 target_compile_options(pendular_experiments PRIVATE ${PENDULAR_WARNINGS} $<$<CONFIG:Release>:-O3>)
 # Wet protocols (FluidSpec.enabled) need the bridge tables and the capillary law.

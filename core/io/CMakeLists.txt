@@ -5,7 +5,8 @@ add_library(pendular_io STATIC
   vtk_frame.cpp
   vtk_series.cpp
 )
-target_include_directories(pendular_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/core>)
+target_include_directories(pendular_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/core>
+                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/pendular>)
 target_link_libraries(pendular_io PUBLIC pendular_dem)
 target_compile_options(pendular_io PRIVATE ${PENDULAR_WARNINGS})
 target_compile_features(pendular_io PUBLIC cxx_std_20)

@@ -11,7 +11,8 @@ add_library(pendular_tables STATIC
   spec.cpp
   validation.cpp
 )
-target_include_directories(pendular_tables PUBLIC ${CMAKE_SOURCE_DIR}/core)
+target_include_directories(pendular_tables PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/core>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/pendular>)
 target_link_libraries(pendular_tables PUBLIC pendular_bridge PRIVATE Threads::Threads)
 target_compile_options(pendular_tables PRIVATE ${PENDULAR_WARNINGS})
 target_compile_features(pendular_tables PUBLIC cxx_std_20)

@@ -13,7 +13,8 @@ add_library(pendular_wet_law STATIC
   capillary_pair.cpp
   interaction_range.cpp
 )
-target_include_directories(pendular_wet_law PUBLIC ${CMAKE_SOURCE_DIR}/core)
+target_include_directories(pendular_wet_law PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/core>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/pendular>)
 target_link_libraries(pendular_wet_law PUBLIC pendular_tables pendular_bridge)
 target_compile_options(pendular_wet_law PRIVATE ${PENDULAR_WARNINGS} -fno-math-errno)
 target_compile_features(pendular_wet_law PUBLIC cxx_std_20)
@@ -24,7 +25,8 @@ add_library(pendular_wet STATIC
   wet_stress.cpp
   scene_state.cpp
 )
-target_include_directories(pendular_wet PUBLIC ${CMAKE_SOURCE_DIR}/core)
+target_include_directories(pendular_wet PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/core>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/pendular>)
 target_link_libraries(pendular_wet PUBLIC pendular_wet_law pendular_dem pendular_tables pendular_bridge Eigen3::Eigen)
 target_compile_options(pendular_wet PRIVATE ${PENDULAR_WARNINGS} -fno-math-errno)
 target_compile_features(pendular_wet PUBLIC cxx_std_20)

@@ -30,5 +30,5 @@ set_tests_properties(python_health_check PROPERTIES TIMEOUT 60)
 # The same proto from Python: messages from protoc, calls through grpcio.
 add_test(NAME python_experiment_client
          COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python_client.py $<TARGET_FILE:pendulard>
-                 $<TARGET_FILE:protobuf::protoc> ${CMAKE_SOURCE_DIR}/proto)
+                 $<TARGET_FILE:protobuf::protoc> ${PROJECT_SOURCE_DIR}/proto)
 set_tests_properties(python_experiment_client PROPERTIES TIMEOUT 300)

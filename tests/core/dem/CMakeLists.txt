@@ -7,7 +7,7 @@ add_executable(dem_tests
 )
 target_link_libraries(dem_tests PRIVATE pendular_dem GTest::gtest_main)
 target_compile_options(dem_tests PRIVATE ${PENDULAR_WARNINGS})
-target_compile_definitions(dem_tests PRIVATE PENDULAR_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+target_compile_definitions(dem_tests PRIVATE PENDULAR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 gtest_discover_tests(dem_tests)
 # The wet kernel's lookup caches (needs core/wet's law and core/tables).
 if(TARGET pendular_wet_law)
