@@ -12,7 +12,7 @@ packages=(
   libgtest-dev
   gnuplot-nox
   python3 python3-grpcio python3-protobuf
-  python3-vtk9
+  python3-vtk9 python3-venv python3-setuptools python3-pytest python3-pandas
 )
 if [[ "${1:-}" == "--peers" ]]; then
   packages+=(lammps liggghts openmpi-bin)

@@ -32,3 +32,9 @@ add_test(NAME python_experiment_client
          COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python_client.py $<TARGET_FILE:pendulard>
                  $<TARGET_FILE:protobuf::protoc> ${PROJECT_SOURCE_DIR}/proto)
 set_tests_properties(python_experiment_client PROPERTIES TIMEOUT 300)
+
+# The Python package (client/python) installed into a venv and tested with pytest against a real daemon.
+add_test(NAME python_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_package.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:pendulard> $<TARGET_FILE:pendular>)
+set_tests_properties(python_package PROPERTIES TIMEOUT 600)
