@@ -43,7 +43,7 @@ struct SampleSpec {
 
 // Deepest overlap a given packing may hold, as a fraction of the smaller radius of the pair: deep
 // enough for packings compacted with a softer law (the peer-bench packings, made with a constant
-// kn of 1450 N/m, reach 0.19), shallow enough to refuse duplicates and spheres inside spheres.
+// kn of 1450 N/m, pass it), shallow enough to refuse duplicates and spheres inside spheres.
 inline constexpr double kMaxPackingOverlap = 0.25;
 
 // Supplies the bridge table for a spec that tables::validate accepted (a daemon passes one backed by
