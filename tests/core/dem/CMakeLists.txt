@@ -7,7 +7,7 @@ add_executable(dem_tests
 )
 target_link_libraries(dem_tests PRIVATE pendular_dem GTest::gtest_main)
 target_compile_options(dem_tests PRIVATE ${PENDULAR_WARNINGS})
-target_compile_definitions(dem_tests PRIVATE PENDULAR_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+target_compile_definitions(dem_tests PRIVATE PENDULAR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 # Passive OpenMP waits: ctest runs tests side by side on few cores, where spinning threads of a
 # two-thread scene would starve each other (results do not depend on it, only time).
 gtest_discover_tests(dem_tests PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
