@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "bridge/state.h"
@@ -33,6 +34,15 @@ struct AngleTrig {
   }
 };
 
+// The absolute tolerance of BridgeState::physical's d* >= 0 test (state.h): Eq. (7) computes d* as
+// the difference zf - (1 - cos delta1)/r - (1 - cos delta2), each term with a relative rounding
+// of a few ulps, and a bridge solved for a distance (at_distance: TOMS 748 to 2 ulps of delta1)
+// keeps a residual of the same order. 64 ulps of the terms' sum: a contact bridge (d* = 0 asked)
+// is never declared non-physical by rounding, and a real overlap is far beyond it.
+inline double dstar_tolerance(double zf, double cap1, double cap2) noexcept {
+  return 64 * std::numeric_limits<double>::epsilon() * (std::abs(zf) + std::abs(cap1) + std::abs(cap2));
+}
+
 // Fills the derived outputs from the profile integrals (Eqs. 7, 8, 11, 12, 21, 23).
 // zf: axial length; vp = pi int zeta^2 dz; s = 2 pi int zeta sqrt(1+zeta'^2) dz; prr, pzz of Eq. 21.
 template <class T>
@@ -62,7 +72,8 @@ void fill_state(BridgeState& b, T r, T theta, T ustar, T d1, T d2, const AngleTr
   b.contact_radius2 = static_cast<double>(t2.sin_d);
   b.cap_area1 = static_cast<double>(2 * pi * omc1 / (r * r));
   b.cap_area2 = static_cast<double>(2 * pi * omc2);
-  b.physical = vstar > 0 && dstar >= 0;
+  b.physical = vstar > 0 && dstar >= -dstar_tolerance(static_cast<double>(zf), static_cast<double>(omc1 / r),
+                                                      static_cast<double>(omc2));
   b.status = Status::ok;
 }
 

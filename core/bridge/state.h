@@ -76,7 +76,10 @@ struct BridgeState {
   double cap_area1 = 0;         // wetted area on the small sphere 2 pi (1 - cos delta1) / r^2
   double cap_area2 = 0;         // wetted area on the large sphere 2 pi (1 - cos delta2)
   double zf = 0;                // axial length of the meniscus between the contact lines
-  bool physical = false;        // V* > 0 and d* >= 0
+  // V* > 0 and d* >= -tol, tol = 64 eps (zf + (1 - cos delta1)/r + 1 - cos delta2): d* is a
+  // difference of those terms (Eq. 7), so a bridge solved for d* = 0 (contact) comes back within a
+  // few ulps of them on either side; the tolerance keeps it physical (detail.h: dstar_tolerance).
+  bool physical = false;
   long long work = 0;           // integrand evaluations (fast) / steps (reference, arclength)
 
   bool ok() const noexcept { return status == Status::ok; }
