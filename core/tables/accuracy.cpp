@@ -24,6 +24,7 @@ struct Rng {
 
 struct PointResult {
   bool used = false;
+  bool no_admissible = false, mismatch = false;
   double ef = 0, ev = 0, eo = 0, er = 0;
   double vref = 0, fref = 0, abs_v = 0, abs_f = 0;
 };
@@ -60,6 +61,9 @@ AccuracyReport measure_accuracy(const BridgeTable& table, int n_points, std::uin
     const bridge::AtDistanceResult ref = bridge::at_distance(r, theta_deg, u, d);
     const BridgeValues tab = table.lookup(r, u, d);
     PointResult& p = res[n];
+    p.no_admissible = tab.status == LookupStatus::no_admissible_bridge;
+    // Below both rupture distances, a disagreement on existence is the admissibility boundary's.
+    if (d < tab.dstar_rupture && (ref.status == bridge::Status::ok) != tab.exists) p.mismatch = true;
     if (ref.status != bridge::Status::ok || !tab.exists) return;
     const bridge::BridgeState& b = ref.bridge;
     p.used = true;
@@ -76,6 +80,8 @@ AccuracyReport measure_accuracy(const BridgeTable& table, int n_points, std::uin
   std::vector<double> ef, ev;
   rep.min_vstar = rep.min_fstar = INFINITY;
   for (const PointResult& p : res) {
+    rep.no_admissible_points += p.no_admissible;
+    rep.mask_mismatches += p.mismatch;
     if (!p.used) {
       ++rep.skipped;
       continue;

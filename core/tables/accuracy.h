@@ -9,7 +9,12 @@ namespace pendular::tables {
 
 struct AccuracyReport {
   int points = 0;           // random (r, u*, d*) points evaluated where both sides have a bridge
-  int skipped = 0;          // points where the reference or the table had no bridge (near rupture)
+  int skipped = 0;          // points where the reference or the table had no bridge (near rupture,
+                            // or no admissible bridge)
+  // Admissibility (bridge_table.h): points where the table answers no_admissible_bridge, and
+  // points where table and solver disagree on whether an (admissible, stable) bridge exists
+  // below rupture (near the region's boundary).
+  int no_admissible_points = 0, mask_mismatches = 0;
   double max_rel_err_f = 0, p99_rel_err_f = 0;
   double max_rel_err_v = 0, p99_rel_err_v = 0;
   double max_rel_err_other = 0;   // delta1, delta2, S*, pi_rr, pi_zz (max over all)

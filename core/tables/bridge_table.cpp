@@ -32,6 +32,7 @@ const char* to_string(LookupStatus s) noexcept {
     case LookupStatus::bridge: return "bridge";
     case LookupStatus::no_bridge: return "no_bridge";
     case LookupStatus::out_of_domain: return "out_of_domain";
+    case LookupStatus::no_admissible_bridge: return "no_admissible_bridge";
   }
   return "unknown";
 }
@@ -75,6 +76,10 @@ double BridgeTable::rupture_distance(double r, double ustar) const noexcept {
   // Through the lookup's own path, so that the value is bit-identical to its rupture test.
   double dr = 0;
   return detail::rupture_at(*t, r, ustar, &dr) ? dr : 0;
+}
+
+bool BridgeTable::contact_admissible(double r, double ustar) const noexcept {
+  return lookup_force(r, ustar, 0.0).status == LookupStatus::bridge;
 }
 
 const TableSpec& BridgeTable::spec() const { return data_ ? data_->spec : empty_spec(); }

@@ -9,6 +9,13 @@
 // interpolant of d*_rupt^(-1/4) (scene) or log d*_rupt (blanket). Blanket tables interpolate
 // log F*, log V* (V* spans decades),
 // scene tables F*, V* themselves; S* = 2 pi_rr + pi_zz (Eq. 11) exactly. See docs/tables.md.
+//
+// Admissibility (paper Section 2.1): bridges have delta1 in (0, 90 deg - theta]. At small u* and
+// large r the stable branch reaches that end before contact; the table holds the branch continued
+// past it (column.h) as interpolation support only, and every lookup whose interpolated delta1
+// exceeds 90 deg - theta answers no_admissible_bridge: in particular a pair whose (r, u*) has no
+// admissible contact bridge gets no_admissible_bridge at contact. That region is physics, covered
+// by the table and distinct from out_of_domain.
 #pragma once
 
 #include <cstddef>
@@ -27,6 +34,10 @@ enum class LookupStatus : std::uint8_t {
   bridge,         // a stable bridge exists: all values are set
   no_bridge,      // (r, u*) covered, d* beyond the (interpolated) rupture distance
   out_of_domain,  // (r, u*) not covered by the table, or a NaN input: see domain_error()
+  // (r, u*) covered and d* within rupture, but the stable bridge there would have delta1 >
+  // 90 deg - theta (a concave bridge, excluded by the paper's model): no meniscus. Only
+  // dstar_rupture is set.
+  no_admissible_bridge,
 };
 const char* to_string(LookupStatus s) noexcept;
 
@@ -52,6 +63,26 @@ struct BuildStats {
   int refinements = 0;       // grid refinement rounds after the pilot
   int threads = 1;
   long long solves = 0;      // bridge solves spent (nodes + validation)
+  // Admissibility (see above). Columns whose contact bridge is continued past delta1 =
+  // 90 deg - theta (interpolation support: inside the domain, or just outside it), and the
+  // (r, u*) cells meeting the domain that are masked entirely or in part.
+  std::size_t continued_columns = 0;
+  int masked_cells = 0, mixed_cells = 0;
+  // Validation points (cell centres) where the solver has no admissible bridge, points where the
+  // table's mask disagrees with the solver, and the largest |delta1 - (90 deg - theta)| of the
+  // solver's bridge at such a point (degrees): the width of the band around the region's
+  // boundary where the table may say the wrong thing.
+  int mask_points = 0, mask_mismatches = 0;
+  double mask_band_deg = 0;
+};
+
+// Why build() failed (with its InputError message).
+enum class BuildFailure : std::uint8_t {
+  none,
+  invalid_input,   // the spec: InputError::field names the field (validate())
+  target_not_met,  // the accuracy target was not reached within the refinement caps; field
+                   // "rel_accuracy", the message says the error reached
+  solver,          // a column or validation solve failed (field empty): a fault, report it
 };
 
 namespace detail {
@@ -64,18 +95,22 @@ class BridgeTable {
 
   // Builds the table for a validated spec with `threads` worker threads (<= 0: hardware count).
   // The result is bit-identical for any thread count. `progress` (optional) receives fractions in
-  // [0, 1], non-decreasing, from one thread at a time. Returns nullopt and sets *error (field
-  // empty for a solver failure rather than an input error) if the spec is invalid or a node fails.
+  // [0, 1], non-decreasing, from one thread at a time. The grid is refined until the validation
+  // error stats().max_rel_err is at most rel_accuracy / 2; a table that cannot reach it within
+  // the refinement caps is not returned. Returns nullopt and sets *error (and *failure) if the
+  // spec is invalid, the target is not met or a node fails.
   static std::optional<BridgeTable> build(const TableSpec& spec, int threads,
                                           std::function<void(double fraction)> progress = {},
-                                          InputError* error = nullptr);
+                                          InputError* error = nullptr, BuildFailure* failure = nullptr);
 
   // Hot path (no allocation, no virtual call, O(1) cell index): the stable bridge at (r, u*, d*).
-  // d* < 0 (overlap) is treated as contact, d* = 0. NaN or uncovered (r, u*) -> out_of_domain.
+  // d* < 0 (overlap) is treated as contact, d* = 0. NaN or uncovered (r, u*) -> out_of_domain;
+  // beyond rupture -> no_bridge; interpolated delta1 > 90 deg - theta -> no_admissible_bridge.
   BridgeValues lookup(double r, double ustar, double dstar) const noexcept;
 
   // The DEM step's path: only F* (and the rupture distance), a sixth of lookup()'s interpolation
-  // work. Same domain and status as lookup(); F* equal to rounding (~1e-15 relative).
+  // work (a third in cells the admissibility boundary crosses). Same domain and status as
+  // lookup(); F* equal to rounding (~1e-15 relative).
   struct Force {
     LookupStatus status = LookupStatus::out_of_domain;
     double fstar = 0;
@@ -87,8 +122,13 @@ class BridgeTable {
   bool in_domain(double r, double ustar) const noexcept;
   // nullopt if covered; otherwise a message naming the variable and the covered range.
   std::optional<std::string> domain_error(double r, double ustar) const;
-  // Interpolated d*_rupt at (r, u*); 0 if out of domain.
+  // Interpolated d*_rupt at (r, u*); 0 if out of domain. Where no admissible bridge exists at any
+  // distance this is the continued branch's maximum distance: an upper bound of where a lookup can
+  // answer bridge.
   double rupture_distance(double r, double ustar) const noexcept;
+  // True if (r, u*) is covered and its contact bridge (d* = 0) is admissible, i.e.
+  // lookup(r, ustar, 0).status == bridge.
+  bool contact_admissible(double r, double ustar) const noexcept;
 
   const TableSpec& spec() const;
   const BuildStats& stats() const;
@@ -110,6 +150,12 @@ class BridgeTable {
                                                 std::string* error = nullptr);
   static std::optional<BridgeTable> deserialize(const std::vector<std::uint8_t>& blob,
                                                 std::string* error = nullptr);
+
+  // build() with at most max_rounds refinement rounds after the pilot grid (build: 6), so that
+  // tests can reach the "target not met" failure quickly.
+  static std::optional<BridgeTable> build_limited(const TableSpec& spec, int threads,
+                                                  std::function<void(double fraction)> progress,
+                                                  InputError* error, BuildFailure* failure, int max_rounds);
 
   // Internal representation (for accuracy/export code in core/tables).
   const detail::TableData* data() const noexcept { return data_.get(); }

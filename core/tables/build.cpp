@@ -2,6 +2,7 @@
 // refinement until a cross-validation at cell midpoints meets the accuracy target.
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <mutex>
 #include <numbers>
@@ -17,8 +18,8 @@ namespace detail {
 namespace {
 
 constexpr double kCellTol = 1e-9;
-constexpr int kBlanketNr = 8, kBlanketNu = 351;  // the paper's data set (Section 3.1)
-constexpr int kMaxIntervalsRU = 400, kMaxIntervalsS = 256, kMaxRounds = 6;
+constexpr int kBlanketNr = 8;  // the paper's data set (Section 3.1): 8 r values for u*max
+constexpr int kMaxIntervalsRU = 400, kMaxIntervalsS = 256;
 
 struct Plan {
   int nr, nu, ns;
@@ -53,8 +54,12 @@ TableData layout(const TableSpec& spec, double blanket_ustar_max, int nr, int nu
   if (spec.blanket) {
     t.ustar_min = 0;
     t.ustar_max = blanket_ustar_max;
-    t.ax_r = Axis{false, 1.0, std::max(t.ratio, 1.0 + kSliver), nr};
-    t.ax_u = Axis{false, 0.0, blanket_ustar_max, nu};
+    // The paper's box, on the scene's kind of axes: log r, and log(1 + u*) since u* starts at 0.
+    // (The paper's own layout, uniform in u* with 350 intervals, cannot meet any target: near
+    // u* = 0 the bridges change on a scale of u* ~ 1, far below u*max / 350, and refining the
+    // uniform axis did not bring the validation error below 0.7 in development.)
+    t.ax_r = Axis{true, 0.0, std::max(log_pos(t.ratio), kSliver), nr};
+    t.ax_u = Axis{true, 0.0, log_pos(blanket_ustar_max + 1), nu, 1.0};
   } else {
     for (double u : spec.suctions_pa) t.ustar_lo.push_back(u * spec.rmin_m / spec.gamma_n_per_m);
     std::sort(t.ustar_lo.begin(), t.ustar_lo.end());
@@ -117,7 +122,9 @@ std::string compute_columns(TableData& t, int threads, Progress& prog, double f0
   const std::vector<double> s = s_nodes(t.ns);
   std::vector<std::string> errors(todo.size());
   std::vector<long long> solves(todo.size(), 0);
+  std::vector<std::uint8_t> continued(todo.size(), 0);
   std::atomic<std::size_t> done{0};
+  const bool log_fv = t.spec.blanket;
   parallel_for(todo.size(), threads, [&](std::size_t n) {
     const std::size_t c = todo[n];
     const int i = static_cast<int>(c / t.ax_u.n), j = static_cast<int>(c % t.ax_u.n);
@@ -125,20 +132,43 @@ std::string compute_columns(TableData& t, int threads, Progress& prog, double f0
     solves[n] = col.solves;
     if (!col.ok) {
       errors[n] = col.error;
-    } else {
-      t.log_rupture[c] = std::log(col.dstar_rupture);
-      for (int k = 0; k < t.ns; ++k) t.values[c * t.ns + k] = col.values[k];
+      return;
+    }
+    continued[n] = !col.contact_admissible;
+    t.log_rupture[c] = std::log(col.dstar_rupture);
+    for (int k = 0; k < t.ns; ++k) {
+      const NodeValues& v = col.values[k];
+      // Blanket tables interpolate log F*, log V*: a continued node with V* <= 0 cannot be
+      // represented (it has not been seen over the validated domain; reported, never guessed).
+      if (log_fv && !(v[kF] > 0 && v[kV] > 0)) {
+        errors[n] = "continued branch reaches V* <= 0 at r = " + std::to_string(t.ax_r.value(i)) +
+                    ", u* = " + std::to_string(t.ax_u.value(j));
+        return;
+      }
+      for (int o = 0; o < kOutputs; ++o) t.values[c * t.ns + k][o] = interpolated_of_value(log_fv, o, v[o]);
     }
     prog.report(f0 + (f1 - f0) * static_cast<double>(++done) / static_cast<double>(todo.size()));
   });
   for (long long v : solves) t.stats.solves += v;
-  std::size_t nodes = 0;
   for (const auto& e : errors)
     if (!e.empty()) return e;
-  nodes = todo.size() * static_cast<std::size_t>(t.ns);
   t.stats.columns = todo.size();
-  t.stats.nodes = nodes;
+  t.stats.nodes = todo.size() * static_cast<std::size_t>(t.ns);
+  t.stats.continued_columns = 0;
+  for (std::uint8_t v : continued) t.stats.continued_columns += v;
   return {};
+}
+
+// The (r, u*) cells meeting the domain that the admissibility mask covers in full or in part.
+void count_masked_cells(TableData& t) {
+  t.stats.masked_cells = t.stats.mixed_cells = 0;
+  for (int i = 0; i + 1 < t.ax_r.n; ++i)
+    for (int j = 0; j + 1 < t.ax_u.n; ++j) {
+      const std::uint8_t c = t.cell_built[static_cast<std::size_t>(i) * (t.ax_u.n - 1) + j];
+      if (!cell_intersects_domain(t, i, j, kCellTol)) continue;
+      t.stats.masked_cells += c == kCellMasked;
+      t.stats.mixed_cells += c == kCellMixed;
+    }
 }
 
 double blanket_ustar_max(const TableSpec& spec, int threads) {
@@ -168,40 +198,50 @@ double blanket_ustar_max(const TableSpec& spec, int threads) {
 
 std::optional<BridgeTable> BridgeTable::build(const TableSpec& spec, int threads,
                                               std::function<void(double)> progress,
-                                              InputError* error) {
+                                              InputError* error, BuildFailure* failure) {
+  return build_limited(spec, threads, std::move(progress), error, failure, detail::kMaxRounds);
+}
+
+std::optional<BridgeTable> BridgeTable::build_limited(const TableSpec& spec, int threads,
+                                                      std::function<void(double)> progress,
+                                                      InputError* error, BuildFailure* failure,
+                                                      int max_rounds) {
   using namespace detail;
   const auto t0 = std::chrono::steady_clock::now();
-  if (auto e = validate(spec)) {
-    if (error) *error = *e;
+  auto fail = [&](BuildFailure why, InputError e) -> std::optional<BridgeTable> {
+    if (error) *error = std::move(e);
+    if (failure) *failure = why;
     return std::nullopt;
-  }
+  };
+  if (failure) *failure = BuildFailure::none;
+  if (auto e = validate(spec)) return fail(BuildFailure::invalid_input, *e);
   const int nt = resolve_threads(threads);
   Progress prog;
   prog.fn = std::move(progress);
   const double tau = spec.rel_accuracy;
   const double umax_blanket = spec.blanket ? blanket_ustar_max(spec, nt) : 0.0;
-  Plan plan = spec.blanket ? Plan{kBlanketNr, kBlanketNu, 9} : Plan{5, 5, 9};
+  Plan plan{5, 5, 9};
   TableData t;
+  Validation v;
   long long solves = 0;
   int round = 0;
+  bool met = false;
   for (;; ++round) {
     t = layout(spec, umax_blanket, plan.nr, plan.nu, plan.ns);
     const double f0 = static_cast<double>(round) / (kMaxRounds + 1);
     const double f1 = static_cast<double>(round + 1) / (kMaxRounds + 1);
-    if (std::string e = compute_columns(t, nt, prog, f0, f0 + 0.5 * (f1 - f0)); !e.empty()) {
-      if (error) *error = InputError{"", e};
-      return std::nullopt;
-    }
+    if (std::string e = compute_columns(t, nt, prog, f0, f0 + 0.5 * (f1 - f0)); !e.empty())
+      return fail(BuildFailure::solver, InputError{"", e});
     solves += t.stats.solves;
     finalize(t);
-    const Validation v = validate_table(t, nt, spec.blanket);
+    v = validate_table(t, nt);
     solves += v.solves;
     prog.report(f1);
     t.stats.max_rel_err = v.err_centre;
     t.stats.validation_points = v.centre_points;
     const double goal = 0.3 * tau;
-    const bool done = spec.blanket ? v.err_s <= goal : v.err_centre <= 0.5 * tau;
-    if (done || round == kMaxRounds) break;
+    met = v.err_centre <= 0.5 * tau;
+    if (met || round >= max_rounds) break;
     // Interpolation error ~ h^4 per direction: scale each direction's interval count by
     // (error / goal)^(1/4), with 5% margin, at most 3x per round (the pilot grid is coarse, so
     // its errors may not be asymptotic yet); always at least one more interval when refining.
@@ -211,22 +251,34 @@ std::optional<BridgeTable> BridgeTable::build(const TableSpec& spec, int threads
       const int want = static_cast<int>(std::ceil(iv * f));
       return std::min(cap, std::max(iv + 1, want)) + 1;
     };
+    const int cap_u = kMaxIntervalsRU;
     Plan next = plan;
     if (v.err_s > goal) next.ns = grow(plan.ns, v.err_s, kMaxIntervalsS);
-    if (!spec.blanket) {
-      if (v.err_r > goal) next.nr = grow(plan.nr, v.err_r, kMaxIntervalsRU);
-      if (v.err_u > goal) next.nu = grow(plan.nu, v.err_u, kMaxIntervalsRU);
-      if (next.nr == plan.nr && next.nu == plan.nu && next.ns == plan.ns) {
-        // Each direction is fine alone but their sum is not: refine the worst one.
-        const double e = v.err_centre * goal / (0.5 * tau);
-        if (v.err_r >= v.err_u && v.err_r >= v.err_s) next.nr = grow(plan.nr, e, kMaxIntervalsRU);
-        else if (v.err_u >= v.err_s) next.nu = grow(plan.nu, e, kMaxIntervalsRU);
-        else next.ns = grow(plan.ns, e, kMaxIntervalsS);
-      }
+    if (v.err_r > goal) next.nr = grow(plan.nr, v.err_r, kMaxIntervalsRU);
+    if (v.err_u > goal) next.nu = grow(plan.nu, v.err_u, cap_u);
+    if (next.nr == plan.nr && next.nu == plan.nu && next.ns == plan.ns) {
+      // Each direction is fine alone but their sum is not: refine the worst one.
+      const double e = v.err_centre * goal / (0.5 * tau);
+      if (v.err_r >= v.err_u && v.err_r >= v.err_s) next.nr = grow(plan.nr, e, kMaxIntervalsRU);
+      else if (v.err_u >= v.err_s) next.nu = grow(plan.nu, e, cap_u);
+      else next.ns = grow(plan.ns, e, kMaxIntervalsS);
     }
     if (next.nr == plan.nr && next.nu == plan.nu && next.ns == plan.ns) break;  // at the caps
     plan = next;
   }
+  if (!met) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "rel_accuracy %.3g not reached: the validation error is %.3g after %d refinements "
+                  "(grid %d x %d x %d, the refinement caps)%s",
+                  tau, v.err_centre, round, t.ax_r.n, t.ax_u.n, t.ns,
+                  "; ask for a larger rel_accuracy");
+    return fail(BuildFailure::target_not_met, InputError{"rel_accuracy", buf});
+  }
+  t.stats.mask_points = v.mask.points;
+  t.stats.mask_mismatches = v.mask.mismatches;
+  t.stats.mask_band_deg = v.mask.band_rad * 180.0 / std::numbers::pi;
+  count_masked_cells(t);
   t.stats.refinements = round;
   t.stats.solves = solves;
   t.stats.threads = nt;

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <numbers>
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
@@ -117,14 +118,17 @@ struct Basis {
 }
 
 // The built cell containing grid point (gx, gy) (clamped), and the local coordinates in it.
-// Returns false if no built cell contains the point.
-[[gnu::always_inline]] inline bool find_cell(const TableData& t, double gx, double gy, int& i,
-                                             int& j, double& tx, double& ty) {
+// Returns the cell's class (kCellAdmissible, kCellMixed, kCellMasked), or kCellNone if no built
+// cell contains the point.
+[[gnu::always_inline]] inline std::uint8_t find_cell(const TableData& t, double gx, double gy, int& i,
+                                                     int& j, double& tx, double& ty) {
   i = locate(gx, t.ax_r.n, tx);
   j = locate(gy, t.ax_u.n, ty);
-  if (t.cell_built[static_cast<std::size_t>(i) * (t.ax_u.n - 1) + j]) [[likely]]
-    return true;
-  return edge_neighbour(t, i, j, tx, ty);
+  const std::uint8_t cls = t.cell_built[static_cast<std::size_t>(i) * (t.ax_u.n - 1) + j];
+  if (cls != kCellNone) [[likely]]
+    return cls;
+  if (!edge_neighbour(t, i, j, tx, ty)) return kCellNone;
+  return t.cell_built[static_cast<std::size_t>(i) * (t.ax_u.n - 1) + j];
 }
 
 // The 8 corners of an (x, y, s) cell and the Hermite bases of the point in it. Corner (a, b)
@@ -136,12 +140,14 @@ struct Corners {
   Basis bx, by, bz;
 };
 
-// Cell of (gx, gy), its bases and the four column indices (a*2+b order). False if no cell.
-[[gnu::always_inline]] inline bool cell_xy(const TableData& t, double gx, double gy, Corners& c,
-                                           std::size_t cols[4]) {
+// Cell of (gx, gy), its bases and the four column indices (a*2+b order). Returns the cell's
+// class, kCellNone (0) if no cell.
+[[gnu::always_inline]] inline std::uint8_t cell_xy(const TableData& t, double gx, double gy, Corners& c,
+                                                   std::size_t cols[4]) {
   double tx, ty;
   int i, j;
-  if (!find_cell(t, gx, gy, i, j, tx, ty)) return false;
+  const std::uint8_t cls = find_cell(t, gx, gy, i, j, tx, ty);
+  if (cls == kCellNone) return kCellNone;
   c.bx = Basis(tx);
   c.by = Basis(ty);
   const std::size_t c00 = t.col(i, j), nu = static_cast<std::size_t>(t.ax_u.n);
@@ -149,7 +155,7 @@ struct Corners {
   cols[1] = c00 + 1;
   cols[2] = c00 + nu;
   cols[3] = c00 + nu + 1;
-  return true;
+  return cls;
 }
 
 // The s-cell of s in [0, 1] and the corner pointers.
@@ -182,17 +188,19 @@ struct Corners {
 }
 
 // The lookup's dependent chain: cell -> d*_rupt -> s -> s-cell. Returns -1 if (gx, gy) is in no
-// built cell, 0 beyond rupture, 1 with c set. *dr is set unless -1. The rupture test compares
-// with the returned d*_rupt itself, so lookup(rupture_distance()) is a bridge.
+// built cell, 0 beyond rupture, else the cell's class (kCellAdmissible, kCellMixed, kCellMasked)
+// with c set. *dr is set unless -1. The rupture test compares with the returned d*_rupt itself,
+// so lookup(rupture_distance()) is a bridge where delta1 is admissible there.
 [[gnu::always_inline]] inline int front(const TableData& t, double gx, double gy, double dstar,
                                         Corners& c, double* dr) {
   std::size_t cols[4];
-  if (!cell_xy(t, gx, gy, c, cols)) return -1;
+  const std::uint8_t cls = cell_xy(t, gx, gy, c, cols);
+  if (cls == kCellNone) return -1;
   const double inv_dr = inv_rupture(t, cols, c);
   *dr = 1.0 / inv_dr;  // off the chain to s
   if (dstar > *dr) return 0;
   cell_s(t, std::sqrt(std::max(0.0, 1.0 - std::max(dstar, 0.0) * inv_dr)), cols, c);
-  return 1;
+  return cls;
 }
 
 static_assert(kOutputs == 6 && kDerivs == 8, "the kernels below are written for 6 x 8 terms");
@@ -304,9 +312,9 @@ constexpr bool kUseAvx2 = false;
 #endif
 
 // Whole lookups per kernel (everything inlined into one function each).
-inline BridgeValues no_bridge(const TableData& t, double dr) noexcept {
+inline BridgeValues no_bridge(const TableData& t, double dr, LookupStatus why) noexcept {
   BridgeValues v;
-  v.status = LookupStatus::no_bridge;
+  v.status = why;
   v.dstar_rupture = dr;
   v.error_bound = t.stats.max_rel_err;
   return v;
@@ -314,14 +322,20 @@ inline BridgeValues no_bridge(const TableData& t, double dr) noexcept {
 
 BridgeValues to_values_of(const TableData& t, const double* o, double dstar_rupture) noexcept;
 
-#define PENDULAR_LOOKUP_BODY(SUM6)                                                     \
+// Admissibility: a masked cell answers no_admissible_bridge; in a mixed cell the interpolated
+// delta1 decides, computed by SUM1 in both lookups so that they agree on the status bit for bit.
+#define PENDULAR_LOOKUP_BODY(SUM6, SUM1)                                               \
   BridgeValues v;                                                                      \
   if (!domain_contains(t, r, ustar, kDomainTol) || std::isnan(dstar)) return v;        \
   Corners c;                                                                           \
   double dr = 0;                                                                       \
   const int st = front(t, t.ax_r.grid(r), t.ax_u.grid(ustar), dstar, c, &dr);          \
   if (st < 0) return v;                                                                \
-  if (st == 0) return no_bridge(t, dr);                                                \
+  if (st == 0) return no_bridge(t, dr, LookupStatus::no_bridge);                       \
+  if (st != kCellAdmissible) [[unlikely]] {                                            \
+    if (st == kCellMasked || !(SUM1(c, kDelta1) <= t.delta1_max))                      \
+      return no_bridge(t, dr, LookupStatus::no_admissible_bridge);                     \
+  }                                                                                    \
   double o[kOutputs];                                                                  \
   SUM6(c, o);                                                                          \
   return to_values_of(t, o, dr);
@@ -336,12 +350,18 @@ BridgeValues to_values_of(const TableData& t, const double* o, double dstar_rupt
     f.status = LookupStatus::no_bridge;                                                \
     return f;                                                                          \
   }                                                                                    \
+  if (st != kCellAdmissible) [[unlikely]] {                                            \
+    if (st == kCellMasked || !(SUM1(c, kDelta1) <= t.delta1_max)) {                    \
+      f.status = LookupStatus::no_admissible_bridge;                                   \
+      return f;                                                                        \
+    }                                                                                  \
+  }                                                                                    \
   f.status = LookupStatus::bridge;                                                     \
-  f.fstar = fv_of_interpolated(t, SUM1(c, kLogF));                                     \
+  f.fstar = fv_of_interpolated(t, SUM1(c, kF));                                        \
   return f;
 
 BridgeValues lookup_generic(const TableData& t, double r, double ustar, double dstar) noexcept {
-  PENDULAR_LOOKUP_BODY(sum6_generic)
+  PENDULAR_LOOKUP_BODY(sum6_generic, sum1_generic)
 }
 BridgeTable::Force force_generic(const TableData& t, double r, double ustar,
                                  double dstar) noexcept {
@@ -359,7 +379,7 @@ PENDULAR_AVX2 bool rupture_avx2(const TableData& t, double r, double ustar, doub
 }
 PENDULAR_AVX2 BridgeValues lookup_avx2(const TableData& t, double r, double ustar,
                                        double dstar) noexcept {
-  PENDULAR_LOOKUP_BODY(sum6_avx2)
+  PENDULAR_LOOKUP_BODY(sum6_avx2, sum1_avx2)
 }
 PENDULAR_AVX2 BridgeTable::Force force_avx2(const TableData& t, double r, double ustar,
                                             double dstar) noexcept {
@@ -386,8 +406,8 @@ BridgeValues to_values_of(const TableData& t, const double* o, double dstar_rupt
   BridgeValues v;
   v.status = LookupStatus::bridge;
   v.exists = true;
-  v.fstar = fv_of_interpolated(t, o[kLogF]);
-  v.vstar = fv_of_interpolated(t, o[kLogV]);
+  v.fstar = fv_of_interpolated(t, o[kF]);
+  v.vstar = fv_of_interpolated(t, o[kV]);
   v.delta1_rad = o[kDelta1];
   v.delta2_rad = o[kDelta2];
   v.pi_rr = o[kPiRR];
@@ -396,6 +416,62 @@ BridgeValues to_values_of(const TableData& t, const double* o, double dstar_rupt
   v.dstar_rupture = dstar_rupture;
   v.error_bound = t.stats.max_rel_err;
   return v;
+}
+
+// The admissibility class of every built (r, u*) cell (see TableData::cell_built): the tricubic
+// Hermite interpolant of delta1 on each (r, u*, s) cell is rewritten in Bernstein form (per
+// direction, values and derivatives f0, d0, f1, d1 give the control points f0, f0 + d0/3,
+// f1 - d1/3, f1), and the interpolant lies between the smallest and the largest of its 64 control
+// points. A margin of 1e-12 rad covers the rounding of the evaluated interpolant.
+void classify_cells(TableData& t) {
+  const int nr = t.ax_r.n, nu = t.ax_u.n, ns = t.ns;
+  constexpr double kMargin = 1e-12;
+  constexpr double M[4][4] = {{1, 0, 0, 0}, {1, 1.0 / 3, 0, 0}, {0, 0, 1, -1.0 / 3}, {0, 0, 1, 0}};
+  for (int i = 0; i + 1 < nr; ++i)
+    for (int j = 0; j + 1 < nu; ++j) {
+      std::uint8_t& cls = t.cell_built[static_cast<std::size_t>(i) * (nu - 1) + j];
+      if (cls == kCellNone) continue;
+      double lo = INFINITY, hi = -INFINITY;
+      for (int k = 0; k + 1 < ns; ++k) {
+        // h[qa][qb][qc]: per direction q = 0 value at 0, 1 derivative at 0, 2 value at 1, 3
+        // derivative at 1.
+        double h[4][4][4], b1[4][4][4], b2[4][4][4];
+        for (int a = 0; a < 2; ++a)
+          for (int b = 0; b < 2; ++b)
+            for (int c = 0; c < 2; ++c) {
+              const double* p = &t.herm[t.node(i + a, j + b, k + c) * kNodeStride +
+                                        static_cast<std::size_t>(kDelta1) * kDerivs];
+              for (int dx = 0; dx < 2; ++dx)
+                for (int dy = 0; dy < 2; ++dy)
+                  for (int dz = 0; dz < 2; ++dz) h[2 * a + dx][2 * b + dy][2 * c + dz] = p[dx * 4 + dy * 2 + dz];
+            }
+        for (int x = 0; x < 4; ++x)
+          for (int y = 0; y < 4; ++y)
+            for (int z = 0; z < 4; ++z) {
+              double v = 0;
+              for (int q = 0; q < 4; ++q) v += M[x][q] * h[q][y][z];
+              b1[x][y][z] = v;
+            }
+        for (int x = 0; x < 4; ++x)
+          for (int y = 0; y < 4; ++y)
+            for (int z = 0; z < 4; ++z) {
+              double v = 0;
+              for (int q = 0; q < 4; ++q) v += M[y][q] * b1[x][q][z];
+              b2[x][y][z] = v;
+            }
+        for (int x = 0; x < 4; ++x)
+          for (int y = 0; y < 4; ++y)
+            for (int z = 0; z < 4; ++z) {
+              double v = 0;
+              for (int q = 0; q < 4; ++q) v += M[z][q] * b2[x][y][q];
+              lo = std::min(lo, v);
+              hi = std::max(hi, v);
+            }
+      }
+      cls = hi <= t.delta1_max - kMargin ? kCellAdmissible
+            : lo > t.delta1_max + kMargin ? kCellMasked
+                                          : kCellMixed;
+    }
 }
 
 }  // namespace
@@ -407,12 +483,15 @@ void finalize(TableData& t) {
   t.inv_hs = ns - 1.0;
   t.log_fv = t.spec.blanket;
   t.rupt_root4 = !t.spec.blanket;
-  t.cell_built.assign(static_cast<std::size_t>(nr - 1) * (nu - 1), 0);
+  t.delta1_max = std::numbers::pi / 2 - t.theta_rad;
+  t.cell_built.assign(static_cast<std::size_t>(nr - 1) * (nu - 1), kCellNone);
   for (int i = 0; i + 1 < nr; ++i)
     for (int j = 0; j + 1 < nu; ++j)
       t.cell_built[static_cast<std::size_t>(i) * (nu - 1) + j] =
           t.column_built[t.col(i, j)] && t.column_built[t.col(i + 1, j)] &&
-          t.column_built[t.col(i, j + 1)] && t.column_built[t.col(i + 1, j + 1)];
+                  t.column_built[t.col(i, j + 1)] && t.column_built[t.col(i + 1, j + 1)]
+              ? kCellAdmissible
+              : kCellNone;  // classified below, once the Hermite data exists
 
   auto cb = [&](int i, int j) { return t.column_built[t.col(i, j)] != 0; };
   // g(d*_rupt): f, fx, fy, fxy (fxy = D_y of fx). g = d*_rupt^(-1/4) (scene) is nearly as
@@ -445,7 +524,7 @@ void finalize(TableData& t) {
       if (cb(i, j))
         for (int k = 0; k < ns; ++k)
           for (int o = 0; o < kOutputs; ++o)
-            H(i, j, k, 0, o) = interpolated_of_stored(t, o, t.values[t.node(i, j, k)][o]);
+            H(i, j, k, 0, o) = t.values[t.node(i, j, k)][o];
   auto along_z = [&](int from, int to) {
     for (int i = 0; i < nr; ++i)
       for (int j = 0; j < nu; ++j)
@@ -478,6 +557,7 @@ void finalize(TableData& t) {
   along_z(4, 5);  // fxz
   along_z(2, 3);  // fyz
   along_z(6, 7);  // fxyz
+  classify_cells(t);
 }
 
 // Mapped coordinates -> grid coordinates (validation and tests use mapped coordinates).

@@ -1,6 +1,7 @@
 // Versioned binary format of a table (little-endian):
 //   "PNDLRTBL" | u32 format | str solver | spec | stats | domain | axes | column flags |
-//   log d*_rupt per column | values per node | u64 FNV-1a of every preceding byte.
+//   log d*_rupt per column | values per node (the interpolated quantities) | u64 FNV-1a of every
+//   preceding byte.
 // Only node data is stored; the Hermite data is recomputed by finalize() on load.
 #include <bit>
 #include <cmath>
@@ -74,6 +75,7 @@ void put_axis(Writer& w, const detail::Axis& a) {
   w.f64(a.lo);
   w.f64(a.hi);
   w.i32(a.n);
+  w.f64(a.offset);
 }
 detail::Axis get_axis(Reader& r) {
   detail::Axis a;
@@ -81,6 +83,7 @@ detail::Axis get_axis(Reader& r) {
   a.lo = r.f64();
   a.hi = r.f64();
   a.n = r.i32();
+  a.offset = r.f64();
   return a;
 }
 
@@ -119,6 +122,12 @@ std::vector<std::uint8_t> BridgeTable::serialize() const {
   w.i32(st.refinements);
   w.i32(st.threads);
   w.u64(static_cast<std::uint64_t>(st.solves));
+  w.u64(st.continued_columns);
+  w.i32(st.masked_cells);
+  w.i32(st.mixed_cells);
+  w.i32(st.mask_points);
+  w.i32(st.mask_mismatches);
+  w.f64(st.mask_band_deg);
   w.f64(t->theta_rad);
   w.f64(t->ratio);
   w.f64(t->ustar_min);
@@ -184,6 +193,12 @@ std::optional<BridgeTable> BridgeTable::deserialize(const std::uint8_t* data, st
   st.refinements = r.i32();
   st.threads = r.i32();
   st.solves = static_cast<long long>(r.u64());
+  st.continued_columns = r.u64();
+  st.masked_cells = r.i32();
+  st.mixed_cells = r.i32();
+  st.mask_points = r.i32();
+  st.mask_mismatches = r.i32();
+  st.mask_band_deg = r.f64();
   t.theta_rad = r.f64();
   t.ratio = r.f64();
   t.ustar_min = r.f64();
@@ -200,7 +215,8 @@ std::optional<BridgeTable> BridgeTable::deserialize(const std::uint8_t* data, st
   if (validate(s)) return fail(error, "table blob holds an invalid spec");
   if (nout != detail::kOutputs) return fail(error, "table blob has an unexpected output count");
   auto sane_axis = [](const detail::Axis& a) {
-    return a.n >= 2 && a.n <= 100000 && std::isfinite(a.lo) && std::isfinite(a.hi) && a.hi > a.lo;
+    return a.n >= 2 && a.n <= 100000 && std::isfinite(a.lo) && std::isfinite(a.hi) && a.hi > a.lo &&
+           (a.offset == 0 || (a.log_map && a.offset == 1));
   };
   if (!sane_axis(t.ax_r) || !sane_axis(t.ax_u) || t.ns < 2 || t.ns > 100000)
     return fail(error, "table blob has an invalid grid");

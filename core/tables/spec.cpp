@@ -36,7 +36,7 @@ std::optional<InputError> validate(const TableSpec& s) {
   if (!std::isfinite(s.rmax_m) || s.rmax_m < s.rmin_m || s.rmax_m > 1)
     return err("rmax_m", "must be in [rmin_m, 1] m = [" + show(s.rmin_m) + ", 1], got " +
                              show(s.rmax_m));
-  if (s.rmax_m > 20 * s.rmin_m)
+  if (s.rmax_m > 20 * s.rmin_m * (1 + 1e-12))  // 1e-12: a ratio of 20 written in decimal
     return err("rmax_m", "must be <= 20 rmin_m (radius ratio tested up to 20), got rmax/rmin = " +
                              show(s.rmax_m / s.rmin_m));
   const bool gamma_ok = std::isfinite(s.gamma_n_per_m) && s.gamma_n_per_m > 0 && s.gamma_n_per_m <= 1;

@@ -17,7 +17,11 @@ using InputError = bridge::InputError;
 // Binary layout version of BridgeTable::serialize(); bumped on any layout or meaning change.
 // 2: scene tables interpolate d*_rupt^(-1/4) instead of log d*_rupt (same layout, but the same
 // node data means another interpolant, and the refinement picks other grids).
-inline constexpr std::uint32_t kTableFormatVersion = 2;
+// 3: branches continued past delta1 = 90 deg - theta with the admissibility mask (nodes there
+// were build errors before), node values stored as the interpolated quantities (F*, V* in scene
+// tables, no longer their logarithms), admissibility statistics in the header; blanket tables
+// refined to their target.
+inline constexpr std::uint32_t kTableFormatVersion = 3;
 // Version of the bridge solver the nodes were computed with (owned by core/bridge).
 inline constexpr const char* kBridgeSolverVersion = bridge::kSolverVersion;
 

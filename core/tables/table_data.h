@@ -49,16 +49,18 @@ inline double log_pos(double v) noexcept {
   return (kd * kLn2Hi + kLogTable.log_c[i]) + (q + (q2 * p + kd * kLn2Lo));
 }
 
-// A uniform grid in a mapped coordinate c: c = v (linear) or c = log(v) (log, by log_pos at build
-// and lookup alike).
+// A uniform grid in a mapped coordinate c: c = v (linear) or c = log(v + offset) (log, by log_pos
+// at build and lookup alike; offset 0 for r and a scene's u*, 1 for a blanket's u*, which starts
+// at 0).
 struct Axis {
   bool log_map = false;
   double lo = 0, hi = 1;  // range of c
   int n = 2;              // nodes, >= 2
+  double offset = 0;      // log_map only
   double inv_h = 1;       // derived by prepare() (not serialised): no division in the lookup
   double h() const { return (hi - lo) / (n - 1); }
-  double map(double v) const { return log_map ? log_pos(v) : v; }
-  double unmap(double c) const { return log_map ? std::exp(c) : c; }
+  double map(double v) const { return log_map ? log_pos(v + offset) : v; }
+  double unmap(double c) const { return log_map ? (offset == 1 ? std::expm1(c) : std::exp(c) - offset) : c; }
   double node(int i) const { return i == n - 1 ? hi : lo + i * h(); }
   double value(int i) const { return unmap(node(i)); }
   void prepare() { inv_h = 1.0 / h(); }
@@ -101,7 +103,9 @@ struct TableData {
   Axis ax_r, ax_u;  // x = map(r), y = map(u*)
   int ns = 2;       // s nodes, uniform in [0, 1]
 
-  // Node data (serialised): column flags and log d*_rupt per (i, j); values per (i, j, k).
+  // Node data (serialised): column flags and log d*_rupt per (i, j); values per (i, j, k), the
+  // interpolated quantities (see log_fv), continued past delta1 = 90 deg - theta where the branch
+  // needs it (column.h).
   std::vector<std::uint8_t> column_built;  // nr * nu
   std::vector<double> log_rupture;         // nr * nu
   std::vector<NodeValues> values;          // nr * nu * ns
@@ -110,18 +114,31 @@ struct TableData {
   // Blanket tables interpolate log F*, log V* (V* spans decades up to u*max); scene tables F*
   // and V* themselves (narrow ranges: as accurate, and the lookup saves two exp calls).
   bool log_fv = false;
+  // The admissible end of the branch, 90 deg - theta (radians): a query whose interpolated delta1
+  // exceeds it has no admissible bridge (paper Section 2.1).
+  double delta1_max = 0;
   // d*_rupt is interpolated as g = d*_rupt^(-1/4) in scene tables (1/d*_rupt = (g^2)^2: two
   // multiplications in the lookup instead of an exp) and as g = log d*_rupt in blanket tables
   // (d*_rupt spans decades there).
   bool rupt_root4 = false;
   double inv_hs = 1;                            // s cells per unit s (no division in the lookup)
-  std::vector<std::uint8_t> cell_built;         // (nr - 1) * (nu - 1)
+  // Per (r, u*) cell, (nr - 1) * (nu - 1): kCellNone (a corner is not built), or, from the
+  // Bernstein (Bezier) bound of the interpolated delta1 over the cell's whole (r, u*, s) box,
+  // kCellAdmissible (delta1 <= delta1_max everywhere: no test in the lookup), kCellMasked
+  // (delta1 > delta1_max everywhere: no admissible bridge) or kCellMixed (the lookup compares the
+  // interpolated delta1 with delta1_max).
+  std::vector<std::uint8_t> cell_built;
   std::vector<std::array<double, 4>> rupt_herm; // per column: g, gx, gy, gxy (g of d*_rupt)
   std::vector<double, AlignedAlloc<double>> herm;  // per node: kNodeStride doubles, [o][d]
 
   std::size_t col(int i, int j) const { return static_cast<std::size_t>(i) * ax_u.n + j; }
   std::size_t node(int i, int j, int k) const { return col(i, j) * ns + k; }
 };
+
+// Refinement rounds of BridgeTable::build after the pilot grid.
+inline constexpr int kMaxRounds = 6;
+
+inline constexpr std::uint8_t kCellNone = 0, kCellAdmissible = 1, kCellMixed = 2, kCellMasked = 3;
 
 // Computes cell_built, rupt_herm and herm from the node data. Deterministic.
 void finalize(TableData& t);
@@ -143,7 +160,8 @@ inline bool domain_contains(const TableData& t, double r, double u, double tol) 
 bool cell_intersects_domain(const TableData& t, int i, int j, double tol) noexcept;
 
 // Interpolation at mapped coordinates without the domain check; the cell must be built.
-// Returns false if (x, y) is in no built cell. out receives the outputs at s.
+// Returns false if (x, y) is in no built cell. out receives the interpolated quantities at s
+// (masked or not: compare out[kDelta1] with delta1_max).
 bool eval_rupture(const TableData& t, double x, double y, double* dstar_rupture) noexcept;
 bool eval_outputs(const TableData& t, double x, double y, double s, NodeValues& out) noexcept;
 
@@ -157,9 +175,11 @@ bool lookup_uses_avx2() noexcept;
 // rupture test of lookup()); false if (r, u*) is in no built cell. No domain check.
 bool rupture_at(const TableData& t, double r, double ustar, double* dstar_rupture) noexcept;
 
-// The quantity interpolated for output o from a stored node value (log F*, log V* are stored).
-inline double interpolated_of_stored(const TableData& t, int o, double v) noexcept {
-  return (!t.log_fv && (o == kLogF || o == kLogV)) ? std::exp(v) : v;
+// The quantity interpolated (and stored) for output o from a plain column value: log F*, log V*
+// in blanket tables, every other value as is. A blanket node needs F*, V* > 0 (checked by the
+// build).
+inline double interpolated_of_value(bool log_fv, int o, double v) noexcept {
+  return (log_fv && (o == kF || o == kV)) ? std::log(v) : v;
 }
 // F* or V* from the interpolated quantity.
 inline double fv_of_interpolated(const TableData& t, double v) noexcept {

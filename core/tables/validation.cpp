@@ -32,13 +32,17 @@ std::vector<Probe> subsample(std::vector<Probe> p) {
 }
 
 double max_error(const TableData& t, const std::vector<Probe>& probes,
-                 const std::vector<double>& sigma, int threads, long long* solves) {
+                 const std::vector<double>& sigma, int threads, long long* solves,
+                 MaskCheck* mask = nullptr) {
   std::vector<double> err(probes.size(), 0.0);
   std::vector<long long> sv(probes.size(), 0);
+  std::vector<MaskCheck> mk(probes.size());
   parallel_for(probes.size(), threads, [&](std::size_t n) {
-    err[n] = probe_error(t, probes[n].x, probes[n].y, sigma, &sv[n]);
+    err[n] = probe_error(t, probes[n].x, probes[n].y, sigma, &sv[n], &mk[n]);
   });
   for (long long v : sv) *solves += v;
+  if (mask)
+    for (const MaskCheck& m : mk) mask->merge(m);
   double m = 0;
   for (double e : err) m = std::max(m, e);
   return m;
@@ -47,7 +51,7 @@ double max_error(const TableData& t, const std::vector<Probe>& probes,
 }  // namespace
 
 double probe_error(const TableData& t, double x, double y, const std::vector<double>& sigma,
-                   long long* solves) {
+                   long long* solves, MaskCheck* mask) {
   const Column ref = compute_column(t.ax_r.unmap(x), t.theta_rad, t.ax_u.unmap(y), sigma);
   *solves += ref.solves;
   if (!ref.ok) return 1.0;
@@ -60,15 +64,26 @@ double probe_error(const TableData& t, double x, double y, const std::vector<dou
     // rupture bridge instead, so the estimate stays graded (and scales like h^4) on coarse grids.
     NodeValues o;
     if (!eval_outputs(t, x, y, std::sqrt(std::max(0.0, 1 - d / dr_tab)), o)) return 1.0;
-    for (int q : {int{kLogF}, int{kLogV}}) {
-      const double want = std::exp(ref.values[k][q]);
+    const double d1_ref = ref.values[k][kDelta1];
+    const bool ref_ok = d1_ref <= t.delta1_max, tab_ok = o[kDelta1] <= t.delta1_max;
+    if (mask) {
+      if (!ref_ok) ++mask->points;
+      if (ref_ok != tab_ok) {
+        ++mask->mismatches;
+        mask->band_rad = std::max(mask->band_rad, std::abs(d1_ref - t.delta1_max));
+      }
+    }
+    if (!ref_ok && !tab_ok) continue;  // neither serves a bridge here
+    for (int q : {int{kF}, int{kV}}) {
+      const double want = ref.values[k][q];
+      if (!(want > 0)) continue;  // only a continued (not admissible) reference can be <= 0
       worst = std::max(worst, std::abs(fv_of_interpolated(t, o[q]) - want) / want);
     }
   }
   return worst;
 }
 
-Validation validate_table(const TableData& t, int threads, bool blanket) {
+Validation validate_table(const TableData& t, int threads) {
   Validation v;
   const int nr = t.ax_r.n, nu = t.ax_u.n, ns = t.ns;
   const double hx = t.ax_r.h(), hy = t.ax_u.h();
@@ -92,11 +107,9 @@ Validation validate_table(const TableData& t, int threads, bool blanket) {
   pz = subsample(pz);
   pc = subsample(pc);
   v.err_s = max_error(t, pz, s_mid, threads, &v.solves);
-  if (!blanket) {
-    v.err_r = max_error(t, subsample(px), s_node, threads, &v.solves);
-    v.err_u = max_error(t, subsample(py), s_node, threads, &v.solves);
-  }
-  v.err_centre = max_error(t, pc, s_mid, threads, &v.solves);
+  v.err_r = max_error(t, subsample(px), s_node, threads, &v.solves);
+  v.err_u = max_error(t, subsample(py), s_node, threads, &v.solves);
+  v.err_centre = max_error(t, pc, s_mid, threads, &v.solves, &v.mask);
   v.centre_points = static_cast<int>(pc.size() * s_mid.size());
   return v;
 }

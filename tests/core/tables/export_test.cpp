@@ -111,11 +111,65 @@ TEST(YadeExport, LayoutAndValues) {
   std::filesystem::remove_all(dir);
 }
 
+// Yade gives V = F = 0 past its files' last uc* row: the default range must contain the scene's
+// whole u* range with a margin, whatever digits the files print, and the result says what it holds.
+TEST(YadeExport, DefaultRangeHasAMarginAndIsStated) {
+  const BridgeTable& t = scene_table();
+  const auto [lo, hi] = yade_default_ustar_range(t);
+  EXPECT_NEAR(lo, t.ustar_min() * (1 - kYadeRangeMargin), 1e-12 * lo);
+  EXPECT_NEAR(hi, t.ustar_max() * (1 + kYadeRangeMargin), 1e-12 * hi);
+  const auto dir = temp_dir("yade_margin");
+  const ExportResult res = export_yade(t, dir.string(), lo, hi, 5, 3, 2);
+  ASSERT_TRUE(res.ok) << res.error;
+  EXPECT_EQ(res.ustar_min, lo);
+  EXPECT_EQ(res.ustar_max, hi);
+  // Every file's uc* rows at contact span the range: the scene's extreme pairs (u* = u_c Rmin /
+  // gamma and u_c Rmax / gamma) lie strictly inside, by more than the printed precision.
+  for (double r : {1.0, 3.0}) {
+    std::ifstream in(dir / yade_file_name(r));
+    std::string line;
+    std::getline(in, line);
+    std::getline(in, line);
+    std::getline(in, line);
+    const int n = static_cast<int>(fields(line, '\t')[0]);
+    std::vector<double> uc;
+    for (int k = 0; k < n; ++k) {
+      std::getline(in, line);
+      uc.push_back(fields(line, '\t')[1]);
+    }
+    ASSERT_EQ(uc.size(), 5u) << r;
+    EXPECT_LT(uc.front(), t.ustar_min() * (1 - 0.5 * kYadeRangeMargin));
+    EXPECT_GT(uc.back(), t.ustar_max() * (1 + 0.5 * kYadeRangeMargin));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// A suction range where a file would have an empty group (here M(r=5), the first file whose
+// ratio has no admissible bridge at contact at any exported suction) is an argument fault naming
+// ustar_min and the u* it needs, not a failed export.
+TEST(YadeExport, EmptyGroupIsAnArgumentFaultNamingTheNeededRange) {
+  const auto dir = temp_dir("yade_empty");
+  const ExportResult res = export_yade(scene_table(), dir.string(), 0.0, 0.5, 4, 3, 2);
+  ASSERT_FALSE(res.ok);
+  EXPECT_EQ(res.field, "ustar_min");
+  EXPECT_NE(res.error.find("r = 5 "), std::string::npos) << res.error;
+  ASSERT_GT(res.needed_ustar_min, 0.5);
+  // The threshold is the solver's: a contact bridge at r = 5 just above it, none just below.
+  EXPECT_EQ(bridge::contact(5, 20, res.needed_ustar_min * 1.001).status, bridge::Status::ok);
+  EXPECT_EQ(bridge::contact(5, 20, res.needed_ustar_min * 0.999).status, bridge::Status::no_bridge);
+  EXPECT_EQ(bridge::contact(4, 20, 0.5).status, bridge::Status::ok);  // the files before it had rows
+  // From there on the export works.
+  const ExportResult ok = export_yade(scene_table(), dir.string(), res.needed_ustar_min * 1.001, 50.0, 4, 3, 2);
+  EXPECT_TRUE(ok.ok) << ok.error;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(YadeExport, RejectsBadArguments) {
   const auto dir = temp_dir("yade_bad");
-  EXPECT_FALSE(export_yade(scene_table(), dir.string(), 10, 5, 10).ok);
-  EXPECT_FALSE(export_yade(scene_table(), dir.string(), 0, 5, 1).ok);
-  EXPECT_FALSE(export_yade(scene_table(), dir.string(), 0, 3e4, 10).ok);
+  EXPECT_EQ(export_yade(scene_table(), dir.string(), 10, 5, 10).field, "ustar_min");
+  EXPECT_EQ(export_yade(scene_table(), dir.string(), 0, 5, 1).field, "n_ustar");
+  EXPECT_EQ(export_yade(scene_table(), dir.string(), 0, 3e4, 10).field, "ustar_min");
+  EXPECT_EQ(export_yade(scene_table(), dir.string(), 0, 5, 10, 1).field, "n_distances");
   EXPECT_FALSE(export_yade(BridgeTable(), dir.string(), 0, 5, 10).ok);
   std::filesystem::remove_all(dir);
 }
@@ -127,11 +181,16 @@ TEST(CsvExport, OneRowPerNode) {
   std::ifstream in(res.files.at(0));
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line.rfind("r,ustar,s,dstar,dstar_rupture,in_domain,fstar,vstar", 0), 0u) << line;
+  EXPECT_EQ(line, "r,ustar,s,dstar,dstar_rupture,in_domain,fstar,vstar,delta1_deg,delta2_deg,sstar,pi_rr,pi_zz,"
+                  "admissible");
   std::size_t rows = 0;
   while (std::getline(in, line)) {
     ++rows;
-    EXPECT_EQ(fields(line, ',').size(), 13u);
+    const auto f = fields(line, ',');
+    ASSERT_EQ(f.size(), 14u);
+    // A node is admissible exactly when its delta1 is at most 90 - theta (the paper's scene has
+    // continued nodes only at its unreachable margin, if any).
+    EXPECT_EQ(f[13] == 1.0, f[8] <= 70.0 + 1e-6) << line;
   }
   EXPECT_EQ(rows, scene_table().nodes());
   std::filesystem::remove_all(dir);

@@ -59,16 +59,14 @@ TEST(BridgeTable, ExactAtNodes) {
         const detail::NodeValues& want = d.values[d.node(i, j, k)];
         detail::NodeValues got;
         ASSERT_TRUE(detail::eval_outputs(d, d.ax_r.node(i), d.ax_u.node(j), s, got));
-        for (int o = 0; o < detail::kOutputs; ++o) {
-          const double w = detail::interpolated_of_stored(d, o, want[o]);
-          EXPECT_NEAR(got[o], w, 1e-13 * std::max(1.0, std::abs(w)));
-        }
+        for (int o = 0; o < detail::kOutputs; ++o)
+          EXPECT_NEAR(got[o], want[o], 1e-13 * std::max(1.0, std::abs(want[o])));
         // Through the public lookup (d* -> s has a square root at rupture: k >= 1 there).
         if (k == 0) continue;
         const BridgeValues v = t.lookup(r, u, dr * (1 - s * s));
         ASSERT_TRUE(v.exists);
-        EXPECT_NEAR(v.fstar / std::exp(want[detail::kLogF]), 1.0, 1e-10);
-        EXPECT_NEAR(v.vstar / std::exp(want[detail::kLogV]), 1.0, 1e-10);
+        EXPECT_NEAR(v.fstar / want[detail::kF], 1.0, 1e-10);  // scene tables store F*, V*
+        EXPECT_NEAR(v.vstar / want[detail::kV], 1.0, 1e-10);
         EXPECT_NEAR(v.delta1_rad / want[detail::kDelta1], 1.0, 1e-10);
         ++checked;
       }
@@ -368,14 +366,13 @@ TEST(BridgeTable, MonodisperseScene) {
   EXPECT_LT(rel(t->lookup(1.0, u, d).fstar, ref.bridge.fstar), 1e-3);
 }
 
-TEST(BridgeTable, BlanketFollowsThePaper) {
+TEST(BridgeTable, BlanketCoversThePapersBox) {
   TableSpec s = paper_scene(1e-2);
   s.blanket = true;
   const auto t = BridgeTable::build(s, 2);
   ASSERT_TRUE(t);
-  EXPECT_EQ(t->stats().nr, 8);
-  EXPECT_EQ(t->stats().nu, 351);
   EXPECT_EQ(t->ustar_min(), 0.0);
+  EXPECT_LE(t->stats().max_rel_err, 0.5e-2);  // refined to its target like a scene table
   // u*max: the contact bridge's mean filling angle reaches 1 degree there (for the r that
   // holds on longest, r = Dmax/Dmin) and is below 1 degree for every other r.
   const double theta = 20 * std::numbers::pi / 180, one = std::numbers::pi / 180;
@@ -383,8 +380,10 @@ TEST(BridgeTable, BlanketFollowsThePaper) {
   EXPECT_NEAR(m3 / one, 1.0, 1e-6);
   EXPECT_LT(detail::contact_mean_filling_angle(1.0, theta, t->ustar_max()), one);
   EXPECT_TRUE(t->in_domain(1.0, 0.0));
+  EXPECT_TRUE(t->in_domain(3.0, t->ustar_max()));
   EXPECT_TRUE(t->lookup(2.0, 0.0, 0.05).exists);
   EXPECT_FALSE(t->in_domain(1.0, t->ustar_max() * 1.01));
+  EXPECT_FALSE(t->in_domain(3.1, 1.0));
 }
 
 }  // namespace
