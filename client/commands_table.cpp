@@ -49,7 +49,9 @@ void add_table_commands(CLI::App& app, Context& ctx, std::function<int()>& actio
     cmd->add_option("--suction", f->suction, "Suction u_c with unit (Pa, kPa, MPa), or a list: 20kPa,300kPa");
     cmd->add_option("--gamma", f->gamma, "Surface tension γ in N/m (default 0.073)");
     cmd->add_option("--accuracy", f->accuracy, "Target max relative error of F* and V*")->capture_default_str();
-    cmd->add_flag("--blanket", f->blanket, "The paper's blanket grid (8 r values, 350 u* intervals) instead of the scene's domain");
+    cmd->add_flag("--blanket", f->blanket,
+                  "The paper's blanket domain (r in [1, rmax/rmin], u* from 0 to where the contact bridge's mean filling "
+                  "angle is 1 degree) instead of the scene's");
     cmd->callback([&ctx, &action, f] {
       action = [&ctx, f] {
         v1::BuildTableRequest req;
@@ -129,6 +131,8 @@ void add_table_commands(CLI::App& app, Context& ctx, std::function<int()>& actio
           v1::NoBridge none;
           none.set_exists(false);
           none.set_rupture_distance(resp.rupture_distance());
+          // Not beyond rupture: the bridge there would not be admissible (delta1 > 90 - theta).
+          if (resp.status() == "no_admissible_bridge") none.set_reason(resp.status());
           print_message(none, ctx.format(), *ctx.out);
         }
         return int{kOk};
@@ -147,7 +151,8 @@ void add_table_commands(CLI::App& app, Context& ctx, std::function<int()>& actio
     cmd->add_option("ID", f->id, "Table id")->required();
     cmd->add_option("--format", f->format, "csv or yade")->check(CLI::IsMember({"csv", "yade"}))->capture_default_str();
     cmd->add_option("--dir", f->dir, "Directory to write into (created if missing)")->required();
-    cmd->add_option("--ustar-range", f->ustar_range, "yade: suctions u* to export, MIN:MAX (default: the table's)");
+    cmd->add_option("--ustar-range", f->ustar_range,
+                    "yade: suctions u* to export, MIN:MAX (default: the table's range widened by 1 % each side)");
     cmd->add_option("--ustar-points", f->ustar_points, "yade: number of suctions")->capture_default_str();
     cmd->add_option("--distance-points", f->distance_points, "yade: distance groups per file")->capture_default_str();
     cmd->callback([&ctx, &action, f] {
@@ -175,6 +180,13 @@ void add_table_commands(CLI::App& app, Context& ctx, std::function<int()>& actio
           out << file.content();
           if (!out) throw CliError(kFailure, "cannot write " + path.string());
           *ctx.out << path.string() << "\n";
+        }
+        // Yade gives V = F = 0 beyond its files' uc* rows: say which suctions they cover.
+        if (f->format == "yade") {
+          char line[256];
+          std::snprintf(line, sizeof line, "uc* rows cover [%.10g, %.10g]; the table covers u* in [%.10g, %.10g]\n",
+                        resp.ustar_min(), resp.ustar_max(), resp.table_ustar_min(), resp.table_ustar_max());
+          *ctx.err << line;
         }
         return int{kOk};
       };

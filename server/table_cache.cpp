@@ -77,7 +77,7 @@ CachedTable TableCache::get_or_build(const tables::TableSpec& spec, std::functio
       // Someone is loading or building this spec: wait for it instead of building again.
       pending = it->second;
       pending->cv.wait(lock, [&] { return pending->done; });
-      if (!pending->error.empty()) throw std::runtime_error(pending->error);
+      if (!pending->error.empty()) throw TableBuildError(pending->error, pending->failure, pending->field);
       if (auto t = from_memory_locked(id)) return {t, id, TableSource::joined, t->stats().build_s};
       // Evicted already (tiny cache): fall through and take our turn below.
     }
@@ -87,7 +87,8 @@ CachedTable TableCache::get_or_build(const tables::TableSpec& spec, std::functio
 
   CachedTable out;
   out.id = id;
-  std::string error;
+  std::string error, field;
+  tables::BuildFailure failure = tables::BuildFailure::solver;
   try {
     double stored_build_s = 0;
     std::size_t bytes = 0;
@@ -97,9 +98,11 @@ CachedTable TableCache::get_or_build(const tables::TableSpec& spec, std::functio
       out.build_s = stored_build_s;
     } else {
       tables::InputError err;
+      tables::BuildFailure why = tables::BuildFailure::none;
       const auto t0 = std::chrono::steady_clock::now();
-      auto built = tables::BridgeTable::build(spec, build_threads_, progress, &err);
-      if (!built) throw std::runtime_error(err.message.empty() ? "table build failed" : err.message);
+      auto built = tables::BridgeTable::build(spec, build_threads_, progress, &err, &why);
+      if (!built)
+        throw TableBuildError(err.message.empty() ? "table build failed" : err.message, why, err.field);
       out.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       table = std::make_shared<const tables::BridgeTable>(std::move(*built));
       out.source = TableSource::built;
@@ -126,17 +129,23 @@ CachedTable TableCache::get_or_build(const tables::TableSpec& spec, std::functio
     std::lock_guard<std::mutex> lock(mu_);
     if (out.source == TableSource::built) ++builds_;
     insert_locked(id, table, bytes);
-  } catch (const std::exception& e) {
+  } catch (const TableBuildError& e) {
     error = e.what();
+    failure = e.failure();
+    field = e.field();
+  } catch (const std::exception& e) {
+    error = e.what();  // e.g. the store: a machine fault
   }
   {
     std::lock_guard<std::mutex> lock(mu_);
     pending->done = true;
     pending->error = error;
+    pending->failure = failure;
+    pending->field = field;
     pending_.erase(id);
   }
   pending->cv.notify_all();
-  if (!error.empty()) throw std::runtime_error(error);
+  if (!error.empty()) throw TableBuildError(error, failure, field);
   return out;
 }
 

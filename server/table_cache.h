@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "store.h"
@@ -22,6 +23,20 @@ namespace pendular::server {
 // Where a table handed out came from.
 enum class TableSource { memory, store, built, joined };
 const char* to_string(TableSource s);
+
+// A failed build, with why (the gRPC layer maps an invalid spec to INVALID_ARGUMENT, a target
+// that cannot be met to FAILED_PRECONDITION, a solver fault to INTERNAL).
+class TableBuildError : public std::runtime_error {
+ public:
+  TableBuildError(const std::string& what, tables::BuildFailure failure, std::string field)
+      : std::runtime_error(what), failure_(failure), field_(std::move(field)) {}
+  tables::BuildFailure failure() const noexcept { return failure_; }
+  const std::string& field() const noexcept { return field_; }
+
+ private:
+  tables::BuildFailure failure_;
+  std::string field_;
+};
 
 struct CachedTable {
   std::shared_ptr<const tables::BridgeTable> table;
@@ -36,7 +51,7 @@ class TableCache {
   TableCache(Store& store, std::size_t max_bytes, int build_threads);
 
   // The table for a validated spec: from memory, else the store, else built
-  // (and stored). Throws std::runtime_error when the build fails.
+  // (and stored). Throws TableBuildError (a std::runtime_error) when the build fails.
   CachedTable get_or_build(const tables::TableSpec& spec, std::function<void(double)> progress = {});
   // A table by id, from memory or the store; nullopt when unknown (or unloadable).
   std::optional<CachedTable> find(const std::string& id);
@@ -55,6 +70,8 @@ class TableCache {
   struct Pending {
     bool done = false;
     std::string error;
+    tables::BuildFailure failure = tables::BuildFailure::none;
+    std::string field;
     std::condition_variable cv;
   };
 

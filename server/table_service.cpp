@@ -10,6 +10,7 @@
 #include <fstream>
 #include <mutex>
 #include <sstream>
+#include <tuple>
 
 namespace pendular::server {
 
@@ -58,6 +59,13 @@ grpc::Status TableServiceImpl::BuildTable(grpc::ServerContext* ctx, const v1::Bu
   CachedTable got;
   try {
     got = cache_.get_or_build(spec, progress);
+  } catch (const TableBuildError& e) {
+    switch (e.failure()) {
+      case tables::BuildFailure::invalid_input: return invalid("spec." + std::string(e.what()));
+      case tables::BuildFailure::target_not_met:
+        return {grpc::StatusCode::FAILED_PRECONDITION, "spec." + std::string(e.what())};
+      default: return {grpc::StatusCode::INTERNAL, std::string("table build failed: ") + e.what()};
+    }
   } catch (const std::exception& e) {
     return {grpc::StatusCode::INTERNAL, std::string("table build failed: ") + e.what()};
   }
@@ -106,6 +114,7 @@ grpc::Status TableServiceImpl::QueryTable(grpc::ServerContext*, const v1::QueryT
   if (auto e = table.domain_error(req->r(), req->ustar())) return invalid(*e);
   const auto v = table.lookup(req->r(), req->ustar(), req->distance());
   resp->set_rupture_distance(v.dstar_rupture);
+  resp->set_status(tables::to_string(v.status));
   if (!v.exists) {
     resp->set_exists(false);
     return grpc::Status::OK;
@@ -160,14 +169,14 @@ grpc::Status TableServiceImpl::ExportTable(grpc::ServerContext*, const v1::Expor
   } cleanup{dir};
 
   tables::ExportResult res;
+  const bool default_range = req->ustar_min() == 0 && req->ustar_max() == 0;
   if (req->format() == "csv") {
     res = tables::export_csv(table, dir);
   } else {
     double lo = req->ustar_min(), hi = req->ustar_max();
-    if (lo == 0 && hi == 0) {
-      lo = table.ustar_min();
-      hi = table.ustar_max();
-    }
+    // Yade gives V = F = 0 beyond its files' last uc* row: the default covers the scene's range
+    // with a margin, so that its largest pair is never at the edge.
+    if (default_range) std::tie(lo, hi) = tables::yade_default_ustar_range(table);
     const int nu = req->ustar_points() == 0 ? 101 : req->ustar_points();
     const int nd = req->distance_points() == 0 ? 50 : req->distance_points();
     if (!std::isfinite(lo) || !std::isfinite(hi) || lo < 0 || hi <= lo || hi > 2e4)
@@ -181,7 +190,22 @@ grpc::Status TableServiceImpl::ExportTable(grpc::ServerContext*, const v1::Expor
                   std::to_string(static_cast<long long>(nu) * nd)};
     res = tables::export_yade(table, dir, lo, hi, nu, nd);
   }
-  if (!res.ok) return {grpc::StatusCode::INTERNAL, "export failed: " + res.error};
+  if (!res.ok) {
+    if (res.field.empty()) return {grpc::StatusCode::INTERNAL, "export failed: " + res.error};
+    // An empty Yade group: with the table's own range it is the scene's (FAILED_PRECONDITION),
+    // with a requested range that range's (INVALID_ARGUMENT).
+    if (res.field == "ustar_min" && default_range)
+      return {grpc::StatusCode::FAILED_PRECONDITION,
+              "the table's suction range cannot be exported to Yade: " + res.error + " (pass ustar_min/ustar_max)"};
+    const std::string field = res.field == "n_ustar" ? "ustar_points" : res.field == "n_distances" ? "distance_points" : res.field;
+    return invalid(field + ": " + res.error);
+  }
+  if (req->format() == "yade") {
+    resp->set_ustar_min(res.ustar_min);
+    resp->set_ustar_max(res.ustar_max);
+    resp->set_table_ustar_min(table.ustar_min());
+    resp->set_table_ustar_max(table.ustar_max());
+  }
   for (const auto& path : res.files) {
     std::ifstream in(path, std::ios::binary);
     std::ostringstream s;
