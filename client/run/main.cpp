@@ -150,9 +150,9 @@ std::string wet_fields(const ex::WetSummary& w) {
   std::snprintf(buf, sizeof buf,
                 ", \"saturation\": %.6g, \"menisci\": %zu, \"p_cap_pa\": %.4f, \"q_cap_pa\": %.4f, "
                 "\"p_chi_pa\": %.4f, \"p_gamma_pa\": %.4f, \"p_cap_forces_pa\": %.4f, "
-                "\"overlapping_menisci_fraction\": %.5f",
+                "\"overlapping_menisci_fraction\": %.5f, \"pairs_without_bridge\": %zu",
                 w.saturation, w.menisci, w.p_cap_pa, w.q_cap_pa, w.p_chi_pa, w.p_gamma_pa, w.p_cap_forces_pa,
-                w.overlapping_menisci_fraction);
+                w.overlapping_menisci_fraction, w.pairs_without_bridge);
   return buf;
 }
 
@@ -268,14 +268,14 @@ int run_swcc_cmd(const Common& o, const std::string& pressure, const std::string
           "{\"suction_pa\": %s, \"theta_deg\": %s, \"menisci_mode\": \"%s\", \"saturation\": %s, \"menisci\": %zu, "
           "\"porosity\": %s, \"coordination\": %s, \"p_pa\": %s, \"q_pa\": %s, \"p_cap_pa\": %s, \"q_cap_pa\": %s, "
           "\"p_chi_pa\": %s, \"p_gamma_pa\": %s, \"p_cap_forces_pa\": %s, \"overlapping_menisci_fraction\": %s, "
-          "\"unbalanced\": %s, \"steps\": %lld, \"converged\": %s}\n",
+          "\"unbalanced\": %s, \"steps\": %lld, \"converged\": %s, \"pairs_without_bridge\": %zu}\n",
           jnum("%.6g", x.suction_pa).c_str(), jnum("%.6g", o.theta_deg).c_str(), o.menisci.c_str(),
           jnum("%.6g", x.saturation).c_str(), x.menisci, jnum("%.5f", x.porosity).c_str(),
           jnum("%.4f", x.coordination).c_str(), jnum("%.2f", x.p_pa).c_str(), jnum("%.2f", x.q_pa).c_str(),
           jnum("%.4f", x.p_cap_pa).c_str(), jnum("%.4f", x.q_cap_pa).c_str(), jnum("%.4f", x.p_chi_pa).c_str(),
           jnum("%.4f", x.p_gamma_pa).c_str(), jnum("%.4f", x.p_cap_forces_pa).c_str(),
           jnum("%.5f", x.overlapping_menisci_fraction).c_str(), jnum("%.5f", x.unbalanced).c_str(),
-          static_cast<long long>(x.steps), x.converged ? "true" : "false");
+          static_cast<long long>(x.steps), x.converged ? "true" : "false", x.pairs_without_bridge);
   }
   std::fflush(stdout);
   std::string csv;

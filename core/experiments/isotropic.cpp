@@ -74,6 +74,7 @@ WetSummary wet_summary([[maybe_unused]] const dem::Scene& scene) {
   const wet::WetSceneState st = wet::measure_wet(scene);
   w.wet = true;
   w.menisci = st.menisci;
+  w.pairs_without_bridge = st.pairs_without_bridge;
   w.saturation = st.saturation;
   w.overlapping_menisci_fraction = st.overlapping_menisci_fraction;
   w.p_cap_pa = st.stress.p_cap_pa;

@@ -34,6 +34,9 @@ struct IsotropicSpec {
 struct WetSummary {
   bool wet = false;
   std::size_t menisci = 0;
+  // Pairs that get no meniscus because no admissible bridge exists there (wet::WetSceneState:
+  // delta1 would exceed 90 deg - theta; small u*, large radius ratio). Physics, reported.
+  std::size_t pairs_without_bridge = 0;
   double saturation = 0;
   double overlapping_menisci_fraction = 0;
   double p_cap_pa = 0, q_cap_pa = 0, p_chi_pa = 0, p_gamma_pa = 0;
@@ -47,6 +50,7 @@ template <class Record>
 void assign_wet(Record& r, const WetSummary& w) {
   r.saturation = w.saturation;
   r.menisci = w.menisci;
+  r.pairs_without_bridge = w.pairs_without_bridge;
   r.p_cap_pa = w.p_cap_pa;
   r.q_cap_pa = w.q_cap_pa;
   r.p_chi_pa = w.p_chi_pa;

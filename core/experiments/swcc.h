@@ -40,6 +40,7 @@ struct SwccRecord {
   double suction_pa = 0;
   double saturation = 0;                    // S_r, fraction of the void volume
   std::size_t menisci = 0;
+  std::size_t pairs_without_bridge = 0;     // no admissible bridge there (see WetSummary)
   double porosity = 0;
   double coordination = 0;                  // 2 contacts / particles
   double p_pa = 0;                          // mean total stress

@@ -66,6 +66,7 @@ struct TriaxialRecord {
   double saturation = 0.0;
   std::size_t menisci = 0;
   double p_cap_pa = 0.0, q_cap_pa = 0.0, p_chi_pa = 0.0, p_gamma_pa = 0.0, p_cap_forces_pa = 0.0;
+  std::size_t pairs_without_bridge = 0;  // see WetSummary
 };
 
 struct TriaxialSummary {

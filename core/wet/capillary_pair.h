@@ -21,6 +21,12 @@ enum class CapillaryStatus : std::uint8_t {
   bridge,         // a meniscus: force_n > 0 set, state updated
   out_of_domain,  // the pair's (r, u*) is not covered by the table: an ERROR, not a zero force.
                   // The caller stops the step and reports pair_domain_error(params, r1, r2).
+  // The pair asked for a bridge (a contact, or a pair apart the mode looks up) and the table has
+  // none that is admissible there (delta1 would exceed 90 deg - theta, a concave bridge the
+  // paper's model excludes: at small u* and large r the stable branch ends before contact).
+  // Physics, not an error: no meniscus, zero force, state cleared. Counted at record steps
+  // (WetSceneState::pairs_without_bridge), never silent.
+  no_admissible_bridge,
 };
 
 enum class MeniscusEvent : std::uint8_t { none, formed, ruptured };
@@ -54,8 +60,9 @@ inline PairStar pair_star(const CapillaryParams& p, double r1_m, double r2_m, do
 //                             stable bridge at d* (d* <= d*_rupt), else ruptured (event ruptured)
 //                             and only a new contact re-forms it.
 //   all_admissible:           present iff the table has a stable bridge at d*.
-// A pair that touches and has no bridge at d* = 0 cannot happen for a covered (r, u*): the contact
-// bridge is the branch's start. Error: a lookup on a pair whose (r, u*) the table does not cover
+// A pair that touches gets its contact bridge if the table has an admissible one at (r, u*), else
+// status no_admissible_bridge (and no meniscus, in every mode). Error: a lookup on a pair whose
+// (r, u*) the table does not cover
 // returns out_of_domain with the state untouched (force 0 must not be applied silently). A pair
 // that needs no lookup (apart, no meniscus, history mode) is not checked: check_radii() at scene
 // setup covers every pair at once. Accuracy: the table's (BridgeValues::error_bound on F*).
@@ -88,9 +95,10 @@ inline CapillaryResult capillary_pair(const CapillaryParams& p, double r1_m, dou
     res.status = CapillaryStatus::out_of_domain;
     return res;
   }
-  if (v.status == tables::LookupStatus::no_bridge) {
+  if (v.status == tables::LookupStatus::no_bridge || v.status == tables::LookupStatus::no_admissible_bridge) {
     if (state.present) res.event = MeniscusEvent::ruptured;
     state = Meniscus{};
+    if (v.status == tables::LookupStatus::no_admissible_bridge) res.status = CapillaryStatus::no_admissible_bridge;
     return res;
   }
   if (!state.present) res.event = MeniscusEvent::formed;

@@ -17,19 +17,32 @@ WetSceneState measure_wet(const dem::Scene& scene) {
   const Eigen::Matrix3d& h = scene.cell().h();
   WetStress stress(*cap);
   std::vector<MeniscusCaps> caps;
+  std::size_t without_bridge = 0;
+  const bool apart_too = cap->mode == MeniscusMode::all_admissible;
   for (std::size_t q = 0; q < pl.pairs.size() && q < pl.meniscus.size(); ++q) {
     const Meniscus& m = pl.meniscus[q];
-    if (!m.present) continue;
     const dem::Pair& p = pl.pairs[q];
     const auto s = dem::image_shift(p.image);
     const Eigen::Vector3d l = Eigen::Vector3d(P.x[p.j], P.y[p.j], P.z[p.j]) +
                               h * Eigen::Vector3d(s[0], s[1], s[2]) - Eigen::Vector3d(P.x[p.i], P.y[p.i], P.z[p.i]);
     const double ri = P.radius[p.i], rj = P.radius[p.j];
+    if (!m.present) {
+      // The step's own question (capillary_pair): does this pair get a bridge? A contact always
+      // asks (at d* = 0), a pair apart only in all_admissible.
+      const double gap = l.norm() - ri - rj;
+      const bool contact = l.squaredNorm() < (ri + rj) * (ri + rj);  // the kernel's contact test
+      if (!contact && !apart_too) continue;
+      const PairStar ps = pair_star(*cap, ri, rj, contact ? 0.0 : gap);
+      without_bridge += cap->table->lookup_force(ps.r, ps.ustar, ps.dstar).status ==
+                        tables::LookupStatus::no_admissible_bridge;
+      continue;
+    }
     if (stress.add_pair(ri, rj, l) == tables::LookupStatus::out_of_domain)
       throw std::runtime_error(pair_domain_error(*cap, ri, rj, P.id[p.i], P.id[p.j]));
     caps.push_back(caps_of(p.i, p.j, ri, rj, l, m));
   }
   WetSceneState out;
+  out.pairs_without_bridge = without_bridge;
   const double volume = scene.cell().volume_m3();
   out.stress = stress.report(volume);
   out.menisci = stress.menisci();
