@@ -44,6 +44,13 @@ struct Reader {
     return ok;
   }
   std::uint8_t u8() { return need(1) ? p[pos++] : 0; }
+  // A flag byte: 0 or 1, anything else makes the blob invalid (it would not round-trip).
+  bool bad_flag = false;
+  bool flag() {
+    const std::uint8_t v = u8();
+    if (v > 1) ok = false, bad_flag = true;
+    return v == 1;
+  }
   std::uint32_t u32() {
     if (!need(4)) return 0;
     std::uint32_t v = 0;
@@ -79,7 +86,7 @@ void put_axis(Writer& w, const detail::Axis& a) {
 }
 detail::Axis get_axis(Reader& r) {
   detail::Axis a;
-  a.log_map = r.u8() != 0;
+  a.log_map = r.flag();
   a.lo = r.f64();
   a.hi = r.f64();
   a.n = r.i32();
@@ -180,7 +187,7 @@ std::optional<BridgeTable> BridgeTable::deserialize(const std::uint8_t* data, st
   for (std::uint32_t i = 0; i < nsuc && r.ok; ++i) s.suctions_pa.push_back(r.f64());
   s.gamma_n_per_m = r.f64();
   s.rel_accuracy = r.f64();
-  s.blanket = r.u8() != 0;
+  s.blanket = r.flag();
   BuildStats& st = t.stats;
   st.build_s = r.f64();
   st.nodes = r.u64();
@@ -211,7 +218,7 @@ std::optional<BridgeTable> BridgeTable::deserialize(const std::uint8_t* data, st
   t.ax_u = get_axis(r);
   t.ns = r.i32();
   const std::uint32_t nout = r.u32();
-  if (!r.ok) return fail(error, "table blob truncated in its header");
+  if (!r.ok) return fail(error, r.bad_flag ? "table blob has a flag byte other than 0 or 1" : "table blob truncated in its header");
   if (validate(s)) return fail(error, "table blob holds an invalid spec");
   if (nout != detail::kOutputs) return fail(error, "table blob has an unexpected output count");
   auto sane_axis = [](const detail::Axis& a) {
@@ -225,14 +232,51 @@ std::optional<BridgeTable> BridgeTable::deserialize(const std::uint8_t* data, st
   if (ncol > (size - r.pos) || nval > (size - r.pos) / 8)
     return fail(error, "table blob truncated in its node data");
   t.column_built.resize(ncol);
-  for (auto& c : t.column_built) c = r.u8();
+  for (auto& c : t.column_built) c = r.flag() ? 1 : 0;
   t.log_rupture.resize(ncol);
   for (auto& v : t.log_rupture) v = r.f64();
   t.values.resize(ncol * static_cast<std::size_t>(t.ns));
   for (auto& nv : t.values)
     for (auto& v : nv) v = r.f64();
-  if (!r.ok) return fail(error, "table blob truncated in its node data");
+  if (!r.ok) return fail(error, r.bad_flag ? "table blob has a flag byte other than 0 or 1" : "table blob truncated in its node data");
   if (r.pos != size - 8) return fail(error, "table blob has trailing bytes");
+  // The checksum guards against damage, not against a mis-written blob: node data must be finite,
+  // or a lookup would answer a bridge with NaN.
+  for (std::size_t c = 0; c < ncol; ++c) {
+    if (!t.column_built[c]) continue;
+    if (!std::isfinite(t.log_rupture[c])) return fail(error, "table blob holds a non-finite rupture distance");
+    for (int k = 0; k < t.ns; ++k)
+      for (double v : t.values[c * static_cast<std::size_t>(t.ns) + k])
+        if (!std::isfinite(v)) return fail(error, "table blob holds non-finite node values");
+  }
+  // ... and plausible (|values| far beyond any bridge's would overflow the interpolation) ...
+  for (std::size_t c = 0; c < ncol; ++c) {
+    if (!t.column_built[c]) continue;
+    if (!(t.log_rupture[c] >= -60 && t.log_rupture[c] <= 10))
+      return fail(error, "table blob holds an implausible rupture distance");
+    for (int k = 0; k < t.ns; ++k)
+      for (double v : t.values[c * static_cast<std::size_t>(t.ns) + k])
+        if (!(std::abs(v) <= 1e6)) return fail(error, "table blob holds implausible node values");
+  }
+  const BuildStats& bs = t.stats;
+  if (!(bs.max_rel_err >= 0 && bs.max_rel_err <= 1) || !(bs.mask_band_deg >= 0 && bs.mask_band_deg <= 180) ||
+      !std::isfinite(bs.build_s))
+    return fail(error, "table blob holds invalid build statistics");
+  // ... and the stored domain and axes must be those of its spec (they are a function of it).
+  if (t.spec.blanket && !(t.ustar_max > 0 && t.ustar_max <= 2e4))
+    return fail(error, "table blob holds an invalid domain");
+  detail::TableData want;
+  want.spec = t.spec;
+  want.ax_r.n = t.ax_r.n;
+  want.ax_u.n = t.ax_u.n;
+  detail::set_domain(want, t.ustar_max);
+  auto same_axis = [](const detail::Axis& a, const detail::Axis& b) {
+    return a.log_map == b.log_map && a.lo == b.lo && a.hi == b.hi && a.n == b.n && a.offset == b.offset;
+  };
+  if (want.theta_rad != t.theta_rad || want.ratio != t.ratio || want.r_max != t.r_max ||
+      want.ustar_lo != t.ustar_lo || want.ustar_min != t.ustar_min || want.ustar_max != t.ustar_max ||
+      !same_axis(want.ax_r, t.ax_r) || !same_axis(want.ax_u, t.ax_u))
+    return fail(error, "table blob's domain does not match its spec");
   detail::finalize(t);
   return BridgeTable(std::make_shared<const detail::TableData>(std::move(t)));
 }

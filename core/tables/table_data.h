@@ -156,6 +156,11 @@ inline bool domain_contains(const TableData& t, double r, double u, double tol) 
     if (u >= lo * (1 - tol) && u <= lo * t.ratio * (1 + tol) && r * lo <= u * (1 + tol)) return true;
   return false;
 }
+// The covered domain and the axes' ranges of t.spec (t.ax_r.n, t.ax_u.n as given), a pure function
+// of the spec and, for a blanket table, its u*max: the build lays tables out with it, and
+// deserialize() checks a blob's stored domain against it.
+void set_domain(TableData& t, double blanket_ustar_max);
+
 // True if grid cell (i, j) intersects the domain expanded by `tol` (in mapped coordinates).
 bool cell_intersects_domain(const TableData& t, int i, int j, double tol) noexcept;
 

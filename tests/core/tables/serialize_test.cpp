@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <random>
 
 #include "fixtures.h"
@@ -84,6 +86,51 @@ TEST(Serialize, OtherFormatVersionIsRefused) {
   std::string err;
   EXPECT_FALSE(BridgeTable::deserialize(blob, &err).has_value());
   EXPECT_NE(err.find("version"), std::string::npos) << err;
+}
+
+void reseal(std::vector<std::uint8_t>& blob) {
+  const std::uint64_t h = detail::fnv1a64(blob.data(), blob.size() - 8);
+  for (int i = 0; i < 8; ++i) blob[blob.size() - 8 + i] = static_cast<std::uint8_t>(h >> (8 * i));
+}
+
+// A version-2 blob (the layout before continued branches) is refused, so the daemon's store
+// rebuilds it rather than misreading node values stored as logarithms.
+TEST(Serialize, VersionTwoBlobIsRefused) {
+  std::vector<std::uint8_t> blob = scene_table().serialize();
+  ASSERT_EQ(kTableFormatVersion, 3u);
+  blob[8] = 2;
+  reseal(blob);
+  std::string err;
+  EXPECT_FALSE(BridgeTable::deserialize(blob, &err).has_value());
+  EXPECT_NE(err.find("format version 2"), std::string::npos) << err;
+}
+
+// The checksum guards against damage, not against a mis-written blob: a resealed blob with a
+// non-finite node value, or a flag byte other than 0 / 1, is refused (found by the fuzz driver).
+TEST(Serialize, NonFiniteNodeDataAndBadFlagsAreRefused) {
+  const std::vector<std::uint8_t> good = scene_table().serialize();
+  for (double v : {std::nan(""), HUGE_VAL, -HUGE_VAL}) {
+    std::vector<std::uint8_t> blob = good;
+    // The last f64 before the checksum is the last node's pi_zz.
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, 8);
+    for (int i = 0; i < 8; ++i) blob[blob.size() - 16 + i] = static_cast<std::uint8_t>(bits >> (8 * i));
+    reseal(blob);
+    std::string err;
+    EXPECT_FALSE(BridgeTable::deserialize(blob, &err).has_value()) << v;
+    EXPECT_NE(err.find("non-finite"), std::string::npos) << err;
+  }
+  // The spec's blanket flag: magic, version, solver string, theta, rmin, rmax, suction count and
+  // suctions, gamma, accuracy, then the flag.
+  const std::size_t solver_len = std::string(kBridgeSolverVersion).size();
+  const std::size_t at = 8 + 4 + 4 + solver_len + 3 * 8 + 4 + 8 * scene_table().spec().suctions_pa.size() + 2 * 8;
+  std::vector<std::uint8_t> blob = good;
+  ASSERT_EQ(blob[at], 0);
+  blob[at] = 2;
+  reseal(blob);
+  std::string err;
+  EXPECT_FALSE(BridgeTable::deserialize(blob, &err).has_value());
+  EXPECT_NE(err.find("flag"), std::string::npos) << err;
 }
 
 }  // namespace
