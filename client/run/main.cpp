@@ -59,6 +59,9 @@ struct Common {
   std::string menisci = "contacts_then_stretched";
   double table_accuracy = 1e-4;
   double timestep_safety = 0.5;
+  // Size distribution: 0 = Table 1 (D50 = 0.058 mm, Dmax/Dmin = 3); else linear by mass with the
+  // same D50 and this Dmax/Dmin.
+  double dmax_over_dmin = 0.0;
 };
 
 void add_common(CLI::App* c, Common& o) {
@@ -76,6 +79,16 @@ void add_common(CLI::App* c, Common& o) {
       ->capture_default_str();
   c->add_option("--timestep-safety", o.timestep_safety, "time step as a fraction of the critical step")
       ->capture_default_str();
+  c->add_option("--dmax-over-dmin", o.dmax_over_dmin,
+                "grading Dmax/Dmin in [1, 20], linear by mass with D50 = 0.058 mm (default: Table 1, 3)");
+}
+
+// The size distribution --dmax-over-dmin asks for (empty: Table 1).
+std::vector<pendular::dem::PsdPoint> psd_curve(double dmax_over_dmin) {
+  if (dmax_over_dmin == 0.0) return {};
+  if (!(dmax_over_dmin >= 1.0 && dmax_over_dmin <= 20.0))
+    throw std::invalid_argument("--dmax-over-dmin must be in [1, 20], got " + std::to_string(dmax_over_dmin));
+  return pendular::dem::ParticleSizeDistribution::linear_by_mass(0.058e-3, dmax_over_dmin).curve();
 }
 
 pendular::wet::MeniscusMode meniscus_mode(const std::string& name) {
@@ -127,6 +140,7 @@ ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
   ex::IsotropicSpec s;
   s.sample.particles = o.particles;
   s.sample.seed = o.seed;
+  s.sample.psd_curve = psd_curve(o.dmax_over_dmin);
   s.material.friction_deg = o.friction_deg;
   s.material.timestep_safety = o.timestep_safety;
   s.compaction_friction_deg = o.compaction_friction_deg;

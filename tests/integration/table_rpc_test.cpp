@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -158,6 +160,86 @@ TEST(TableRpc, BadSpecsExitTwoNamingTheField) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
   EXPECT_EQ(cli(d, {"health"}).exit_code, 0);
+}
+
+// Issue 13: wide gradings build; where a pair has no admissible bridge the query says so (not an
+// error); the Yade export covers the scene with a margin and says what it covers; an export that
+// would leave a Yade group empty is an argument fault naming ustar_min.
+TEST(TableRpc, WideGradingBuildsAndAnswersNoAdmissibleBridge) {
+  Daemon d;
+  // The issue's reproduction (failed with INTERNAL before).
+  auto repro = cli(d, {"-o", "json", "table", "build", "--theta", "20", "--rmin", "0.01mm", "--rmax", "0.1mm",
+                       "--suction", "10kPa", "--accuracy", "1e-3"});
+  ASSERT_EQ(repro.exit_code, 0) << repro.err;
+  // Low suction: the largest pairs (r near 20, u* near 1 kPa x 20 um / gamma) have no admissible
+  // contact bridge.
+  auto low = cli(d, {"-o", "json", "table", "build", "--theta", "20", "--rmin", "1um", "--rmax", "20um", "--suction",
+                     "1kPa", "--accuracy", "1e-3"});
+  ASSERT_EQ(low.exit_code, 0) << low.err;
+  v1::TableBuildSummary s;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(low.out, &s).ok()) << low.out;
+  EXPECT_LE(s.max_rel_err(), 0.5e-3);
+  const std::string umax = "0.2739";  // just below u_c Rmax / gamma = 0.27397, reached up to r = 19.99
+  auto q = cli(d, {"-o", "json", "table", "query", s.id(), "--r", "19.9", "--ustar", umax, "--distance", "0"});
+  ASSERT_EQ(q.exit_code, 0) << q.err;
+  EXPECT_EQ(keys(q.out), (std::set<std::string>{"exists", "rupture_distance", "reason"})) << q.out;
+  EXPECT_NE(q.out.find("no_admissible_bridge"), std::string::npos) << q.out;
+  // Equal spheres at the same u*: a bridge.
+  auto eq = cli(d, {"-o", "json", "table", "query", s.id(), "--r", "1", "--ustar", umax, "--distance", "0"});
+  ASSERT_EQ(eq.exit_code, 0) << eq.err;
+  EXPECT_NE(eq.out.find("\"force\""), std::string::npos) << eq.out;
+  // Out of the domain is still an error (exit 2), and a different one.
+  auto out = cli(d, {"table", "query", s.id(), "--r", "20", "--ustar", "0.05", "--distance", "0"});
+  EXPECT_EQ(out.exit_code, 2) << out.err;
+  // The blanket of the issue: builds to its target (it printed max_rel_err 5.37 with exit 0).
+  auto bl = cli(d, {"-o", "json", "table", "build", "--blanket", "--theta", "20", "--rmin", "0.029mm", "--rmax",
+                    "0.087mm", "--suction", "10kPa", "--accuracy", "1e-2"});
+  ASSERT_EQ(bl.exit_code, 0) << bl.err;
+  v1::TableBuildSummary b;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(bl.out, &b).ok()) << bl.out;
+  EXPECT_LE(b.max_rel_err(), 0.5e-2);
+}
+
+TEST(TableRpc, YadeExportHasAMarginAndEmptyGroupsAreArgumentFaults) {
+  Daemon d;
+  auto s = build(d);  // R in [0.02, 0.03] mm at 20 kPa: u* in [5.48, 8.22]
+  const std::string dir = d.data_dir() + "/yade-default";
+  auto r = cli(d, {"table", "export", s.id(), "--format", "yade", "--dir", dir, "--ustar-points", "4",
+                   "--distance-points", "3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  double a = 0, b = 0, c = 0, e = 0;
+  const auto at = r.err.find("uc* rows cover [");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  ASSERT_EQ(std::sscanf(r.err.c_str() + at, "uc* rows cover [%lf, %lf]; the table covers u* in [%lf, %lf]", &a, &b, &c,
+                        &e),
+            4)
+      << r.err;
+  EXPECT_NEAR(c, 20e3 * 0.02e-3 / 0.073, 1e-6 * c);
+  EXPECT_NEAR(e, 20e3 * 0.03e-3 / 0.073, 1e-6 * e);
+  EXPECT_NEAR(a, 0.99 * c, 1e-6 * c);
+  EXPECT_NEAR(b, 1.01 * e, 1e-6 * e);
+  // A range in which M(r=5) has no admissible bridge at contact: exit 2 naming ustar_min.
+  auto bad = cli(d, {"table", "export", s.id(), "--format", "yade", "--dir", dir, "--ustar-range", "0:0.5",
+                     "--ustar-points", "3", "--distance-points", "3"});
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("ustar_min"), std::string::npos) << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+}
+
+// `bridge at` at distance 0 answers physical bridges (the solved d* is within rounding of 0, on
+// either side).
+TEST(TableRpc, ContactBridgesAtDistanceZeroArePhysical) {
+  Daemon d;
+  for (const char* r1 : {"0.0145mm", "0.02mm", "0.031mm"})
+    for (const char* r2 : {"0.0211mm", "0.0333mm", "0.0435mm"}) {
+      auto at = cli(d, {"-o", "json", "bridge", "at", "--r1", r1, "--r2", r2, "--suction", "20kPa", "--theta", "20",
+                        "--distance", "0m"});
+      ASSERT_EQ(at.exit_code, 0) << at.err;
+      v1::Bridge bridge;
+      ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(at.out, &bridge).ok()) << at.out;
+      EXPECT_TRUE(bridge.physical()) << r1 << " " << r2 << ": " << at.out;
+      EXPECT_GT(bridge.volume(), 0.0);
+    }
 }
 
 }  // namespace

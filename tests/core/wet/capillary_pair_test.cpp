@@ -181,5 +181,47 @@ TEST(CapillaryPair, CheckRadiiFindsTheUncoveredPair) {
   EXPECT_FALSE(check_radii(test::params(MeniscusMode::dry), too_big).has_value());
 }
 
+// A pair whose contact bridge is not admissible (delta1 would exceed 90 - theta: r = 10 at
+// u* = 0.72) holds no meniscus in any mode: status no_admissible_bridge (not an error, not a
+// silent none), zero force, the state cleared; stretched to where the stable bridge is admissible,
+// all_admissible gives it one, as the solver does.
+TEST(CapillaryPair, NoAdmissibleBridgeHoldsNoMeniscus) {
+  const double r1 = test::kWideRmin, r2 = test::kWideRmax;
+  const double ustar = test::kWideSuction * r2 / kGamma;
+  ASSERT_EQ(bridge::contact(r2 / r1, kTheta, ustar).status, bridge::Status::no_bridge);
+  for (MeniscusMode mode : {MeniscusMode::contacts_only, MeniscusMode::contacts_then_stretched,
+                            MeniscusMode::all_admissible}) {
+    SCOPED_TRACE(to_string(mode));
+    const CapillaryParams p = test::wide_params(mode);
+    ASSERT_FALSE(validate(p).has_value());
+    Meniscus m;
+    CapillaryResult res = capillary_pair(p, r1, r2, -1e-9, true, m);
+    EXPECT_EQ(res.status, CapillaryStatus::no_admissible_bridge);
+    EXPECT_EQ(res.force_n, 0.0);
+    EXPECT_FALSE(m.present);
+    EXPECT_EQ(res.event, MeniscusEvent::none);
+    // A state left from before (another suction, say) is cleared, and says so.
+    m.present = true;
+    m.vstar = 1;
+    res = capillary_pair(p, r1, r2, -1e-9, true, m);
+    EXPECT_EQ(res.status, CapillaryStatus::no_admissible_bridge);
+    EXPECT_FALSE(m.present);
+    EXPECT_EQ(m.vstar, 0.0f);
+    EXPECT_EQ(res.event, MeniscusEvent::ruptured);
+  }
+  const double dr = bridge::rupture(r2 / r1, kTheta, ustar).dstar_rupture;
+  const auto far = bridge::at_distance(r2 / r1, kTheta, ustar, 0.9 * dr);
+  ASSERT_EQ(far.status, bridge::Status::ok);
+  Meniscus m;
+  const CapillaryResult res = capillary_pair(test::wide_params(MeniscusMode::all_admissible), r1, r2,
+                                             0.9 * dr * r2, false, m);
+  ASSERT_EQ(res.status, CapillaryStatus::bridge);
+  EXPECT_NEAR(res.force_n / (2 * std::numbers::pi * kGamma * r2 * far.bridge.fstar), 1.0, 1e-4);
+  // Equal spheres of the same scene always have their contact bridge.
+  Meniscus e;
+  EXPECT_EQ(capillary_pair(test::wide_params(MeniscusMode::contacts_only), r1, r1, 0.0, true, e).status,
+            CapillaryStatus::bridge);
+}
+
 }  // namespace
 }  // namespace pendular::wet

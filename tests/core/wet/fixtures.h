@@ -32,4 +32,26 @@ inline CapillaryParams params(MeniscusMode mode = kDefaultMeniscusMode) {
   return CapillaryParams{kSuction, kGamma, kTheta, mode, &scene_table()};
 }
 
+// A wide grading at low suction: R in [5.27, 52.7] um (Dmax/Dmin = 10), u_c = 1 kPa, so u* in
+// [0.072, 0.72]: pairs of radius ratio beyond about 5 have no admissible contact bridge there.
+inline constexpr double kWideRmin = 5.27e-6, kWideRmax = 52.7e-6, kWideSuction = 1e3;
+inline const tables::BridgeTable& wide_table() {
+  static const tables::BridgeTable t = [] {
+    tables::TableSpec s;
+    s.theta_deg = kTheta;
+    s.rmin_m = kWideRmin;
+    s.rmax_m = kWideRmax;
+    s.suctions_pa = {kWideSuction};
+    s.gamma_n_per_m = kGamma;
+    s.rel_accuracy = 1e-4;
+    auto b = tables::BridgeTable::build(s, 2);
+    if (!b) throw std::runtime_error("wet test wide table: build failed");
+    return *b;
+  }();
+  return t;
+}
+inline CapillaryParams wide_params(MeniscusMode mode) {
+  return CapillaryParams{kWideSuction, kGamma, kTheta, mode, &wide_table()};
+}
+
 }  // namespace pendular::wet::test

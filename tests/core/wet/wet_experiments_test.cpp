@@ -6,7 +6,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "bridge/branch.h"
 #include "dem/measurements.h"
+#include "dem/psd.h"
 #include "experiments/isotropic.h"
 #include "experiments/triaxial.h"
 
@@ -146,6 +148,57 @@ TEST(WetExperiments, WettingBeforeLoadingSharesTheDrySample) {
   const TriaxialResult c = run_triaxial(wet, obs);
   EXPECT_TRUE(c.preparation.wet.wet);
   EXPECT_NE(c.preparation.porosity, d.preparation.porosity);
+}
+
+// Issue 13's done-when: a wet isotropic run on a grading with Dmax/Dmin = 10 completes and reports
+// how many pairs had no admissible bridge. At 1 kPa (u* from 0.07 to 0.7) and theta = 20 deg the
+// contact bridge of a pair of radius ratio beyond about 5 would need delta1 > 90 - theta: those
+// contacts hold no meniscus and are counted, and the count is the solver's (bridge::contact has
+// no stable bridge for them), up to the few pairs in the table's boundary band.
+TEST(WetExperiments, WideGradingReportsPairsWithoutAdmissibleBridge) {
+  IsotropicSpec s;
+  s.sample.particles = 400;
+  s.sample.seed = 2;
+  s.sample.psd_curve = dem::ParticleSizeDistribution::linear_by_mass(0.058e-3, 10.0).curve();
+  s.pressure_pa = 10e3;
+  s.fluid = water_20kpa();
+  s.fluid.suction_pa = 1e3;
+  s.fluid.menisci = wet::MeniscusMode::contacts_only;
+  NullObserver obs;
+  const IsotropicResult r = run_isotropic(s, obs);
+  ASSERT_TRUE(r.converged);
+  ASSERT_NE(r.bridge_table, nullptr);
+  // The table spans the sampled radii: up to the curve's 10 (400 draws reach about 9).
+  EXPECT_GT(r.bridge_table->r_max(), 7.0);
+  EXPECT_LE(r.bridge_table->r_max(), 10.0 + 1e-9);
+  const WetSummary& w = r.wet;
+  ASSERT_TRUE(w.wet);
+  EXPECT_GT(w.menisci, 0u);
+  EXPECT_GT(w.pairs_without_bridge, 0u);
+  // Every contact either holds a meniscus or is counted: contacts_only has one at every contact
+  // with an admissible bridge. And the counted ones are those the solver has no bridge for.
+  const dem::Scene& sc = *r.scene;
+  const dem::Particles& P = sc.particles();
+  const dem::PairList& pl = sc.pair_list();
+  std::size_t contacts = 0, without = 0;
+  for (std::size_t q = 0; q < pl.pairs.size(); ++q) {
+    const dem::Pair& p = pl.pairs[q];
+    const auto sh = dem::image_shift(p.image);
+    const Eigen::Vector3d l = Eigen::Vector3d(P.x[p.j], P.y[p.j], P.z[p.j]) +
+                              sc.cell().h() * Eigen::Vector3d(sh[0], sh[1], sh[2]) -
+                              Eigen::Vector3d(P.x[p.i], P.y[p.i], P.z[p.i]);
+    const double ri = P.radius[p.i], rj = P.radius[p.j];
+    if (!(l.squaredNorm() < (ri + rj) * (ri + rj))) continue;
+    ++contacts;
+    const double big = std::max(ri, rj), ratio = big / std::min(ri, rj);
+    without += bridge::contact(ratio, 20, 1e3 * big / 0.073).status != bridge::Status::ok;
+  }
+  // (The meniscus states are those of the last force computation, the positions one integration
+  // later: a pair or two may have touched or parted since.)
+  EXPECT_NEAR(static_cast<double>(w.menisci + w.pairs_without_bridge), static_cast<double>(contacts),
+              std::max(2.0, 0.01 * static_cast<double>(contacts)));
+  EXPECT_LE(std::abs(static_cast<double>(without) - static_cast<double>(w.pairs_without_bridge)),
+            std::max(2.0, 0.01 * static_cast<double>(without)));
 }
 
 TEST(WetExperiments, WettingNamesRoundTrip) {
