@@ -1,11 +1,17 @@
 // tables_bench: build time, size, accuracy and lookup speed of scene bridge tables.
 //
-//   tables_bench [--json] [--points N] [--seed S]
+//   tables_bench [--json] [--points N] [--seed S]     the paper's scene, blanket, targets
+//   tables_bench --gradings [--json] [--points N]      Dmax/Dmin = 3, 10, 20 at three suctions
+//   tables_bench --sweep N [--seed S] [--json]         N random scenes over issue 13's domain
 //
 // Scene: the paper's (theta = 20 deg, Rmin = 0.0145 mm, Rmax = 0.0435 mm, u_c = 20 kPa,
-// gamma = 0.073 N/m). Every number printed is measured in this run.
+// gamma = 0.073 N/m). Gradings: linear by mass with the paper's D50 = 0.058 mm (Rmin = D50 /
+// (1 + q), Rmax = q Rmin), theta = 20 deg. Sweep: theta in [0, 85] deg, Dmax/Dmin in [1, 20],
+// R in [1, 500] um, u_c in [100 Pa, 10 MPa], log-uniform but theta. Every number printed is
+// measured in this run.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -14,6 +20,7 @@
 #include <vector>
 
 #include "tables/table.h"
+#include "tables/column.h"
 #include "tables/table_data.h"
 
 using namespace pendular::tables;
@@ -100,21 +107,153 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
+// Build time, size, validation and random-point errors of one scene, one line (and JSON).
+void grading_row(double q, double suction, int points, std::uint64_t seed, bool json) {
+  TableSpec s;
+  s.theta_deg = 20;
+  s.rmin_m = 0.058e-3 / (1 + q);
+  s.rmax_m = q * s.rmin_m;
+  s.suctions_pa = {suction};
+  s.rel_accuracy = 1e-4;
+  const double t0 = now_s();
+  const BridgeTable t = must_build(s, 2);
+  const double b = now_s() - t0;
+  const AccuracyReport a = measure_accuracy(t, points, seed, 2);
+  const BuildStats& st = t.stats();
+  double c = 0, lcpu = 0, fcpu = 0;
+  lookup_median_ns(t, seed, &c, &lcpu);
+  lookup_median_ns(t, seed, &c, &fcpu, true);
+  char grid[32];
+  std::snprintf(grid, sizeof grid, "%dx%dx%d", st.nr, st.nu, st.ns);
+  const double lo = suction * s.rmin_m / s.gamma_n_per_m;
+  std::printf("%5.0f %8.0f %7.3g %7.3g %10s %7zu %8.3f %9.3g %9.3g %9.3g %7.1f %6d %5d %6.1f %6.1f\n", q, suction / 1e3,
+              lo, lo * q, grid, st.nodes, b, st.max_rel_err, a.max_rel_err_f, a.max_rel_err_v,
+              100.0 * a.no_admissible_points / points, a.mask_mismatches, st.mask_mismatches, lcpu, fcpu);
+  if (json)
+    std::printf("{\"bench\":\"tables_grading\",\"dmax_over_dmin\":%.0f,\"suction_pa\":%.0f,\"theta_deg\":20,"
+                "\"ustar_min\":%.4g,\"ustar_max\":%.4g,\"nr\":%d,\"nu\":%d,\"ns\":%d,\"nodes\":%zu,"
+                "\"continued_columns\":%zu,\"mixed_cells\":%d,\"build_s_2threads\":%.4f,"
+                "\"validation_max_rel_err\":%.4g,\"points\":%d,\"max_rel_err_f\":%.4g,\"max_rel_err_v\":%.4g,"
+                "\"no_admissible_points\":%d,\"mask_mismatches\":%d,\"validation_mask_mismatches\":%d,"
+                "\"lookup_median_cpu_ns\":%.2f,\"lookup_force_median_cpu_ns\":%.2f}\n",
+                q, suction, lo, lo * q, st.nr, st.nu, st.ns, st.nodes, st.continued_columns, st.mixed_cells, b,
+                st.max_rel_err, a.points, a.max_rel_err_f, a.max_rel_err_v, a.no_admissible_points,
+                a.mask_mismatches, st.mask_mismatches, lcpu, fcpu);
+}
+
+int run_gradings(int points, std::uint64_t seed, bool json) {
+  std::printf("tables_bench --gradings: theta = 20 deg, linear by mass, D50 = 0.058 mm, target 1e-4, 2 threads\n");
+  std::printf("%5s %8s %7s %7s %10s %7s %8s %9s %9s %9s %7s %6s %5s %6s %6s\n", "q", "u_c[kPa]", "u*min",
+              "u*max", "grid", "nodes", "build[s]", "valid.err", "F max", "V max", "noadm%", "mism", "vmism",
+              "look", "force");
+  for (double q : {3.0, 10.0, 20.0})
+    for (double suction : {1e3, 20e3, 300e3}) grading_row(q, suction, points, seed, json);
+  // Where the admissibility region starts: the radius ratio beyond which the contact bridge at
+  // u* = 0 would need delta1 > 90 - theta (bisection on the continued column; it moves to larger
+  // r as u* grows).
+  std::printf("radius ratio from which the contact bridge at u* = 0 is not admissible:");
+  for (double theta : {0.0, 20.0, 40.0, 60.0, 85.0}) {
+    double lo = 1, hi = 20;
+    for (int it = 0; it < 50; ++it) {
+      const double m = 0.5 * (lo + hi);
+      const detail::Column c = detail::compute_column(m, theta * 3.14159265358979323846 / 180, 0.0, {1.0});
+      (c.ok && c.contact_admissible ? lo : hi) = m;
+    }
+    std::printf(" %.3f (theta %.0f)", lo, theta);
+  }
+  std::printf("\n");
+  std::printf("(q = Dmax/Dmin; F, V max: relative errors at %d random points (d* uniform below rupture) against "
+              "bridge::at_distance where both have a bridge; noadm%%: points answered no_admissible_bridge; mism: "
+              "points where table and solver disagree on existence below rupture (vmism: at the build's "
+              "validation); look, force: median lookup / lookup_force, ns thread CPU time)\n", points);
+  return 0;
+}
+
+// Random scenes over issue 13's domain: how many build, how many are refused (u* beyond 2e4),
+// how many fail, the worst validation and random-point errors, build times.
+int run_sweep(int n, std::uint64_t seed, bool json) {
+  std::uint64_t x = seed;
+  auto uni = [&] {
+    x = x * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(x >> 11) * 0x1.0p-53;
+  };
+  int built = 0, refused = 0, failed = 0, over_target = 0;
+  double worst_valid = 0, worst_f = 0, worst_v = 0, total_s = 0, max_s = 0;
+  std::vector<double> times;
+  for (int k = 0; k < n; ++k) {
+    TableSpec s;
+    s.theta_deg = 85 * uni();
+    const double q = std::exp(std::log(20.0) * uni());
+    s.rmin_m = 1e-6 * std::exp(std::log(500.0 / q) * uni());
+    s.rmax_m = q * s.rmin_m;
+    s.suctions_pa = {100 * std::exp(std::log(1e5) * uni())};
+    if (auto e = validate(s)) {
+      ++refused;
+      if (json) std::printf("{\"bench\":\"tables_sweep_scene\",\"k\":%d,\"refused\":\"%s\"}\n", k, e->field.c_str());
+      continue;
+    }
+    InputError e;
+    const double t0 = now_s();
+    const auto t = BridgeTable::build(s, 2, {}, &e);
+    const double b = now_s() - t0;
+    if (!t) {
+      ++failed;
+      std::printf("scene %d FAILED (theta %.2f, q %.3f, Rmin %.4g m, u_c %.4g Pa): %s\n", k, s.theta_deg, q, s.rmin_m,
+                  s.suctions_pa[0], e.message.c_str());
+      continue;
+    }
+    ++built;
+    times.push_back(b);
+    total_s += b;
+    max_s = std::max(max_s, b);
+    const AccuracyReport a = measure_accuracy(*t, 200, seed + static_cast<std::uint64_t>(k), 2);
+    worst_valid = std::max(worst_valid, t->stats().max_rel_err);
+    worst_f = std::max(worst_f, a.max_rel_err_f);
+    worst_v = std::max(worst_v, a.max_rel_err_v);
+    over_target += std::max(a.max_rel_err_f, a.max_rel_err_v) > s.rel_accuracy;
+    if (json)
+      std::printf("{\"bench\":\"tables_sweep_scene\",\"k\":%d,\"theta_deg\":%.3f,\"dmax_over_dmin\":%.4f,"
+                  "\"rmin_m\":%.4g,\"suction_pa\":%.4g,\"build_s\":%.3f,\"nodes\":%zu,\"validation_max_rel_err\":%.3g,"
+                  "\"max_rel_err_f\":%.3g,\"max_rel_err_v\":%.3g,\"no_admissible_points\":%d,\"mask_mismatches\":%d}\n",
+                  k, s.theta_deg, q, s.rmin_m, s.suctions_pa[0], b, t->nodes(), t->stats().max_rel_err, a.max_rel_err_f,
+                  a.max_rel_err_v, a.no_admissible_points, a.mask_mismatches);
+  }
+  std::sort(times.begin(), times.end());
+  const double median = times.empty() ? 0 : times[times.size() / 2];
+  std::printf("tables_bench --sweep %d --seed %llu: %d built, %d refused (u* = u_c Rmax / gamma > 2e4), %d failed\n", n,
+              static_cast<unsigned long long>(seed), built, refused, failed);
+  std::printf("  build, 2 threads: median %.2f s, max %.2f s, total %.1f s\n", median, max_s, total_s);
+  std::printf("  worst validation error %.3g; worst at 200 random points per scene: F* %.3g, V* %.3g; scenes "
+              "above their 1e-4 target at random points: %d\n",
+              worst_valid, worst_f, worst_v, over_target);
+  if (json)
+    std::printf("{\"bench\":\"tables_sweep\",\"scenes\":%d,\"built\":%d,\"refused\":%d,\"failed\":%d,"
+                "\"median_build_s\":%.3f,\"max_build_s\":%.3f,\"worst_validation\":%.3g,\"worst_f\":%.3g,"
+                "\"worst_v\":%.3g,\"over_target\":%d}\n",
+                n, built, refused, failed, median, max_s, worst_valid, worst_f, worst_v, over_target);
+  return failed == 0 && over_target == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool json = false;
-  int points = 10000;
+  bool json = false, gradings = false;
+  int points = 10000, sweep = 0;
   std::uint64_t seed = 20261212;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--json")) json = true;
+    else if (!std::strcmp(argv[i], "--gradings")) gradings = true;
+    else if (!std::strcmp(argv[i], "--sweep") && i + 1 < argc) sweep = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--points") && i + 1 < argc) points = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seed = std::strtoull(argv[++i], nullptr, 10);
     else {
-      std::fprintf(stderr, "usage: tables_bench [--json] [--points N] [--seed S]\n");
+      std::fprintf(stderr, "usage: tables_bench [--json] [--points N] [--seed S] | --gradings [--json] [--points N] | "
+                           "--sweep N [--seed S] [--json]\n");
       return 2;
     }
   }
+  if (gradings) return run_gradings(points, seed, json);
+  if (sweep > 0) return run_sweep(sweep, seed, json);
 
   // 1. Paper scene at 1e-4: 1 and 2 threads (same node data), accuracy, lookup, blob.
   const TableSpec scene = paper_scene(1e-4);
@@ -142,7 +281,8 @@ int main(int argc, char** argv) {
   const double ns_force = lookup_median_ns(s2, seed, &chk_force, &ns_force_cpu, true);
   const BuildStats& st = s2.stats();
 
-  // 2. Blanket (the paper's data set layout) for the same theta and Dmax/Dmin.
+  // 2. Blanket (the paper's box: r in [1, Dmax/Dmin], u* from 0 to u*max) for the same theta and
+  // Dmax/Dmin, refined to the same target.
   TableSpec blanket = scene;
   blanket.blanket = true;
   t0 = now_s();
