@@ -196,7 +196,9 @@ grpc::Status TableServiceImpl::ExportTable(grpc::ServerContext*, const v1::Expor
     // with a requested range that range's (INVALID_ARGUMENT).
     if (res.field == "ustar_min" && default_range)
       return {grpc::StatusCode::FAILED_PRECONDITION,
-              "the table's suction range cannot be exported to Yade: " + res.error + " (pass ustar_min/ustar_max)"};
+              "the table's suction range cannot be exported to Yade: " + res.error +
+                  " (Yade's files cannot say that a ratio has no admissible contact bridge at some "
+                  "suctions; a range from there up exports, but no longer covers this scene's pairs below it)"};
     const std::string field = res.field == "n_ustar" ? "ustar_points" : res.field == "n_distances" ? "distance_points" : res.field;
     return invalid(field + ": " + res.error);
   }
