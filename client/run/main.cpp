@@ -65,6 +65,9 @@ struct Common {
   // A given packing (xyzr or LAMMPS data) instead of the loose cloud.
   std::string packing;
   bool as_prepared = false;
+  // Size distribution: 0 = Table 1 (D50 = 0.058 mm, Dmax/Dmin = 3); else linear by mass with the
+  // same D50 and this Dmax/Dmin.
+  double dmax_over_dmin = 0.0;
 };
 
 // --packing FILE [--as-prepared], exclusive with the cloud's --particles and --seed.
@@ -96,6 +99,16 @@ void add_common(CLI::App* c, Common& o) {
       ->capture_default_str();
   c->add_option("--timestep-safety", o.timestep_safety, "time step as a fraction of the critical step")
       ->capture_default_str();
+  c->add_option("--dmax-over-dmin", o.dmax_over_dmin,
+                "grading Dmax/Dmin in [1, 20], linear by mass with D50 = 0.058 mm (default: Table 1, 3)");
+}
+
+// The size distribution --dmax-over-dmin asks for (empty: Table 1).
+std::vector<pendular::dem::PsdPoint> psd_curve(double dmax_over_dmin) {
+  if (dmax_over_dmin == 0.0) return {};
+  if (!(dmax_over_dmin >= 1.0 && dmax_over_dmin <= 20.0))
+    throw std::invalid_argument("--dmax-over-dmin must be in [1, 20], got " + std::to_string(dmax_over_dmin));
+  return pendular::dem::ParticleSizeDistribution::linear_by_mass(0.058e-3, dmax_over_dmin).curve();
 }
 
 pendular::wet::MeniscusMode meniscus_mode(const std::string& name) {
@@ -204,6 +217,7 @@ ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
     s.sample.particles = s.sample.packing->particles.size();
     s.sample.as_prepared = o.as_prepared;
   }
+  s.sample.psd_curve = psd_curve(o.dmax_over_dmin);
   s.material.friction_deg = o.friction_deg;
   s.material.timestep_safety = o.timestep_safety;
   s.compaction_friction_deg = o.compaction_friction_deg;
@@ -227,9 +241,9 @@ std::string wet_fields(const ex::WetSummary& w) {
   std::snprintf(buf, sizeof buf,
                 ", \"saturation\": %.6g, \"menisci\": %zu, \"p_cap_pa\": %.4f, \"q_cap_pa\": %.4f, "
                 "\"p_chi_pa\": %.4f, \"p_gamma_pa\": %.4f, \"p_cap_forces_pa\": %.4f, "
-                "\"overlapping_menisci_fraction\": %.5f",
+                "\"overlapping_menisci_fraction\": %.5f, \"pairs_without_bridge\": %zu",
                 w.saturation, w.menisci, w.p_cap_pa, w.q_cap_pa, w.p_chi_pa, w.p_gamma_pa, w.p_cap_forces_pa,
-                w.overlapping_menisci_fraction);
+                w.overlapping_menisci_fraction, w.pairs_without_bridge);
   return buf;
 }
 
@@ -351,14 +365,14 @@ int run_swcc_cmd(const Common& o, const std::string& pressure, const std::string
           "{\"suction_pa\": %s, \"theta_deg\": %s, \"menisci_mode\": \"%s\", \"saturation\": %s, \"menisci\": %zu, "
           "\"porosity\": %s, \"coordination\": %s, \"p_pa\": %s, \"q_pa\": %s, \"p_cap_pa\": %s, \"q_cap_pa\": %s, "
           "\"p_chi_pa\": %s, \"p_gamma_pa\": %s, \"p_cap_forces_pa\": %s, \"overlapping_menisci_fraction\": %s, "
-          "\"unbalanced\": %s, \"steps\": %lld, \"converged\": %s}\n",
+          "\"unbalanced\": %s, \"steps\": %lld, \"converged\": %s, \"pairs_without_bridge\": %zu}\n",
           jnum("%.6g", x.suction_pa).c_str(), jnum("%.6g", o.theta_deg).c_str(), o.menisci.c_str(),
           jnum("%.6g", x.saturation).c_str(), x.menisci, jnum("%.5f", x.porosity).c_str(),
           jnum("%.4f", x.coordination).c_str(), jnum("%.2f", x.p_pa).c_str(), jnum("%.2f", x.q_pa).c_str(),
           jnum("%.4f", x.p_cap_pa).c_str(), jnum("%.4f", x.q_cap_pa).c_str(), jnum("%.4f", x.p_chi_pa).c_str(),
           jnum("%.4f", x.p_gamma_pa).c_str(), jnum("%.4f", x.p_cap_forces_pa).c_str(),
           jnum("%.5f", x.overlapping_menisci_fraction).c_str(), jnum("%.5f", x.unbalanced).c_str(),
-          static_cast<long long>(x.steps), x.converged ? "true" : "false");
+          static_cast<long long>(x.steps), x.converged ? "true" : "false", x.pairs_without_bridge);
   }
   std::fflush(stdout);
   std::string csv;
