@@ -2,14 +2,14 @@
 # in P/lib, their headers in P/include/pendular/<part>/ (so `#include "bridge/bridge.h"` works as
 # in the tree) and PendularConfig.cmake with the exported targets in P/lib/cmake/Pendular, for
 #   find_package(Pendular REQUIRED)
-#   target_link_libraries(app PRIVATE pendular::bridge)   # or ::tables, ::dem, ::wet, ::io, ::experiments
+#   target_link_libraries(app PRIVATE pendular::bridge)   # or ::tables, ::capillary, ::dem, ::wet, ::io, ::experiments
 # The same pendular:: names exist in the tree (aliases), for a project that adds this one with
 # add_subdirectory.
 include(CMakePackageConfigHelpers)
 
 set(_pendular_exported)
 set(_pendular_parts)
-foreach(lib bridge tables wet_law dem wet io experiments)
+foreach(lib bridge tables capillary dem wet io experiments)
   if(TARGET pendular_${lib})
     list(APPEND _pendular_exported pendular_${lib})
     list(APPEND _pendular_parts ${lib})
@@ -22,7 +22,7 @@ install(TARGETS ${_pendular_exported} EXPORT PendularTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pendular)
-foreach(part IN LISTS PENDULAR_CORE_PARTS ITEMS io)
+foreach(part IN LISTS PENDULAR_CORE_PARTS ITEMS capillary io)
   if(IS_DIRECTORY ${PROJECT_SOURCE_DIR}/core/${part} AND (TARGET pendular_${part} OR part STREQUAL "wet"))
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/core/${part}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pendular/${part}
             FILES_MATCHING PATTERN "*.h" PATTERN "*.inc")

@@ -2,7 +2,7 @@
 
 #include "experiments/validate.h"
 #include "format.h"
-#include "wet/meniscus_mode.h"
+#include "capillary/meniscus_mode.h"
 
 #include <algorithm>
 #include <cmath>
@@ -207,7 +207,7 @@ experiments::IsotropicSpec to_isotropic(const v1::ExperimentSpec& s) {
   out.fluid.contact_angle_deg = f.theta_deg();
   out.fluid.surface_tension_n_per_m = f.gamma_n_per_m();
   // An unknown name is refused by validate() before any run; the fallback only keeps this total.
-  out.fluid.menisci = wet::parse_meniscus_mode(f.menisci()).value_or(wet::kDefaultMeniscusMode);
+  out.fluid.menisci = capillary::parse_meniscus_mode(f.menisci()).value_or(capillary::kDefaultMeniscusMode);
   out.pressure_pa = s.has_isotropic() ? s.isotropic().pressure_pa()
                                       : (s.preparation().pressure_pa() > 0 ? s.preparation().pressure_pa() : 10e3);
   out.threads = s.threads();

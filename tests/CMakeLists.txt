@@ -3,6 +3,9 @@ include(GoogleTest)
 
 # Unit tests per core module; each folder owns its CMakeLists.txt.
 foreach(part IN LISTS PENDULAR_CORE_PARTS)
+  if(part STREQUAL "wet")
+    add_subdirectory(core/capillary)
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core/${part}/CMakeLists.txt)
     add_subdirectory(core/${part})
   endif()

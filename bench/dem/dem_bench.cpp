@@ -44,14 +44,14 @@ struct Run {
 
 // As experiments::run_bench: dt 3e-8 s, skin 8.7 um, density 2650; peer law kn = 1450 N/m,
 // gamma_n/t = 2e6/1e6 1/s, no local damping; paper law with local damping 0.2.
-Run run(const dem::Packing& pk, dem::LawKind law, int threads, dem::DryKernel kernel, std::int64_t steps) {
+Run run(const dem::Packing& pk, dem::ContactLaw law, int threads, dem::DryKernel kernel, std::int64_t steps) {
   dem::SceneSettings set;
   set.law = law;
   set.threads = threads;
   set.timestep_s = 3e-8;
   set.neighbor.skin_m = 8.7e-6;
   set.dry_kernel = kernel;
-  if (law == dem::LawKind::kPeer) {
+  if (law == dem::ContactLaw::peer_linear) {
     set.params.kn_n_per_m = 1450.0;
     set.params.gamma_n_per_s = 2e6;
     set.params.gamma_t_per_s = 1e6;
@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
   std::printf("|---:|---|---|---:|---:|---:|---:|---:|\n");
   for (const auto& f : files) {
     const dem::Packing pk = dem::load_packing(f, 2650.0);
-    for (auto law : {dem::LawKind::kPeer, dem::LawKind::kPaper}) {
+    for (auto law : {dem::ContactLaw::peer_linear, dem::ContactLaw::linear}) {
       for (int threads : thread_counts) {
         std::vector<std::vector<double>> rates(kernels.size());
         std::vector<Run> last(kernels.size());
@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
         for (std::size_t k = 0; k < kernels.size(); ++k) {
           std::sort(rates[k].begin(), rates[k].end());
           std::printf("| %zu | %s | %s | %d | %.2f | %.2f | %.4f | %lld |\n", pk.particles.size(), name(kernels[k]),
-                      law == dem::LawKind::kPeer ? "peer" : "paper", threads, rates[k].back() / 1e6,
+                      law == dem::ContactLaw::peer_linear ? "peer" : "paper", threads, rates[k].back() / 1e6,
                       rates[k][(rates[k].size() - 1) / 2] / 1e6, last[k].contacts_per_particle, last[k].rebuilds);
         }
         std::fflush(stdout);

@@ -24,11 +24,11 @@
 #include "dem/packing_io.h"
 #include "dem/scene.h"
 #include "experiments/material.h"
-#include "wet/meniscus_mode.h"
+#include "capillary/meniscus_mode.h"
 
 namespace dem = pendular::dem;
 namespace ex = pendular::experiments;
-namespace wet = pendular::wet;
+namespace capillary = pendular::capillary;
 namespace tables = pendular::tables;
 
 namespace {
@@ -36,7 +36,7 @@ namespace {
 struct Variant {
   const char* name;
   bool wet;
-  wet::MeniscusMode mode;
+  capillary::MeniscusMode mode;
 };
 
 struct RunResult {
@@ -58,10 +58,10 @@ double load_average() {
   return l;
 }
 
-RunResult run_one(const dem::Packing& pk, const Variant& v, const tables::BridgeTable& table, const ex::FluidSpec& fluid,
+RunResult run_one(const dem::Packing& pk, const Variant& v, const std::shared_ptr<const tables::BridgeTable>& table, const ex::FluidSpec& fluid,
                   std::int64_t warmup, std::int64_t steps, int threads) {
   dem::SceneSettings set;
-  set.law = dem::LawKind::kPaper;
+  set.law = dem::ContactLaw::linear;
   set.threads = threads;
   set.timestep_s = 3e-8;
   set.neighbor.skin_m = 8.7e-6;
@@ -136,15 +136,15 @@ int main(int argc, char** argv) {
   fluid.enabled = true;
   fluid.suction_pa = suction_pa;
   fluid.contact_angle_deg = theta_deg;
-  std::vector<Variant> variants = {{"dry", false, wet::MeniscusMode::dry}};
+  std::vector<Variant> variants = {{"dry", false, capillary::MeniscusMode::dry}};
   {
     const Variant wet_variants[] = {
-        {"wet contacts_then_stretched", true, wet::MeniscusMode::contacts_then_stretched},
-        {"wet contacts_only", true, wet::MeniscusMode::contacts_only},
-        {"wet all_admissible", true, wet::MeniscusMode::all_admissible}};
+        {"wet contacts_then_stretched", true, capillary::MeniscusMode::contacts_then_stretched},
+        {"wet contacts_only", true, capillary::MeniscusMode::contacts_only},
+        {"wet all_admissible", true, capillary::MeniscusMode::all_admissible}};
     const std::string list = "," + modes + ",";
     for (const Variant& v : wet_variants) {
-      if (list.find(std::string(",") + wet::to_string(v.mode) + ",") != std::string::npos) variants.push_back(v);
+      if (list.find(std::string(",") + capillary::to_string(v.mode) + ",") != std::string::npos) variants.push_back(v);
     }
     if (variants.size() == 1) {
       std::fprintf(stderr, "error: --modes: give contacts_then_stretched, contacts_only or all_admissible\n");
@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
     const double table_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tb0).count();
     std::vector<std::vector<RunResult>> res(variants.size());
     for (int r = 0; r < repeats; ++r) {
-      for (int k = 0; k < kVariants; ++k) res[k].push_back(run_one(pk, variants[k], *table, fluid, warmup, steps, threads));
+      for (int k = 0; k < kVariants; ++k) res[k].push_back(run_one(pk, variants[k], table, fluid, warmup, steps, threads));
     }
     const double n = static_cast<double>(pk.particles.size());
     for (int k = 0; k < kVariants; ++k) {

@@ -111,8 +111,8 @@ std::vector<pendular::dem::PsdPoint> psd_curve(double dmax_over_dmin) {
   return pendular::dem::ParticleSizeDistribution::linear_by_mass(0.058e-3, dmax_over_dmin).curve();
 }
 
-pendular::wet::MeniscusMode meniscus_mode(const std::string& name) {
-  using pendular::wet::MeniscusMode;  // (header-only here: the dry-only build links no core/wet)
+pendular::capillary::MeniscusMode meniscus_mode(const std::string& name) {
+  using pendular::capillary::MeniscusMode;  // (header-only here: the dry-only build links no core/wet)
   if (name == "contacts_only") return MeniscusMode::contacts_only;
   if (name == "contacts_then_stretched") return MeniscusMode::contacts_then_stretched;
   if (name == "all_admissible") return MeniscusMode::all_admissible;
@@ -389,7 +389,7 @@ int run_swcc_cmd(const Common& o, const std::string& pressure, const std::string
 }
 
 int run_bench_cmd(ex::BenchSpec spec, const std::string& law) {
-  spec.law = law == "paper" ? pendular::dem::LawKind::kPaper : pendular::dem::LawKind::kPeer;
+  spec.law = law == "paper" ? pendular::dem::ContactLaw::linear : pendular::dem::ContactLaw::peer_linear;
   StderrProgress obs;
   const ex::BenchResult r = ex::run_bench(spec, obs);
   std::printf(

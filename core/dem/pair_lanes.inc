@@ -1,104 +1,21 @@
-// Pass 1 of the blocked dry kernel (force_kernel.cpp): the law over lanes of pairs. Included by
-// force_kernel.cpp (SSE2 lanes, the portable build) and force_kernel_avx2.cpp (AVX2 lanes, chosen
-// at run time): everything here has internal linkage, so that no AVX2-compiled inline function
-// can stand in for the portable one at link time.
+// Pass 1 of the blocked kernel (force_kernel.cpp): the law over lanes of pairs. Included by the
+// units force_kernel_sse2.cpp, force_kernel_avx2.cpp and force_kernel_avx512.cpp, each compiled for
+// its instruction set: everything here has internal linkage (dem/lanes.h says why).
 #pragma once
-
-#include <immintrin.h>
 
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
 
-#include "dem/contact_law.h"
-#include "dem/force_kernel.h"
+#include "capillary/meniscus.h"
+#include "dem/kernel_io.h"
+#include "dem/lanes.h"
+#include "dem/law/laws.h"
 #include "dem/packed_pair.h"
 
 namespace pendular::dem::detail {
 namespace {
-
-// Lane types for pass 1: T = double (scalar tail) or a GCC vector of W doubles. The law's
-// arithmetic is written once over T, in the scalar kernel's exact order of operations.
-using D2 = double __attribute__((vector_size(16)));
-using M2 = long __attribute__((vector_size(16)));
-
-template <class T> struct Lanes;
-template <> struct Lanes<double> {
-  static constexpr int kWidth = 1;
-  using Mask = bool;
-  static double sqrt(double a) { return std::sqrt(a); }
-  static double select(bool m, double a, double b) { return m ? a : b; }
-  static double zero() { return 0.0; }
-  static double gather(const double* p, const std::uint32_t* idx) { return p[idx[0]]; }
-  static bool mnot(bool m) { return !m; }
-  static bool mask_all(bool b) { return b; }
-  static int bit(bool m, int) { return m ? 1 : 0; }
-};
-template <> struct Lanes<D2> {
-  static constexpr int kWidth = 2;
-  using Mask = M2;
-  static D2 sqrt(D2 a) { return _mm_sqrt_pd(a); }
-  static D2 select(M2 m, D2 a, D2 b) { return m ? a : b; }
-  static D2 zero() { return D2{0.0, 0.0}; }
-  static D2 gather(const double* p, const std::uint32_t* idx) { return D2{p[idx[0]], p[idx[1]]}; }
-  static M2 mnot(M2 m) { return ~m; }
-  static M2 mask_all(bool b) { return M2{} - static_cast<long>(b); }
-  static int bit(M2 m, int l) { return static_cast<int>(m[l] & 1); }
-};
-
-#ifdef __AVX2__
-using D4 = double __attribute__((vector_size(32)));
-using M4 = long __attribute__((vector_size(32)));
-template <> struct Lanes<D4> {
-  static constexpr int kWidth = 4;
-  using Mask = M4;
-  static D4 sqrt(D4 a) { return _mm256_sqrt_pd(a); }
-  static D4 select(M4 m, D4 a, D4 b) { return m ? a : b; }
-  static D4 zero() { return D4{0.0, 0.0, 0.0, 0.0}; }
-  static D4 gather(const double* p, const std::uint32_t* idx) {
-    return D4{p[idx[0]], p[idx[1]], p[idx[2]], p[idx[3]]};
-  }
-  static M4 mnot(M4 m) { return ~m; }
-  static M4 mask_all(bool b) { return M4{} - static_cast<long>(b); }
-  static int bit(M4 m, int l) { return static_cast<int>(m[l] & 1); }
-};
-#endif
-
-#ifdef __AVX512F__
-using D8 = double __attribute__((vector_size(64)));
-using M8 = long __attribute__((vector_size(64)));
-template <> struct Lanes<D8> {
-  static constexpr int kWidth = 8;
-  using Mask = M8;
-  // maskz with every lane: _mm512_sqrt_pd starts from _mm512_undefined_pd, which GCC 12 flags
-  // as maybe-uninitialized; the instruction and its result are the same.
-  static D8 sqrt(D8 a) { return _mm512_maskz_sqrt_pd(0xFF, a); }
-  static D8 select(M8 m, D8 a, D8 b) { return m ? a : b; }
-  static D8 zero() { return D8{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}; }
-  static D8 gather(const double* p, const std::uint32_t* idx) {
-    return D8{p[idx[0]], p[idx[1]], p[idx[2]], p[idx[3]], p[idx[4]], p[idx[5]], p[idx[6]], p[idx[7]]};
-  }
-  static M8 mnot(M8 m) { return ~m; }
-  static M8 mask_all(bool b) { return M8{} - static_cast<long>(b); }
-  static int bit(M8 m, int l) { return static_cast<int>(m[l] & 1); }
-};
-#endif
-
-template <class T>
-struct V3T {
-  T x, y, z;
-};
-template <class T> inline V3T<T> operator+(V3T<T> a, V3T<T> b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-template <class T> inline V3T<T> operator-(V3T<T> a, V3T<T> b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-template <class T, class S> inline V3T<T> operator*(S s, V3T<T> a) { return {s * a.x, s * a.y, s * a.z}; }
-template <class T> inline T dot(V3T<T> a, V3T<T> b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-template <class T> inline V3T<T> cross(V3T<T> a, V3T<T> b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-template <class T> inline V3T<T> select(typename Lanes<T>::Mask m, V3T<T> a, V3T<T> b) {
-  return {Lanes<T>::select(m, a.x, b.x), Lanes<T>::select(m, a.y, b.y), Lanes<T>::select(m, a.z, b.z)};
-}
 
 // The springs of W consecutive pairs, x y z per pair in memory (PairState), to and from lanes: W
 // = 2 and 4 load and store whole vectors and transpose them in registers (element by element, the
@@ -196,9 +113,9 @@ template <class T>
   }
 }
 
-// Pairs [q, q + width) of the block, k = q - q0 their buffer slot. make_geometry,
-// FrictionalLaw::apply and CoulombSlider::update term for term; the contact test and the Coulomb
-// cap are selects (the cap's division runs for every lane; its result is used only when sliding).
+// Pairs [q, q + width) of the block, k = q - q0 their buffer slot: the geometry
+// (law/geometry.h) and the law (law/law.h) over lanes, the very templates the scalar rows run
+// with T = double; the contact test is a select (a pair apart is computed, then zeroed).
 // kWet (in.capillary set): a contact whose BridgeCache holds its contact bridge gets the capillary
 // force here too, as the scalar kernel's f + (force_n / dist) d; every pair that needs the full
 // capillary law (a contact not cached yet, a pair apart holding a meniscus, or any pair apart in
@@ -210,6 +127,9 @@ template <class Law, class T, bool kWet = false, bool kKin = false>
 [[gnu::always_inline]] inline void pair_lanes(const ForceInputs& in, std::uint32_t q, std::uint32_t k, PairBuffer& b) {
   using L = Lanes<T>;
   constexpr int W = L::kWidth;
+  constexpr bool kRolling = Law::RollingModel::kActive;
+  static_assert(sizeof(PairState) == 3 * sizeof(double) && sizeof(RollingState) == 3 * sizeof(double),
+                "the springs are loaded as arrays of x y z");
   std::uint32_t jj[W], ii[W], cc[W];
   for (int l = 0; l < W; ++l) {
     const std::uint32_t pk = in.packed[q + l];
@@ -234,7 +154,7 @@ template <class Law, class T, bool kWet = false, bool kKin = false>
     vxj = gj(in.vx); vyj = gj(in.vy); vzj = gj(in.vz);
     wxi = gi(in.wx); wyi = gi(in.wy); wzi = gi(in.wz);
     wxj = gj(in.wx); wyj = gj(in.wy); wzj = gj(in.wz);
-    if constexpr (Law::DampingModel::kActive) {
+    if constexpr (Law::kNeedsMass) {
       if (in.reduced_mass == nullptr) {
         imi = gi(in.inv_mass);
         imj = gj(in.inv_mass);
@@ -251,31 +171,10 @@ template <class Law, class T, bool kWet = false, bool kKin = false>
   const double* l = in.l;
   const V3T<T> affine{l[0] * d.x + l[1] * d.y + l[2] * d.z, l[3] * d.x + l[4] * d.y + l[5] * d.z,
                       l[6] * d.x + l[7] * d.y + l[8] * d.z};
-  const V3T<T> dv{vxj - vxi, vyj - vyi, vzj - vzi};
-  const V3T<T> w1{wxi, wyi, wzi}, w2{wxj, wyj, wzj};
-  // make_geometry
-  const V3T<T> translational = dv + affine;
-  const T along = dot(translational, d);
-  const V3T<T> spin = cross(ri * w1 + rj * w2, d);
-  const T inv = 1.0 / dist;
-  const V3T<T> normal = inv * d;
-  const T overlap = ri + rj - dist;
-  const V3T<T> relative_velocity = translational - inv * spin;
-  const T normal_velocity = along * inv;
-  // FrictionalLaw::apply
-  const LawParams& p = in.params;
-  T kn, ks, meff;
-  if constexpr (std::is_same_v<Law, PaperLaw>) {
-    kn = 2.0 * p.young_pa * ri * rj / (ri + rj);
-    ks = p.stiffness_ratio * kn;
-  } else {
-    kn = L::zero() + p.kn_n_per_m;
-    ks = L::zero() + p.stiffness_ratio * p.kn_n_per_m;
-  }
-  T fn;
-  V3T<T> damping;
-  const V3T<T> vt = relative_velocity - normal_velocity * normal;
-  if constexpr (Law::DampingModel::kActive) {
+  const Contact<T> g = make_contact<T>(d, dist, ri, rj, V3T<T>{vxj - vxi, vyj - vyi, vzj - vzi}, affine,
+                                       V3T<T>{wxi, wyi, wzi}, V3T<T>{wxj, wyj, wzj});
+  T meff = L::zero();
+  if constexpr (Law::kNeedsMass) {
     if (in.reduced_mass != nullptr) {  // the same value, computed at the list build
       if constexpr (W == 1) {
         meff = in.reduced_mass[q];
@@ -285,32 +184,20 @@ template <class Law, class T, bool kWet = false, bool kKin = false>
     } else {
       meff = 1.0 / (imi + imj);
     }
-    fn = kn * overlap + -p.gamma_n_per_s * meff * normal_velocity;
-    damping = (p.gamma_t_per_s * meff) * vt;
-  } else {
-    fn = kn * overlap + 0.0;
-    damping = {L::zero(), L::zero(), L::zero()};
   }
-  // CoulombSlider::update
   double* st = &in.state[0].shear_force_n.x;  // PairState is exactly one V3
   V3T<T> fs = load_springs<T>(st + 3 * q);
-  const T fsn = dot(fs, normal);
-  const T factor = 1.0 + 0.5 * fsn * fsn / (dot(fs, fs) + 1e-300);
-  fs = factor * (fs - fsn * normal);
-  fs = fs + (ks * in.dt_s) * vt;
-  V3T<T> ft = fs + damping;
-  const T limit = p.friction_coefficient * L::select(fn > 0.0, fn, L::zero());
-  const T ft2 = dot(ft, ft);
-  const auto slide = ft2 > limit * limit;
-  const T scale = limit / L::sqrt(ft2);
-  ft = select<T>(slide, scale * ft, ft);
-  fs = select<T>(slide, ft - damping, fs);
-  const V3T<T> f = ft - fn * normal;
-  const V3T<T> t = cross(normal, ft);
-  const V3T<T> zero{L::zero(), L::zero(), L::zero()};
+  V3T<T> fr = zero3<T>();
+  [[maybe_unused]] double* rst = nullptr;
+  if constexpr (kRolling) {
+    rst = &in.rolling[0].spring_n.x;  // RollingState is exactly one V3
+    fr = load_springs<T>(rst + 3 * q);
+  }
+  const PairOut<T> po = Law::apply(in.params, g, meff, in.dt_s, fs, fr);
+  const V3T<T> zero = zero3<T>();
   fs = select<T>(contact, fs, zero);
-  V3T<T> fo = select<T>(contact, f, zero);
-  const V3T<T> to = select<T>(contact, t, zero);
+  V3T<T> fo = select<T>(contact, po.force_on_1, zero);
+  const V3T<T> to = select<T>(contact, po.n_cross_ft, zero);
   if constexpr (kWet) {
     // BridgeCache::contact_force_n and Meniscus::present of each lane.
     T cf;
@@ -335,17 +222,28 @@ template <class Law, class T, bool kWet = false, bool kKin = false>
     }
   }
   store_springs<T>(st + 3 * q, fs);
+  [[maybe_unused]] V3T<T> mo = zero;
+  if constexpr (kRolling) {
+    store_springs<T>(rst + 3 * q, select<T>(contact, fr, zero));
+    mo = select<T>(contact, po.rolling_on_1, zero);
+  }
   if constexpr (W == 1) {
     b.fx[k] = fo.x; b.fy[k] = fo.y; b.fz[k] = fo.z;
     b.tx[k] = to.x; b.ty[k] = to.y; b.tz[k] = to.z;
+    if constexpr (kRolling) {
+      b.mx[k] = mo.x; b.my[k] = mo.y; b.mz[k] = mo.z;
+    }
   }
   if constexpr (W > 1) {
     std::memcpy(b.fx + k, &fo.x, sizeof(T)); std::memcpy(b.fy + k, &fo.y, sizeof(T));
     std::memcpy(b.fz + k, &fo.z, sizeof(T)); std::memcpy(b.tx + k, &to.x, sizeof(T));
     std::memcpy(b.ty + k, &to.y, sizeof(T)); std::memcpy(b.tz + k, &to.z, sizeof(T));
+    if constexpr (kRolling) {
+      std::memcpy(b.mx + k, &mo.x, sizeof(T)); std::memcpy(b.my + k, &mo.y, sizeof(T));
+      std::memcpy(b.mz + k, &mo.z, sizeof(T));
+    }
   }
 }
-
 
 }  // namespace
 }  // namespace pendular::dem::detail

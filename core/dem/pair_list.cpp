@@ -37,13 +37,16 @@ void PairList::rebuild(Particles& p, const PeriodicCell& cell, const NeighborSet
   // 2. Keep the old pairs that carry state; they are matched to the new list in step 6.
   std::vector<Pair> old_pairs;
   std::vector<PairState> old_state;
-  std::vector<wet::Meniscus> old_meniscus;
+  std::vector<capillary::Meniscus> old_meniscus;
+  std::vector<RollingState> old_rolling;
   const bool had_menisci = meniscus.size() == pairs.size() && !pairs.empty();
+  const bool had_rolling = rolling.size() == pairs.size() && !pairs.empty();
   for (std::size_t q = 0; q < pairs.size(); ++q) {
-    if (!carries_state(state[q], had_menisci ? &meniscus[q] : nullptr)) continue;
+    if (!carries_state(state[q], had_menisci ? &meniscus[q] : nullptr, had_rolling ? &rolling[q] : nullptr)) continue;
     old_pairs.push_back(pairs[q]);
     old_state.push_back(state[q]);
     if (had_menisci) old_meniscus.push_back(meniscus[q]);
+    if (had_rolling) old_rolling.push_back(rolling[q]);
   }
 
   // 3. Bins: at least one list cutoff wide across every pair of faces.
@@ -212,8 +215,14 @@ void PairList::rebuild(Particles& p, const PeriodicCell& cell, const NeighborSet
   // 6. Carry state: map each old pair to new indices (permutation) and its new image shift (the
   // wraps of step 1), orient it as the new list does, and find it in its short CSR row.
   state.assign(pairs.size(), PairState{});
+  if (s.rolling) {
+    rolling.assign(pairs.size(), RollingState{});
+  } else {
+    rolling.clear();
+  }
+  const bool carry_rolling = s.rolling && had_rolling;
   if (s.menisci) {
-    meniscus.assign(pairs.size(), wet::Meniscus{});
+    meniscus.assign(pairs.size(), capillary::Meniscus{});
     bridge.assign(pairs.size(), BridgeCache{});
   } else {
     meniscus.clear();
@@ -233,6 +242,7 @@ void PairList::rebuild(Particles& p, const PeriodicCell& cell, const NeighborSet
         state[r] = st;
         // Orientation-free: delta1 is on the smaller sphere (equal radii: equal angles).
         if (carry_menisci) meniscus[r] = old_meniscus[q];
+        if (carry_rolling) rolling[r] = old_rolling[q];  // no sign change on a flip (pair_state.h)
         break;
       }
     }

@@ -32,7 +32,7 @@ struct NeighborSettings {
   // law; about 0.4 for capillary bridges). Per scene.
   double range_factor = 0.0;
   bool sort_particles = true;  // reorder particles in bin order at each rebuild (cache locality)
-  // Keep PairList::meniscus (set by a wet scene): a per-pair wet::Meniscus carried across rebuilds.
+  // Keep PairList::meniscus (set by a wet scene): a per-pair capillary::Meniscus carried across rebuilds.
   bool menisci = false;
   // List a pair beyond contact + skin only if it holds a meniscus at the rebuild (the
   // contacts_then_stretched mode, where a pair apart without one cannot form one before the next
@@ -42,14 +42,19 @@ struct NeighborSettings {
   // Fill PairList::reduced_mass (a law with pair damping: the kernel's lanes then load meff instead
   // of dividing, one of the few divisions per pair).
   bool reduced_mass = false;
+  // Keep PairList::rolling (a scene with a rolling model): the rolling springs, carried across
+  // rebuilds as the shear springs are.
+  bool rolling = false;
 };
 
 class PairList {
  public:
   std::vector<Pair> pairs;
   std::vector<PairState> state;  // parallel to pairs
+  // Parallel to pairs if the settings ask for rolling springs, else empty.
+  std::vector<RollingState> rolling;
   // Parallel to pairs if the settings ask for menisci (wet scenes), else empty.
-  std::vector<wet::Meniscus> meniscus;
+  std::vector<capillary::Meniscus> meniscus;
   // Parallel to meniscus (same size), the wet kernel's per-pair lookup cache; reset at rebuild.
   std::vector<BridgeCache> bridge;
   // CSR view: pairs of particle i (as first particle) are [first[i], first[i+1]), sorted by j.

@@ -8,12 +8,13 @@
 
 #include <omp.h>
 
-#include "dem/contact_law.h"
 #include "dem/force_kernel.h"
+#include "dem/fused_integration.h"
 #include "dem/integrate.inc"
+#include "dem/law/laws.h"
 #if PENDULAR_DEM_WET
-#include "wet/capillary_pair.h"
-#include "wet/interaction_range.h"
+#include "capillary/capillary_pair.h"
+#include "capillary/interaction_range.h"
 #endif
 
 namespace pendular::dem {
@@ -26,6 +27,7 @@ Scene::Scene(Particles particles, PeriodicCell cell, SceneSettings settings)
   if (!cpu_supports(simd_))
     throw std::invalid_argument(std::string("scene simd: this CPU has no ") + to_string(simd_) +
                                 " lanes (use automatic, or one of the sets it has)");
+  kernels_ = &detail::kernel_table(simd_);
   if (settings_.neighbor.skin_m <= 0.0) {
     const double rmin = *std::min_element(particles_.radius.begin(), particles_.radius.end());
     settings_.neighbor.skin_m = 0.4 * rmin;
@@ -35,8 +37,8 @@ Scene::Scene(Particles particles, PeriodicCell cell, SceneSettings settings)
   rebuild_neighbors();
 }
 
-void Scene::apply_capillary(std::optional<wet::CapillaryParams> params) {
-  if (!params || params->mode == wet::MeniscusMode::dry) {
+void Scene::apply_capillary(std::optional<capillary::CapillaryParams> params) {
+  if (!params || params->mode == capillary::MeniscusMode::dry) {
     capillary_.reset();
     settings_.capillary = params;
     settings_.neighbor.menisci = false;
@@ -44,43 +46,45 @@ void Scene::apply_capillary(std::optional<wet::CapillaryParams> params) {
     return;
   }
 #if PENDULAR_DEM_WET
-  if (const auto e = wet::validate(*params))
+  if (const auto e = capillary::validate(*params))
     throw std::invalid_argument("scene capillary parameters: " + e->field + ": " + e->message);
-  if (const auto e = wet::check_radii(*params, particles_.radius))
+  if (const auto e = capillary::check_radii(*params, particles_.radius))
     throw std::invalid_argument("scene capillary parameters: " + *e);
   settings_.neighbor.range_factor =
-      std::max(settings_.neighbor.range_factor, wet::interaction_range_factor(params->mode, *params->table));
+      std::max(settings_.neighbor.range_factor, capillary::interaction_range_factor(params->mode, *params->table));
   capillary_ = params;
   settings_.capillary = params;
   settings_.neighbor.menisci = true;
   // Only all_admissible forms menisci at a distance: the history modes list pairs beyond contact
   // plus skin only while they hold one (fewer pairs; the same forces, tested).
-  settings_.neighbor.range_for_menisci_only = params->mode != wet::MeniscusMode::all_admissible;
+  settings_.neighbor.range_for_menisci_only = params->mode != capillary::MeniscusMode::all_admissible;
 #else
   throw std::invalid_argument("scene capillary parameters: this build has no core/wet (PENDULAR_CORE_PARTS)");
 #endif
 }
 
-void Scene::set_capillary(std::optional<wet::CapillaryParams> params) {
+void Scene::set_capillary(std::optional<capillary::CapillaryParams> params) {
   apply_capillary(std::move(params));
   rebuild_neighbors();
 }
 
 double Scene::critical_timestep_s() const {
-  double best = INFINITY;
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
-    const double r = particles_.radius[i];
-    const double k = settings_.law == LawKind::kPaper ? YoungStiffness::physics(settings_.params, r, r).kn_n_per_m
-                                                      : ConstantStiffness::physics(settings_.params, r, r).kn_n_per_m;
-    best = std::min(best, std::sqrt(3.0 * particles_.mass(i) / (4.0 * std::numbers::pi * k)));
-  }
-  return best;
+  return detail::with_law(settings_.law, settings_.rolling, [&]<class Law, int>() {
+    double best = INFINITY;
+    for (std::size_t i = 0; i < particles_.size(); ++i)
+      best = std::min(best, Law::NormalModel::critical_timestep_s(settings_.params, particles_.radius[i],
+                                                                  particles_.mass(i)));
+    return best;
+  });
 }
 
 void Scene::forget_lookup_caches() { std::fill(pairs_.bridge.begin(), pairs_.bridge.end(), BridgeCache{}); }
 
 void Scene::rebuild_neighbors() {
-  settings_.neighbor.reduced_mass = settings_.law == LawKind::kPeer;  // the law with pair damping
+  // Laws with pair damping or a rolling dashpot read the pairs' reduced masses.
+  settings_.neighbor.reduced_mass =
+      detail::with_law(settings_.law, settings_.rolling, []<class Law, int>() { return Law::kNeedsMass; });
+  settings_.neighbor.rolling = settings_.rolling != RollingModel::none;
   pairs_.rebuild(particles_, cell_, settings_.neighbor, settings_.threads);
   kin_valid_ = false;  // wrapped and sorted
 }
@@ -193,17 +197,7 @@ void Scene::run(std::int64_t steps) {
   for (std::int64_t k = 0; k < steps; ++k) step(false);
 }
 
-namespace {
-
 using detail::StepConsts;
-
-// The integration for a scene's lanes: the AVX2 build of integrate.inc for avx2 and avx512 (the
-// same source, so the same bits), the portable one for sse2.
-detail::FusedIntegration::Integrate integrator(Simd simd) {
-  return simd == Simd::sse2 ? &detail::integrate_range_impl : &detail::integrate_range_avx2;
-}
-
-}  // namespace
 
 void Scene::step(bool measure) {
   Particles& P = particles_;
@@ -216,10 +210,9 @@ void Scene::step(bool measure) {
   // The blocked kernels' AVX-512 lanes (unmeasured steps: dry above blocked_min_pairs(), wet
   // always) read the kinematics copy; the other lanes and the scalar kernel (measuring steps) do
   // not, and a scene that runs only them keeps none (a protocol that measures every step).
-  const bool avx512 = simd_ == Simd::avx512;
-  const bool kin_wanted = avx512 && !measure && (capillary() != nullptr || settings_.dry_kernel == DryKernel::blocked ||
+  const bool kin_wanted = kernels_->reads_kinematics_records && !measure && (capillary() != nullptr || settings_.dry_kernel == DryKernel::blocked ||
                                      (settings_.dry_kernel == DryKernel::automatic &&
-                                      pairs_.pairs.size() >= detail::blocked_min_pairs(simd_)));
+                                      pairs_.pairs.size() >= kernels_->blocked_min_pairs));
   if (!kin_wanted) {
     kin_valid_ = false;
   } else if (!kin_valid_) {
@@ -232,6 +225,7 @@ void Scene::step(bool measure) {
   in.owner = pairs_.owner.data();
   in.reduced_mass = pairs_.reduced_mass.size() == pairs_.pairs.size() ? pairs_.reduced_mass.data() : nullptr;
   in.state = pairs_.state.data();
+  in.rolling = settings_.rolling != RollingModel::none ? pairs_.rolling.data() : nullptr;
   const Eigen::Matrix3d& h = cell_.h();
   for (std::uint32_t c = 0; c < 27; ++c) {
     const auto s = image_shift(c);
@@ -249,11 +243,11 @@ void Scene::step(bool measure) {
   in.capillary = capillary();
   in.meniscus = in.capillary != nullptr ? pairs_.meniscus.data() : nullptr;
   in.bridge = in.capillary != nullptr ? pairs_.bridge.data() : nullptr;
-  in.lookup_apart = in.capillary != nullptr && in.capillary->mode == wet::MeniscusMode::all_admissible;
-  in.dry_kernel = static_cast<int>(settings_.dry_kernel);
-  in.simd = simd_;
-  const detail::FusedIntegration::Integrate integrate_range = integrator(simd_);
-  const detail::KernelLaw law = settings_.law == LawKind::kPaper ? detail::KernelLaw::kPaper : detail::KernelLaw::kPeer;
+  in.lookup_apart = in.capillary != nullptr && in.capillary->mode == capillary::MeniscusMode::all_admissible;
+  in.dry_kernel = settings_.dry_kernel;
+  in.law = detail::law_index(settings_.law, settings_.rolling);
+  in.kernels = kernels_;
+  const detail::IntegrateFn integrate_range = kernels_->integrate;
 
   if (chunks_.build != pairs_.rebuild_count) make_chunks();
   Chunks& ch = chunks_;
@@ -308,7 +302,7 @@ void Scene::step(bool measure) {
         fi.deferred = ch.deferred[c].data();
         fi.ndeferred = ch.deferred[c].size();
       }
-      detail::accumulate_rows(law, measure, in, out, lo, hi, hi, sums[c], fuse ? &fi : nullptr);
+      detail::accumulate_rows(measure, in, out, lo, hi, hi, sums[c], fuse ? &fi : nullptr);
     }
     if (nt > 1) {
 #pragma omp barrier
@@ -344,7 +338,7 @@ void Scene::step(bool measure) {
     for (const detail::RowSums& r : sums) {  // chunk order: the first pair in row order
       if (!r.domain_error) continue;
 #if PENDULAR_DEM_WET
-      std::string why = wet::pair_domain_error(*in.capillary, P.radius[r.error_i], P.radius[r.error_j],
+      std::string why = capillary::pair_domain_error(*in.capillary, P.radius[r.error_i], P.radius[r.error_j],
                                                P.id[r.error_i], P.id[r.error_j]);
       if (why.empty())  // at the table's boundary tolerance: still not a silent zero
         why = "capillary pair (particles " + std::to_string(P.id[r.error_i]) + ", " +

@@ -1,5 +1,6 @@
-// A DEM scene: spheres in a periodic cell, a pairwise law, Cundall local damping and a leapfrog
-// integrator. The law is chosen once per step (switch), never per contact.
+// A DEM scene: spheres in a periodic cell, a pairwise law (dem/law/), Cundall local damping and a
+// leapfrog integrator. The law and the SIMD lanes are chosen once, at construction (the scene's
+// KernelTable), never per contact.
 #pragma once
 
 #include <cstdint>
@@ -8,31 +9,23 @@
 
 #include <Eigen/Dense>
 
-#include "dem/contact_physics.h"
-#include "dem/force_kernel.h"
+#include "dem/halo.h"
+#include "dem/kernel_io.h"
+#include "dem/kernel_table.h"
+#include "dem/law/law_params.h"
 #include "dem/pair_list.h"
 #include "dem/particles.h"
 #include "dem/periodic_cell.h"
 #include "dem/simd.h"
 #include "dem/stress.h"
-#include "wet/capillary_params.h"
+#include "capillary/capillary_params.h"
 
 namespace pendular::dem {
 
-enum class LawKind {
-  kPaper,  // kn = 2Y R1R2/(R1+R2), ks = P kn, Coulomb slider; local damping
-  kPeer,   // constant kn, viscous damping (the LAMMPS/LIGGGHTS benchmark decks)
-};
-
-// Which pair kernel dry steps without measurement use (all give the same bits; measuring and wet
-// steps choose their own): automatic = the blocked, vectorised kernel when a thread's rows hold at
-// least detail::blocked_min_pairs() pairs, else the scalar one (faster on small lists).
-enum class DryKernel { automatic, scalar, blocked };
-
 // Every sum of a step (a particle's force and torque, the stresses and energies of a measuring
 // step, the unbalanced force) is taken in an order fixed by the pair list alone: the rows are cut
-// into chunk_count(n, SceneSettings::particles_per_chunk) chunks of about equal pair count; a chunk's rows add to its own particles in
-// row order, and their contributions to particles of later chunks are added after every chunk's
+// into chunk_count(n, SceneSettings::particles_per_chunk) chunks of about equal pair count; a
+// chunk's rows add to its own particles in row order, and their contributions to particles of later chunks are added after every chunk's
 // own, in chunk order, then row order. Threads take whole chunks, so a step gives the same bits on
 // any number of threads (and on every SIMD width: Scene tests). Threads beyond the chunk count
 // add no speed to the pair phase.
@@ -41,7 +34,8 @@ inline constexpr std::size_t kMaxChunks = 64;
 std::size_t chunk_count(std::size_t particles, std::size_t particles_per_chunk = kParticlesPerChunk);
 
 struct SceneSettings {
-  LawKind law = LawKind::kPaper;
+  ContactLaw law = ContactLaw::linear;
+  RollingModel rolling = RollingModel::none;
   LawParams params;
   double local_damping = 0.2;   // Cundall non-viscous damping coefficient
   double timestep_s = 0.0;      // 0: timestep_safety times the critical step
@@ -56,11 +50,11 @@ struct SceneSettings {
   // The step's fixed decomposition (chunk_count above): a property of the scene, like its law, so
   // results depend on it and not on `threads`. Tests lower it to cut small scenes into chunks.
   std::size_t particles_per_chunk = kParticlesPerChunk;
-  // Capillary bridges (core/wet): nullopt or mode dry = a dry scene (the dry kernel, unchanged).
-  // Otherwise validated at construction (wet::validate, wet::check_radii on the radii); the
-  // neighbour range_factor is raised to wet::interaction_range_factor. The table is not owned
-  // and must outlive the scene. Read at construction / set_capillary only.
-  std::optional<wet::CapillaryParams> capillary;
+  // Capillary bridges (core/capillary): nullopt or mode dry = a dry scene (the dry kernel,
+  // unchanged). Otherwise validated at construction (capillary::validate, capillary::check_radii on
+  // the radii); the neighbour range_factor is raised to capillary::interaction_range_factor. The
+  // scene shares the table. Read at construction / set_capillary only.
+  std::optional<capillary::CapillaryParams> capillary;
 };
 
 // Quantities gathered during a measuring step (configuration at the start of that step).
@@ -69,7 +63,7 @@ struct StepMeasure {
   Eigen::Vector3d affine_stiffness_n_m = Eigen::Vector3d::Zero();  // sum kn n_k^2 l_k^2 (servo gain)
   std::int64_t contacts = 0;               // pairs with overlap > 0
   double contact_force_sum_n = 0.0;        // sum of |f| over contacts
-  double elastic_energy_j = 0.0;           // normal + tangential spring energy
+  double elastic_energy_j = 0.0;           // normal + tangential (+ rolling) spring energy
   double net_force_sum_n = 0.0;            // sum over particles of |F| (before damping)
   std::int64_t menisci = 0;                // pairs holding a capillary bridge (wet scenes)
 };
@@ -80,7 +74,7 @@ class Scene {
 
   // One step; with measure = true, fills last_measure() for the configuration the forces saw.
   // Wet scenes: a pair whose (r, u*) the bridge table does not cover throws std::runtime_error
-  // with wet::pair_domain_error (naming the particle ids) before the integration: positions,
+  // with capillary::pair_domain_error (naming the particle ids) before the integration: positions,
   // velocities and time are not advanced (forces and pair states are partly updated).
   void step(bool measure = false);
   void run(std::int64_t steps);
@@ -102,8 +96,9 @@ class Scene {
   Simd simd() const { return simd_; }
 
   double timestep_s() const { return dt_; }
-  // Leapfrog stability estimate: min over particles of sqrt(3 m / (4 pi k(r, r))), which is
-  // Yade's P-wave step r sqrt(rho / Y) for the paper's law.
+  // Leapfrog stability estimate, min over particles of the normal model's step: linear laws
+  // sqrt(3 m / (4 pi kn(r, r))), Yade's P-wave step r sqrt(rho / Y) for the paper's law; Hertz, the
+  // Rayleigh-wave step pi r sqrt(rho / G) / (0.1631 nu + 0.8766).
   double critical_timestep_s() const;
   void set_timestep_s(double dt_s) { dt_ = dt_s; }
   double time_s() const { return time_; }
@@ -112,9 +107,9 @@ class Scene {
   // Switches the capillary law (nullopt or mode dry: dry). Validates as at construction (throws
   // std::invalid_argument naming the field, or the first uncovered pair of radii), raises the
   // neighbour range_factor as needed (never lowers it) and rebuilds the list. Menisci persist.
-  void set_capillary(std::optional<wet::CapillaryParams> params);
+  void set_capillary(std::optional<capillary::CapillaryParams> params);
   // The active capillary law, or nullptr for a dry scene.
-  const wet::CapillaryParams* capillary() const { return capillary_ ? &*capillary_ : nullptr; }
+  const capillary::CapillaryParams* capillary() const { return capillary_ ? &*capillary_ : nullptr; }
 
   // Drops the wet kernel's per-pair lookup caches (PairList::bridge): the next step looks every
   // meniscus up again. Results are unchanged bit for bit (what the caches' test checks).
@@ -125,7 +120,7 @@ class Scene {
   std::size_t index_of(std::uint32_t id) const;
 
  private:
-  void apply_capillary(std::optional<wet::CapillaryParams> params);
+  void apply_capillary(std::optional<capillary::CapillaryParams> params);
 
   Particles particles_;
   PeriodicCell cell_;
@@ -136,7 +131,8 @@ class Scene {
   double time_ = 0.0;
   std::int64_t steps_ = 0;
   Simd simd_ = Simd::sse2;
-  std::optional<wet::CapillaryParams> capillary_;  // validated, mode != dry; nullopt: dry kernel
+  const detail::KernelTable* kernels_ = nullptr;  // of simd_
+  std::optional<capillary::CapillaryParams> capillary_;  // validated, mode != dry; nullopt: dry kernel
   // The step's fixed decomposition (see kParticlesPerChunk): chunks of whole rows, by pair count,
   // and their halo slots (detail::HaloView), fixed by the pair list alone, never by the thread
   // count. Recomputed at each list build.

@@ -17,6 +17,6 @@ target_link_libraries(pendular_experiments PUBLIC pendular_dem pendular_io)
 target_compile_options(pendular_experiments PRIVATE ${PENDULAR_WARNINGS} $<$<CONFIG:Release>:-O3>)
 # Wet protocols (FluidSpec.enabled) need the bridge tables and the capillary law.
 if("wet" IN_LIST PENDULAR_CORE_PARTS)
-  target_link_libraries(pendular_experiments PUBLIC pendular_wet pendular_wet_law pendular_tables)
+  target_link_libraries(pendular_experiments PUBLIC pendular_wet pendular_capillary pendular_tables)
   target_compile_definitions(pendular_experiments PRIVATE PENDULAR_EXPERIMENTS_WET=1)
 endif()

@@ -30,7 +30,7 @@ BenchResult run_bench(const BenchSpec& spec, Observer& observer) {
   set.timestep_s = spec.timestep_s;
   set.neighbor.skin_m = spec.skin_m;
   set.neighbor.sort_particles = spec.sort_particles;
-  if (spec.law == dem::LawKind::kPeer) {
+  if (spec.law == dem::ContactLaw::peer_linear) {
     set.params.kn_n_per_m = spec.peer_kn_n_per_m;
     set.params.gamma_n_per_s = spec.peer_gamma_n_per_s;
     set.params.gamma_t_per_s = spec.peer_gamma_t_per_s;

@@ -14,7 +14,7 @@ struct BenchSpec {
   std::int64_t steps = 2000;
   std::int64_t warmup_steps = 200;  // as the decks' first `run 200`
   int threads = 1;
-  dem::LawKind law = dem::LawKind::kPeer;
+  dem::ContactLaw law = dem::ContactLaw::peer_linear;
   // Peer-deck law: constant kn, kt = 0.5 kn, mu = tan 30, gamma_n/t = 2e6/1e6 1/s, dt = 3e-8 s.
   double peer_kn_n_per_m = 1450.0;
   double peer_gamma_n_per_s = 2e6;

@@ -71,7 +71,7 @@ WetSummary wet_summary([[maybe_unused]] const dem::Scene& scene) {
   WetSummary w;
 #if PENDULAR_EXPERIMENTS_WET
   const auto& cap = scene.settings().capillary;
-  if (!cap || cap->mode == wet::MeniscusMode::dry) return w;
+  if (!cap || cap->mode == capillary::MeniscusMode::dry) return w;
   const wet::WetSceneState st = wet::measure_wet(scene);
   w.wet = true;
   w.menisci = st.menisci;
@@ -96,7 +96,7 @@ IsotropicResult run_isotropic(const IsotropicSpec& spec, Observer& observer) {
   if (spec.fluid.enabled) {
     const auto [lo, hi] = std::minmax_element(pk.particles.radius.begin(), pk.particles.radius.end());
     res.bridge_table = build_fluid_table(spec.fluid, *lo, *hi, spec.threads);
-    set.capillary = capillary_params(spec.fluid, *res.bridge_table);
+    set.capillary = capillary_params(spec.fluid, res.bridge_table);
   }
   res.scene = std::make_unique<dem::Scene>(std::move(pk.particles), pk.cell, set);
   dem::Scene& scene = *res.scene;

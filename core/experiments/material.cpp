@@ -49,7 +49,7 @@ dem::Packing starting_packing(const SampleSpec& s, const MaterialSpec& m) {
 
 dem::SceneSettings paper_scene_settings(const MaterialSpec& m, double friction_deg, int threads) {
   dem::SceneSettings set;
-  set.law = dem::LawKind::kPaper;
+  set.law = dem::ContactLaw::linear;
   set.params.young_pa = m.young_pa;
   set.params.stiffness_ratio = m.stiffness_ratio;
   set.params.friction_coefficient = std::tan(friction_deg * std::numbers::pi / 180.0);
@@ -134,8 +134,9 @@ std::shared_ptr<const tables::BridgeTable> build_fluid_table(const FluidSpec& f,
 #endif
 }
 
-wet::CapillaryParams capillary_params(const FluidSpec& f, const tables::BridgeTable& table) {
-  return wet::CapillaryParams{f.suction_pa, f.surface_tension_n_per_m, f.contact_angle_deg, f.menisci, &table};
+capillary::CapillaryParams capillary_params(const FluidSpec& f, std::shared_ptr<const tables::BridgeTable> table) {
+  return capillary::CapillaryParams{f.suction_pa, f.surface_tension_n_per_m, f.contact_angle_deg, f.menisci,
+                                    std::move(table)};
 }
 
 }  // namespace pendular::experiments

@@ -11,7 +11,7 @@
 #include "dem/psd.h"
 #include "dem/scene.h"
 #include "tables/bridge_table.h"
-#include "wet/meniscus_mode.h"
+#include "capillary/meniscus_mode.h"
 
 namespace pendular::experiments {
 
@@ -60,7 +60,7 @@ using TableProvider = std::function<std::shared_ptr<const tables::BridgeTable>(c
 // The wet capillary law (core/wet, pendular regime). Enabled: the protocol builds a scene bridge
 // table for this fluid over the sample's radii (tables::BridgeTable::build, theta, suction, gamma,
 // relative accuracy 1e-4) and passes it to the scene (dem::SceneSettings::capillary); the
-// neighbour range follows from the table (wet::interaction_range_factor). Servos use the total
+// neighbour range follows from the table (capillary::interaction_range_factor). Servos use the total
 // (contact + capillary) stress.
 struct FluidSpec {
   bool enabled = false;
@@ -68,7 +68,7 @@ struct FluidSpec {
   double contact_angle_deg = 0.0;
   double surface_tension_n_per_m = 0.073;
   double range_factor = 0.4;  // unused: the scene derives the range from the bridge table
-  wet::MeniscusMode menisci = wet::kDefaultMeniscusMode;
+  capillary::MeniscusMode menisci = capillary::kDefaultMeniscusMode;
   // Relative accuracy target of the scene table (F*, V*; tables::TableSpec::rel_accuracy). The
   // default comes from the macroscale speed-against-error study in docs/wet.md.
   double table_accuracy = 1e-4;
@@ -108,6 +108,6 @@ std::shared_ptr<const tables::BridgeTable> build_fluid_table(const FluidSpec& f,
 tables::TableSpec fluid_table_spec(const FluidSpec& f, const std::vector<double>& suctions_pa, double rmin_m,
                                    double rmax_m);
 // The scene's capillary block for an enabled fluid and its table (the table must outlive the scene).
-wet::CapillaryParams capillary_params(const FluidSpec& f, const tables::BridgeTable& table);
+capillary::CapillaryParams capillary_params(const FluidSpec& f, std::shared_ptr<const tables::BridgeTable> table);
 
 }  // namespace pendular::experiments

@@ -85,7 +85,6 @@ SwccResult run_swcc(const SwccSpec& spec, Observer& observer) {
   const auto& radii = scene.particles().radius;
   const auto [lo, hi] = std::minmax_element(radii.begin(), radii.end());
   res.preparation.bridge_table = build_fluid_table(spec.fluid, spec.suctions_pa, *lo, *hi, spec.threads);
-  const tables::BridgeTable& table = *res.preparation.bridge_table;
 
   const double max_rate = compaction_max_rate_per_s(prep);
   bool all_converged = res.preparation.converged;
@@ -97,7 +96,7 @@ SwccResult run_swcc(const SwccSpec& spec, Observer& observer) {
     obs.begin_point(i, n);
     FluidSpec f = spec.fluid;
     f.suction_pa = spec.suctions_pa[i];
-    scene.set_capillary(capillary_params(f, table));
+    scene.set_capillary(capillary_params(f, res.preparation.bridge_table));
     const HoldResult h = hold_isotropic(scene, spec.pressure_pa, max_rate, prep.stress_tolerance,
                                         prep.unbalanced_threshold, prep.max_steps, prep.check_interval,
                                         "suction", obs);

@@ -212,7 +212,7 @@ TriaxialResult run_triaxial(const TriaxialSpec& spec, Observer& observer) {
     // contracts it until the total stress is back at sigma3.
     const auto [lo, hi] = std::minmax_element(scene.particles().radius.begin(), scene.particles().radius.end());
     pr.bridge_table = build_fluid_table(spec.fluid, *lo, *hi, spec.threads);
-    scene.set_capillary(capillary_params(spec.fluid, *pr.bridge_table));
+    scene.set_capillary(capillary_params(spec.fluid, pr.bridge_table));
     if (!rebalance("wetting")) {
       res.cancelled = true;
       res.preparation = std::move(pr);

@@ -332,7 +332,7 @@ std::optional<FieldError> check(const FluidSpec& f) {
 #if !PENDULAR_EXPERIMENTS_WET
   return make("fluid.menisci", "{dry}", to_string(f.menisci), "this build has no core/wet (PENDULAR_CORE_PARTS)");
 #else
-  if (f.menisci == wet::MeniscusMode::dry)
+  if (f.menisci == capillary::MeniscusMode::dry)
     return make("fluid.menisci", kWetModes, "dry", "the fluid is enabled: dry would build a table and run dry");
   return in("fluid.suction_pa", f.suction_pa, 0, 1e8, "Pa", true);
 #endif
@@ -398,7 +398,7 @@ std::optional<FieldError> check(const SwccSpec& s) {
                 std::to_string(distinct.size()), "one scene bridge table covers the path");
   if (auto e = in("swcc.pressure_pa", s.pressure_pa, 100, 1e7, "Pa")) return e;
   if (auto e = in_int("threads", s.threads, 1, 256)) return e;
-  if (!s.fluid.enabled || s.fluid.menisci == wet::MeniscusMode::dry)
+  if (!s.fluid.enabled || s.fluid.menisci == capillary::MeniscusMode::dry)
     return make("fluid.menisci", kWetModes, "dry",
                 "a suction path needs a liquid: contacts_only is the pseudo-wetting path, all_admissible the "
                 "pseudo-drying one");
@@ -428,7 +428,7 @@ std::optional<FieldError> check(const VtkOutput& v) {
 }
 
 std::optional<FieldError> check_meniscus_mode_name(std::string_view name) {
-  if (wet::parse_meniscus_mode(name)) return std::nullopt;
+  if (capillary::parse_meniscus_mode(name)) return std::nullopt;
   return make("fluid.menisci", "{dry, contacts_only, contacts_then_stretched, all_admissible}",
               "'" + std::string(name.substr(0, 64)) + (name.size() > 64 ? "...'" : "'"));
 }

@@ -4,9 +4,9 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "dem/contact_physics.h"
+#include "dem/law/law_eval.h"
 #if PENDULAR_IO_WET
-#include "wet/capillary_pair.h"
+#include "capillary/capillary_pair.h"
 #endif
 
 namespace pendular::io {
@@ -90,10 +90,6 @@ FramePieces frame_pieces(const dem::Scene& scene, const FrameInfo& info) {
   }
 
   const dem::SceneSettings& set = scene.settings();
-  const auto physics = [&](double r1, double r2) {
-    return set.law == dem::LawKind::kPaper ? dem::YoungStiffness::physics(set.params, r1, r2)
-                                           : dem::ConstantStiffness::physics(set.params, r1, r2);
-  };
   std::vector<std::int32_t> coordination(n, 0), menisci(n, 0);
 
   UnstructuredPiece& C = out.contacts;
@@ -109,7 +105,7 @@ FramePieces frame_pieces(const dem::Scene& scene, const FrameInfo& info) {
             m_d2 = array("delta2_deg", DataArray::Type::Float64), m_gap = array("gap", DataArray::Type::Float64),
             m_st = array("stretched", DataArray::Type::UInt8), m_s = array("surface", DataArray::Type::Float64),
             m_prr = array("pi_rr", DataArray::Type::Float64), m_pzz = array("pi_zz", DataArray::Type::Float64);
-  const wet::CapillaryParams* cap = scene.capillary();
+  const capillary::CapillaryParams* cap = scene.capillary();
 #if !PENDULAR_IO_WET
   cap = nullptr;  // a build without core/wet has no menisci to draw
 #endif
@@ -124,7 +120,7 @@ FramePieces frame_pieces(const dem::Scene& scene, const FrameInfo& info) {
     const double overlap = ri + rj - dist;
     if (overlap > 0 && dist > 0) {
       const Eigen::Vector3d nrm = l / dist;
-      const double fn = physics(ri, rj).kn_n_per_m * overlap;
+      const double fn = dem::normal_force_n(set.law, set.params, ri, rj, overlap);
       const dem::V3 st = pl.state[q].shear_force_n;
       const Eigen::Vector3d ft(st.x, st.y, st.z);
       add_line(C, x[pr.i], x[pr.i] + l);
@@ -141,10 +137,10 @@ FramePieces frame_pieces(const dem::Scene& scene, const FrameInfo& info) {
     }
 #if PENDULAR_IO_WET
     if (cap && q < pl.meniscus.size() && pl.meniscus[q].present) {
-      const wet::PairStar ps = wet::pair_star(*cap, ri, rj, dist - ri - rj);
+      const capillary::PairStar ps = capillary::pair_star(*cap, ri, rj, dist - ri - rj);
       const tables::BridgeValues v = cap->table->lookup(ps.r, ps.ustar, ps.dstar);
       if (v.status == tables::LookupStatus::out_of_domain)
-        throw std::runtime_error(wet::pair_domain_error(*cap, ri, rj, P.id[pr.i], P.id[pr.j]));
+        throw std::runtime_error(capillary::pair_domain_error(*cap, ri, rj, P.id[pr.i], P.id[pr.j]));
       if (v.status != tables::LookupStatus::bridge) continue;  // as wet::measure_wet: not counted
       const double r2 = ps.r2_m;
       add_line(M, x[pr.i], x[pr.i] + l);

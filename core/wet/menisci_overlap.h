@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "wet/capillary_pair.h"
+#include "capillary/capillary_pair.h"
 
 namespace pendular::wet {
 
@@ -25,7 +25,7 @@ struct MeniscusCaps {
 // centre to j's: Meniscus keeps delta1 on the SMALLER sphere, so this maps it onto i or j (equal
 // radii: delta1 on i, the pair's first particle, as capillary_pair stores it).
 inline MeniscusCaps caps_of(std::uint32_t i, std::uint32_t j, double ri_m, double rj_m,
-                            const Eigen::Vector3d& l_ij_m, const Meniscus& m) noexcept {
+                            const Eigen::Vector3d& l_ij_m, const capillary::Meniscus& m) noexcept {
   const double d_small = m.delta1_rad, d_large = m.delta2_rad;
   const bool i_small = ri_m <= rj_m;
   return MeniscusCaps{i, j, l_ij_m, i_small ? d_small : d_large, i_small ? d_large : d_small};

@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "wet/capillary_pair.h"
+#include "capillary/capillary_pair.h"
 #include "wet/menisci_overlap.h"
 #include "wet/saturation.h"
 
@@ -11,16 +11,16 @@ namespace pendular::wet {
 
 WetSceneState measure_wet(const dem::Scene& scene) {
   const auto& cap = scene.settings().capillary;
-  if (!cap || cap->mode == MeniscusMode::dry) throw std::invalid_argument("measure_wet needs a wet scene");
+  if (!cap || cap->mode == capillary::MeniscusMode::dry) throw std::invalid_argument("measure_wet needs a wet scene");
   const dem::Particles& P = scene.particles();
   const dem::PairList& pl = scene.pair_list();
   const Eigen::Matrix3d& h = scene.cell().h();
   WetStress stress(*cap);
   std::vector<MeniscusCaps> caps;
   std::size_t without_bridge = 0;
-  const bool apart_too = cap->mode == MeniscusMode::all_admissible;
+  const bool apart_too = cap->mode == capillary::MeniscusMode::all_admissible;
   for (std::size_t q = 0; q < pl.pairs.size() && q < pl.meniscus.size(); ++q) {
-    const Meniscus& m = pl.meniscus[q];
+    const capillary::Meniscus& m = pl.meniscus[q];
     const dem::Pair& p = pl.pairs[q];
     const auto s = dem::image_shift(p.image);
     const Eigen::Vector3d l = Eigen::Vector3d(P.x[p.j], P.y[p.j], P.z[p.j]) +
@@ -32,13 +32,13 @@ WetSceneState measure_wet(const dem::Scene& scene) {
       const double gap = l.norm() - ri - rj;
       const bool contact = l.squaredNorm() < (ri + rj) * (ri + rj);  // the kernel's contact test
       if (!contact && !apart_too) continue;
-      const PairStar ps = pair_star(*cap, ri, rj, contact ? 0.0 : gap);
+      const capillary::PairStar ps = capillary::pair_star(*cap, ri, rj, contact ? 0.0 : gap);
       without_bridge += cap->table->lookup_force(ps.r, ps.ustar, ps.dstar).status ==
                         tables::LookupStatus::no_admissible_bridge;
       continue;
     }
     if (stress.add_pair(ri, rj, l) == tables::LookupStatus::out_of_domain)
-      throw std::runtime_error(pair_domain_error(*cap, ri, rj, P.id[p.i], P.id[p.j]));
+      throw std::runtime_error(capillary::pair_domain_error(*cap, ri, rj, P.id[p.i], P.id[p.j]));
     caps.push_back(caps_of(p.i, p.j, ri, rj, l, m));
   }
   WetSceneState out;

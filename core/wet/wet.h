@@ -14,10 +14,10 @@
 // F* = F/(2 pi gamma R2), V* = V/R2^3). See docs/wet.md.
 #pragma once
 
-#include "wet/capillary_pair.h"
-#include "wet/capillary_params.h"
-#include "wet/interaction_range.h"
+#include "capillary/capillary_pair.h"
+#include "capillary/capillary_params.h"
+#include "capillary/interaction_range.h"
 #include "wet/menisci_overlap.h"
-#include "wet/meniscus_mode.h"
+#include "capillary/meniscus_mode.h"
 #include "wet/saturation.h"
 #include "wet/wet_stress.h"

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "bridge/meniscus_stress.h"
-#include "wet/capillary_pair.h"
+#include "capillary/capillary_pair.h"
 
 namespace pendular::wet {
 namespace {
@@ -50,7 +50,7 @@ double mean_pa(const Eigen::Matrix3d& s) noexcept { return s.trace() / 3; }
 double deviator_pa(const Eigen::Matrix3d& s) noexcept { return s(2, 2) - 0.5 * (s(0, 0) + s(1, 1)); }
 double stress_ratio(double p_pa, double q_pa) noexcept { return p_pa == 0 ? 0.0 : std::abs(q_pa / p_pa); }
 
-WetStress::WetStress(const CapillaryParams& p) : params_(p) {}
+WetStress::WetStress(const capillary::CapillaryParams& p) : params_(p) {}
 
 void WetStress::clear() noexcept {
   eq17_.setZero();
@@ -60,11 +60,11 @@ void WetStress::clear() noexcept {
 }
 
 bool WetStress::add(double r1_m, double r2_m, const Eigen::Vector3d& l12_m, const tables::BridgeValues& v) {
-  if (params_.mode == MeniscusMode::dry || v.status != tables::LookupStatus::bridge) return false;
+  if (params_.mode == capillary::MeniscusMode::dry || v.status != tables::LookupStatus::bridge) return false;
   const double len = l12_m.norm();
   if (!(std::isfinite(len) && len > 0 && std::isfinite(r1_m) && std::isfinite(r2_m) && r1_m > 0 && r2_m > 0))
     return false;
-  const PairStar s = pair_star(params_, r1_m, r2_m, len - r1_m - r2_m);
+  const capillary::PairStar s = capillary::pair_star(params_, r1_m, r2_m, len - r1_m - r2_m);
   const bridge::BridgeState b = bridge_state_from_table(v, s.r, params_.theta_deg, s.ustar, s.dstar);
   // Meniscus frame e_z: small -> large centre (only u (x) u enters, but keep it honest).
   const Eigen::Vector3d u = (r1_m <= r2_m ? 1.0 : -1.0) * l12_m / len;
@@ -82,7 +82,7 @@ bool WetStress::add(double r1_m, double r2_m, const Eigen::Vector3d& l12_m, cons
 
 tables::LookupStatus WetStress::add_pair(double r1_m, double r2_m, const Eigen::Vector3d& l12_m) {
   if (params_.table == nullptr) return tables::LookupStatus::out_of_domain;
-  const PairStar s = pair_star(params_, r1_m, r2_m, l12_m.norm() - r1_m - r2_m);
+  const capillary::PairStar s = capillary::pair_star(params_, r1_m, r2_m, l12_m.norm() - r1_m - r2_m);
   const tables::BridgeValues v = params_.table->lookup(s.r, s.ustar, s.dstar);
   if (v.status == tables::LookupStatus::bridge) add(r1_m, r2_m, l12_m, v);
   return v.status;

@@ -16,7 +16,7 @@
 
 #include "bridge/state.h"
 #include "tables/bridge_table.h"
-#include "wet/capillary_params.h"
+#include "capillary/capillary_params.h"
 
 namespace pendular::wet {
 
@@ -45,7 +45,7 @@ double stress_ratio(double p_pa, double q_pa) noexcept;
 class WetStress {
  public:
   // Domain: validated params (validate(p) == nullopt) with a table; mode dry accepts nothing.
-  explicit WetStress(const CapillaryParams& p);
+  explicit WetStress(const capillary::CapillaryParams& p);
 
   void clear() noexcept;
 
@@ -68,7 +68,7 @@ class WetStress {
   CapillaryStressReport report(double volume_m3) const;
 
  private:
-  CapillaryParams params_;
+  capillary::CapillaryParams params_;
   Eigen::Matrix3d eq17_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d forces_ = Eigen::Matrix3d::Zero();
   double p_chi_v_ = 0, p_gamma_v_ = 0;  // Pa m^3

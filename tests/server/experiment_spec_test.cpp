@@ -173,7 +173,7 @@ TEST(ExperimentSpec, SwccNeedsNoFluidSuctionAndConvertsToADryPreparedPath) {
   EXPECT_EQ(w.suctions_pa, (std::vector<double>{20e3, 5e3, 5e3, 1e3}));  // path order kept
   EXPECT_DOUBLE_EQ(w.pressure_pa, 10e3);
   EXPECT_TRUE(w.fluid.enabled);
-  EXPECT_EQ(w.fluid.menisci, pendular::wet::MeniscusMode::all_admissible);
+  EXPECT_EQ(w.fluid.menisci, pendular::capillary::MeniscusMode::all_admissible);
   EXPECT_DOUBLE_EQ(w.fluid.contact_angle_deg, 20);
   EXPECT_DOUBLE_EQ(w.fluid.surface_tension_n_per_m, 0.073);
   EXPECT_FALSE(w.preparation.fluid.enabled);

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dem/contact_law.h"
+#include "dem/law/law_eval.h"
 #include "dem/measurements.h"
 #include "dem/scene.h"
 #include "test_util.h"
@@ -23,9 +23,10 @@ Scene two_spheres(double overlap_m, SceneSettings s = testing::undamped_paper_se
 
 TEST(ContactLaw, PaperNormalStiffnessFollowsYoung) {
   LawParams p;
-  const ContactPhysics ph = YoungStiffness::physics(p, kR1, kR2);
-  EXPECT_DOUBLE_EQ(ph.kn_n_per_m, 2.0 * 50e6 * kR1 * kR2 / (kR1 + kR2));
-  EXPECT_DOUBLE_EQ(ph.ks_n_per_m, 0.5 * ph.kn_n_per_m);
+  const double kn = normal_stiffness_n_per_m(ContactLaw::linear, p, kR1, kR2, 1e-7);
+  EXPECT_DOUBLE_EQ(kn, 2.0 * 50e6 * kR1 * kR2 / (kR1 + kR2));
+  EXPECT_DOUBLE_EQ(tangential_stiffness_n_per_m(ContactLaw::linear, p, kR1, kR2, 1e-7), 0.5 * kn);
+  EXPECT_DOUBLE_EQ(normal_force_n(ContactLaw::linear, p, kR1, kR2, 1e-7), kn * 1e-7);
 }
 
 TEST(TwoSpheres, NormalForceEqualsKnTimesOverlap) {
@@ -133,7 +134,7 @@ TEST(TwoSpheres, CriticalTimestepIsPWaveEstimate) {
 // Peer law: viscous damping dissipates energy in a head-on collision.
 TEST(TwoSpheres, PeerLawViscousDampingDissipates) {
   SceneSettings set = testing::undamped_paper_settings();
-  set.law = LawKind::kPeer;
+  set.law = ContactLaw::peer_linear;
   set.params.kn_n_per_m = 1450.0;
   set.params.gamma_n_per_s = 2e6;
   set.params.gamma_t_per_s = 1e6;

@@ -49,12 +49,12 @@ TEST(Scene, BitwiseDeterministicForAGivenThreadCount) {
 // The unmeasured dry step runs the blocked, vectorised kernel; the measuring step the scalar one.
 // Same law arithmetic: the trajectories agree bit for bit, with a sheared, compressed cell,
 // rebuilds, both laws and 1 or 2 threads.
-void expect_blocked_kernel_matches_scalar(LawKind law, int threads, Simd simd, int steps = 2500) {
+void expect_blocked_kernel_matches_scalar(ContactLaw law, int threads, Simd simd, int steps = 2500) {
   const auto make = [&] {
     Scene s = compressed_cloud(threads, 5, simd);
     s.settings().law = law;
     s.settings().dry_kernel = DryKernel::blocked;  // the cloud's list is below the automatic threshold
-    if (law == LawKind::kPeer) {
+    if (law == ContactLaw::peer_linear) {
       s.settings().params.kn_n_per_m = 1450.0;
       s.settings().params.gamma_n_per_s = 2e6;
       s.settings().params.gamma_t_per_s = 1e6;
@@ -74,7 +74,7 @@ void expect_blocked_kernel_matches_scalar(LawKind law, int threads, Simd simd, i
   ASSERT_GT(b.last_measure().contacts, 0);
   EXPECT_GT(a.pair_list().rebuild_count, 2);
   // The peer law's lanes load the pairs' reduced masses (filled from the first rebuild on).
-  EXPECT_EQ(a.pair_list().reduced_mass.size(), law == LawKind::kPeer ? a.pair_list().pairs.size() : 0u);
+  EXPECT_EQ(a.pair_list().reduced_mass.size(), law == ContactLaw::peer_linear ? a.pair_list().pairs.size() : 0u);
   EXPECT_EQ(a.particles().x, b.particles().x);
   EXPECT_EQ(a.particles().vy, b.particles().vy);
   EXPECT_EQ(a.particles().wz, b.particles().wz);
@@ -83,14 +83,14 @@ void expect_blocked_kernel_matches_scalar(LawKind law, int threads, Simd simd, i
 }
 
 TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelPaperLaw) {
-  expect_blocked_kernel_matches_scalar(LawKind::kPaper, 1, GetParam());
+  expect_blocked_kernel_matches_scalar(ContactLaw::linear, 1, GetParam());
 }
 TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelPeerLaw) {
-  expect_blocked_kernel_matches_scalar(LawKind::kPeer, 1, GetParam());
+  expect_blocked_kernel_matches_scalar(ContactLaw::peer_linear, 1, GetParam());
 }
 TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelTwoThreads) {
-  expect_blocked_kernel_matches_scalar(LawKind::kPaper, 2, GetParam(), 2000);
-  expect_blocked_kernel_matches_scalar(LawKind::kPeer, 2, GetParam(), 2000);
+  expect_blocked_kernel_matches_scalar(ContactLaw::linear, 2, GetParam(), 2000);
+  expect_blocked_kernel_matches_scalar(ContactLaw::peer_linear, 2, GetParam(), 2000);
 }
 
 // The blocked kernel reads a copy of the kinematics that the integration keeps current; a change
@@ -164,7 +164,7 @@ TEST(Scene, LanesTheCpuLacksAreRefused) {
 // 1, 2, 3 and 5 threads (5 > the 4 chunks) follow the same trajectory bit for bit, and measure the
 // same stresses, energies and unbalanced forces, with blocked (fused) and scalar dry steps,
 // rebuilds and a sheared cell.
-void expect_same_bits_on_any_thread_count(LawKind law, DryKernel kernel) {
+void expect_same_bits_on_any_thread_count(ContactLaw law, DryKernel kernel) {
   const auto make = [&](int threads) {
     Scene s = compressed_cloud(threads);
     s.settings().law = law;
@@ -203,11 +203,11 @@ void expect_same_bits_on_any_thread_count(LawKind law, DryKernel kernel) {
 }
 
 TEST(Scene, SameBitsOnAnyThreadCountBlockedKernel) {
-  expect_same_bits_on_any_thread_count(LawKind::kPaper, DryKernel::blocked);
-  expect_same_bits_on_any_thread_count(LawKind::kPeer, DryKernel::blocked);
+  expect_same_bits_on_any_thread_count(ContactLaw::linear, DryKernel::blocked);
+  expect_same_bits_on_any_thread_count(ContactLaw::peer_linear, DryKernel::blocked);
 }
 TEST(Scene, SameBitsOnAnyThreadCountScalarKernel) {
-  expect_same_bits_on_any_thread_count(LawKind::kPaper, DryKernel::scalar);
+  expect_same_bits_on_any_thread_count(ContactLaw::linear, DryKernel::scalar);
 }
 
 // With the default decomposition a small scene is one chunk: its second thread has no rows, and

@@ -11,7 +11,7 @@
 #include "dem/scene.h"
 #include "dem/simd.h"
 #include "tables/bridge_table.h"
-#include "wet/capillary_params.h"
+#include "capillary/capillary_params.h"
 
 namespace pendular::dem {
 namespace {
@@ -33,7 +33,7 @@ const tables::BridgeTable& table() {
   return t;
 }
 
-Scene cloud(wet::MeniscusMode mode, int threads, double skin_m = 0.0, Simd simd = Simd::automatic) {
+Scene cloud(capillary::MeniscusMode mode, int threads, double skin_m = 0.0, Simd simd = Simd::automatic) {
   CloudSpec spec;
   spec.particles = 300;
   spec.solid_fraction = 0.35;
@@ -43,13 +43,13 @@ Scene cloud(wet::MeniscusMode mode, int threads, double skin_m = 0.0, Simd simd 
   set.threads = threads;
   set.neighbor.skin_m = skin_m;
   set.simd = simd;
-  set.capillary = wet::CapillaryParams{20e3, 0.073, 20, mode, &table()};
+  set.capillary = capillary::CapillaryParams{20e3, 0.073, 20, mode, std::shared_ptr<const tables::BridgeTable>(std::shared_ptr<const tables::BridgeTable>{}, &table())};
   Scene s(std::move(pk.particles), pk.cell, set);
   s.cell().set_velocity_gradient(-500.0 * Eigen::Matrix3d::Identity());
   return s;
 }
 
-void expect_same_trajectory(wet::MeniscusMode mode, int threads) {
+void expect_same_trajectory(capillary::MeniscusMode mode, int threads) {
   Scene a = cloud(mode, threads), b = cloud(mode, threads);
   std::int64_t menisci = 0;
   for (int k = 0; k < 1500; ++k) {
@@ -69,7 +69,7 @@ void expect_same_trajectory(wet::MeniscusMode mode, int threads) {
   EXPECT_EQ(a.particles().wz, b.particles().wz);
   ASSERT_EQ(a.pair_list().meniscus.size(), b.pair_list().meniscus.size());
   for (std::size_t q = 0; q < a.pair_list().meniscus.size(); ++q) {
-    const wet::Meniscus &ma = a.pair_list().meniscus[q], &mb = b.pair_list().meniscus[q];
+    const capillary::Meniscus &ma = a.pair_list().meniscus[q], &mb = b.pair_list().meniscus[q];
     ASSERT_EQ(ma.present, mb.present) << q;
     ASSERT_EQ(ma.fstar, mb.fstar) << q;
     ASSERT_EQ(ma.vstar, mb.vstar) << q;
@@ -79,7 +79,7 @@ void expect_same_trajectory(wet::MeniscusMode mode, int threads) {
 
 // Unmeasured wet steps run the blocked kernel (vectorised contact law, then a capillary pass),
 // measuring steps the scalar one: same trajectory bit for bit.
-void expect_blocked_matches_scalar(wet::MeniscusMode mode, int threads, Simd simd, int steps = 1500) {
+void expect_blocked_matches_scalar(capillary::MeniscusMode mode, int threads, Simd simd, int steps = 1500) {
   Scene a = cloud(mode, threads, 0.0, simd), b = cloud(mode, threads);
   ASSERT_EQ(a.simd(), simd);
   for (int k = 0; k < steps; ++k) {
@@ -104,19 +104,19 @@ class WetLanes : public ::testing::TestWithParam<Simd> {
 };
 
 TEST_P(WetLanes, BlockedKernelMatchesScalarDefaultMode) {
-  expect_blocked_matches_scalar(wet::MeniscusMode::contacts_then_stretched, 1, GetParam());
+  expect_blocked_matches_scalar(capillary::MeniscusMode::contacts_then_stretched, 1, GetParam());
 }
 TEST_P(WetLanes, BlockedKernelMatchesScalarTwoThreads) {
-  expect_blocked_matches_scalar(wet::MeniscusMode::contacts_then_stretched, 2, GetParam(), 800);
+  expect_blocked_matches_scalar(capillary::MeniscusMode::contacts_then_stretched, 2, GetParam(), 800);
 }
 TEST_P(WetLanes, BlockedKernelMatchesScalarOtherModes) {
-  expect_blocked_matches_scalar(wet::MeniscusMode::contacts_only, 1, GetParam());
-  expect_blocked_matches_scalar(wet::MeniscusMode::all_admissible, 1, GetParam());
+  expect_blocked_matches_scalar(capillary::MeniscusMode::contacts_only, 1, GetParam());
+  expect_blocked_matches_scalar(capillary::MeniscusMode::all_admissible, 1, GetParam());
 }
 
 // Wet steps sum in chunk order too: 1, 2 and 3 threads give the same bits, menisci and capillary
 // stresses included (4 chunks of a 300-particle cloud).
-void expect_same_wet_bits_on_any_thread_count(wet::MeniscusMode mode) {
+void expect_same_wet_bits_on_any_thread_count(capillary::MeniscusMode mode) {
   const auto make = [&](int threads) {
     Scene s = cloud(mode, threads);
     s.settings().particles_per_chunk = 64;
@@ -145,10 +145,10 @@ void expect_same_wet_bits_on_any_thread_count(wet::MeniscusMode mode) {
 }
 
 TEST(WetKernel, SameBitsOnAnyThreadCountDefaultMode) {
-  expect_same_wet_bits_on_any_thread_count(wet::MeniscusMode::contacts_then_stretched);
+  expect_same_wet_bits_on_any_thread_count(capillary::MeniscusMode::contacts_then_stretched);
 }
 TEST(WetKernel, SameBitsOnAnyThreadCountAllAdmissible) {
-  expect_same_wet_bits_on_any_thread_count(wet::MeniscusMode::all_admissible);
+  expect_same_wet_bits_on_any_thread_count(capillary::MeniscusMode::all_admissible);
 }
 
 INSTANTIATE_TEST_SUITE_P(Lanes, WetLanes, ::testing::Values(Simd::sse2, Simd::avx2, Simd::avx512),
@@ -160,8 +160,8 @@ INSTANTIATE_TEST_SUITE_P(Lanes, WetLanes, ::testing::Values(Simd::sse2, Simd::av
 // and breaks menisci across rebuilds. The skin is 0.1 um, below the gaps the stretched menisci reach
 // (with the default skin, 0.4 Rmin, they never leave it here and the test could not fail).
 TEST(WetKernel, ListingOnlyMenisciBeyondContactLeavesTheTrajectoryUnchanged) {
-  Scene a = cloud(wet::MeniscusMode::contacts_then_stretched, 1, 1e-7);
-  Scene b = cloud(wet::MeniscusMode::contacts_then_stretched, 1, 1e-7);
+  Scene a = cloud(capillary::MeniscusMode::contacts_then_stretched, 1, 1e-7);
+  Scene b = cloud(capillary::MeniscusMode::contacts_then_stretched, 1, 1e-7);
   ASSERT_TRUE(a.settings().neighbor.range_for_menisci_only);
   b.settings().neighbor.range_for_menisci_only = false;
   b.rebuild_neighbors();
@@ -192,13 +192,13 @@ TEST(WetKernel, ListingOnlyMenisciBeyondContactLeavesTheTrajectoryUnchanged) {
 }
 
 TEST(WetKernel, LookupCachesLeaveTheDefaultModeBitwiseUnchanged) {
-  expect_same_trajectory(wet::MeniscusMode::contacts_then_stretched, 1);
+  expect_same_trajectory(capillary::MeniscusMode::contacts_then_stretched, 1);
 }
 TEST(WetKernel, LookupCachesLeaveContactsOnlyBitwiseUnchanged) {
-  expect_same_trajectory(wet::MeniscusMode::contacts_only, 1);
+  expect_same_trajectory(capillary::MeniscusMode::contacts_only, 1);
 }
 TEST(WetKernel, LookupCachesLeaveAllAdmissibleBitwiseUnchanged) {
-  expect_same_trajectory(wet::MeniscusMode::all_admissible, 1);
+  expect_same_trajectory(capillary::MeniscusMode::all_admissible, 1);
 }
 
 }  // namespace

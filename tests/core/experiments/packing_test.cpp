@@ -81,7 +81,7 @@ TEST(Packing, ValidatorNamesTheField) {
   t = from_packing(false, 20e3);
   t.fluid.enabled = true;
   t.fluid.suction_pa = 20e3;
-  t.fluid.menisci = wet::MeniscusMode::contacts_only;
+  t.fluid.menisci = capillary::MeniscusMode::contacts_only;
   const DryRun d = dry_run(t);
   const auto [lo, hi] = std::minmax_element(prepared_packing()->particles.radius.begin(),
                                             prepared_packing()->particles.radius.end());

@@ -14,7 +14,7 @@
 namespace pendular::experiments {
 namespace {
 
-using wet::MeniscusMode;
+using capillary::MeniscusMode;
 
 SwccSpec small_spec(double theta_deg, MeniscusMode mode, std::vector<double> suctions_pa) {
   SwccSpec s;

@@ -58,7 +58,7 @@ constexpr double kR = 25e-6;
 
 dem::SceneSettings settings() {
   dem::SceneSettings s;
-  s.law = dem::LawKind::kPaper;
+  s.law = dem::ContactLaw::linear;
   s.local_damping = 0.0;
   s.neighbor.skin_m = 2e-6;
   s.neighbor.sort_particles = false;

@@ -151,7 +151,9 @@ TEST(BridgeTable, ForceLookupAgreesWithFullLookup) {
 TEST(BridgeTable, PortableKernelAgreesWithLookup) {
   const BridgeTable& t = scene_table();
   const detail::TableData& d = *t.data();
-  if (!detail::lookup_uses_avx2()) GTEST_LOG_(INFO) << "this CPU runs the portable kernel itself";
+  // On a CPU without AVX2 + FMA lookup() is the portable kernel: comparing it with itself would pass
+  // whatever it computes.
+  if (!detail::lookup_uses_avx2()) GTEST_SKIP() << "this CPU has no AVX2 + FMA: lookup() runs the portable kernel itself";
   for (auto [r, u] : domain_points(t, 300, 12)) {
     const double dr = t.rupture_distance(r, u);
     for (double f : {-0.01, 0.0, 0.25, 0.5, 0.9, 0.999, 1.01}) {

@@ -1,7 +1,4 @@
 add_executable(wet_tests
-  meniscus_mode_test.cpp
-  capillary_pair_test.cpp
-  interaction_range_test.cpp
   diagnostics_test.cpp
   wet_stress_test.cpp
   dem_wiring_test.cpp

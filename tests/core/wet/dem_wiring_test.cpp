@@ -12,18 +12,20 @@
 #include "bridge/branch.h"
 #include "dem/loose_cloud.h"
 #include "dem/scene.h"
-#include "fixtures.h"
-#include "wet/capillary_pair.h"
+#include "../capillary/fixtures.h"
+#include "capillary/capillary_pair.h"
 
 namespace pendular::wet {
 namespace {
 
+using namespace pendular::capillary;
+
 using dem::ForceType;
 using dem::Scene;
-using test::kGamma;
-using test::kSuction;
-using test::kTheta;
-using test::scene_table;
+using capillary::test::kGamma;
+using capillary::test::kSuction;
+using capillary::test::kTheta;
+using capillary::test::scene_table;
 
 constexpr double kR1 = 0.02e-3, kR2 = 0.035e-3;  // r = 1.75, u* = 9.59: inside the scene table
 constexpr double kX0 = 0.2e-3, kYZ = 0.25e-3;
@@ -35,7 +37,7 @@ double rupture_dstar() { return bridge::rupture(kR2 / kR1, kTheta, ustar()).dsta
 
 dem::SceneSettings settings(std::optional<CapillaryParams> cap) {
   dem::SceneSettings s;
-  s.law = dem::LawKind::kPaper;
+  s.law = dem::ContactLaw::linear;
   s.local_damping = 0.0;
   s.neighbor.skin_m = 2e-6;
   s.neighbor.sort_particles = false;
@@ -79,7 +81,7 @@ double table_force_n(double gap_m) {
 // with 2 pi gamma R2 F* (table; direct solve within the table's bound), ruptures beyond d*_rupt
 // and does not re-form without a new contact.
 TEST(DemCapillary, StretchedMeniscusForceSurvivesRebuildAndRuptures) {
-  Scene s = pair_scene(-1e-9, test::params(MeniscusMode::contacts_then_stretched));
+  Scene s = pair_scene(-1e-9, capillary::test::params(MeniscusMode::contacts_then_stretched));
   EXPECT_GE(s.settings().neighbor.range_factor, rupture_dstar());
   s.step(true);
   ASSERT_EQ(s.last_measure().contacts, 1);
@@ -136,7 +138,7 @@ TEST(DemCapillary, StretchedMeniscusForceSurvivesRebuildAndRuptures) {
 }
 
 TEST(DemCapillary, ContactsOnlyDropsTheMeniscusOnSeparation) {
-  Scene s = pair_scene(-1e-9, test::params(MeniscusMode::contacts_only));
+  Scene s = pair_scene(-1e-9, capillary::test::params(MeniscusMode::contacts_only));
   EXPECT_EQ(s.settings().neighbor.range_factor, 0.0);
   s.step(true);
   EXPECT_EQ(s.last_measure().menisci, 1);
@@ -150,7 +152,7 @@ TEST(DemCapillary, ContactsOnlyDropsTheMeniscusOnSeparation) {
 
 TEST(DemCapillary, AllAdmissibleFormsWithoutContact) {
   const double gap = 0.5 * rupture_dstar() * kR2;
-  Scene s = pair_scene(gap, test::params(MeniscusMode::all_admissible));
+  Scene s = pair_scene(gap, capillary::test::params(MeniscusMode::all_admissible));
   ASSERT_EQ(s.pair_list().pairs.size(), 1u);
   s.step(true);
   EXPECT_EQ(s.last_measure().contacts, 0);
@@ -167,7 +169,7 @@ TEST(DemCapillary, AllAdmissibleFormsWithoutContact) {
 // table's contact-value force, tensile, in its own slot; the net force is their sum.
 TEST(DemCapillary, CapillaryStressIsKeptApartFromContactStress) {
   const double overlap = 2e-8;
-  Scene wet = pair_scene(-overlap, test::params(MeniscusMode::contacts_then_stretched));
+  Scene wet = pair_scene(-overlap, capillary::test::params(MeniscusMode::contacts_then_stretched));
   Scene dry = pair_scene(-overlap, std::nullopt);
   wet.step(true);
   dry.step(true);
@@ -188,13 +190,13 @@ TEST(DemCapillary, CapillaryStressIsKeptApartFromContactStress) {
 TEST(DemCapillary, PairOutsideTheTableIsAnErrorNamingThePair) {
   // At setup: check_radii on the scene's radii.
   try {
-    pair_scene(-1e-9, test::params(), 0.01e-3, kR2);  // r = 3.5 > the table's 3
+    pair_scene(-1e-9, capillary::test::params(), 0.01e-3, kR2);  // r = 3.5 > the table's 3
     ADD_FAILURE() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("outside the bridge table"), std::string::npos) << e.what();
   }
   // In a step: a radius changed behind the scene's back, with a stretched meniscus to look up.
-  Scene s = pair_scene(-1e-9, test::params());
+  Scene s = pair_scene(-1e-9, capillary::test::params());
   s.step(false);
   ASSERT_TRUE(meniscus_present(s));
   s.particles().radius[0] = 0.01e-3;
@@ -213,10 +215,10 @@ TEST(DemCapillary, PairOutsideTheTableIsAnErrorNamingThePair) {
 }
 
 TEST(DemCapillary, InvalidParamsAreRefusedAtSetup) {
-  CapillaryParams p = test::params();
+  CapillaryParams p = capillary::test::params();
   p.theta_deg = 30;
   EXPECT_THROW(pair_scene(0.0, p), std::invalid_argument);
-  p = test::params();
+  p = capillary::test::params();
   p.table = nullptr;
   EXPECT_THROW(pair_scene(0.0, p), std::invalid_argument);
   p.mode = MeniscusMode::dry;  // dry needs no table: a dry scene
@@ -241,7 +243,7 @@ Scene cloud(int threads, std::optional<CapillaryParams> cap) {
 }
 
 TEST(DemCapillary, WetCloudBalancesForcesAndAgreesAcrossThreads) {
-  Scene a = cloud(1, test::params()), b = cloud(2, test::params());
+  Scene a = cloud(1, capillary::test::params()), b = cloud(2, capillary::test::params());
   for (int k = 0; k < 1500; ++k) {
     a.step(false);
     b.step(false);
@@ -265,7 +267,7 @@ TEST(DemCapillary, WetCloudBalancesForcesAndAgreesAcrossThreads) {
 }
 
 TEST(DemCapillary, DryModeBlockLeavesDryScenesBitwiseUnchanged) {
-  CapillaryParams dry_block = test::params(MeniscusMode::dry);
+  CapillaryParams dry_block = capillary::test::params(MeniscusMode::dry);
   Scene a = cloud(2, std::nullopt), b = cloud(2, dry_block);
   for (int k = 0; k < 1000; ++k) {
     a.step(k % 100 == 0);

@@ -5,13 +5,15 @@
 #include <stdexcept>
 #include <vector>
 
-#include "fixtures.h"
-#include "wet/capillary_pair.h"
+#include "../capillary/fixtures.h"
+#include "capillary/capillary_pair.h"
 #include "wet/menisci_overlap.h"
 #include "wet/saturation.h"
 
 namespace pendular::wet {
 namespace {
+
+using namespace pendular::capillary;
 
 constexpr double kDeg = std::numbers::pi / 180;
 
@@ -30,7 +32,7 @@ TEST(Saturation, HandBuiltCell) {
 TEST(Saturation, TwoSpheresOneMeniscus) {
   const double r_m = 0.02e-3;
   Meniscus m;
-  ASSERT_EQ(capillary_pair(test::params(), r_m, r_m, 0.0, true, m).status, CapillaryStatus::bridge);
+  ASSERT_EQ(capillary_pair(capillary::test::params(), r_m, r_m, 0.0, true, m).status, CapillaryStatus::bridge);
   const double vl = liquid_volume_m3(m, r_m);
   const double cell = std::pow(4 * r_m, 3), solid = 2 * 4.0 / 3.0 * std::numbers::pi * std::pow(r_m, 3);
   const double sr = saturation(vl, cell, solid);
@@ -73,7 +75,7 @@ TEST(MenisciOverlap, HandBuiltConfigurations) {
 
 // caps_of puts the small sphere's (larger) filling angle on whichever of i, j is smaller.
 TEST(MenisciOverlap, CapsOfMapsFillingAnglesOntoParticles) {
-  const CapillaryParams p = test::params();
+  const CapillaryParams p = capillary::test::params();
   Meniscus m;
   ASSERT_EQ(capillary_pair(p, 0.03e-3, 0.015e-3, 0.0, true, m).status, CapillaryStatus::bridge);
   ASSERT_GT(m.delta1_rad, m.delta2_rad);  // the small sphere is wetted over a wider angle

@@ -36,8 +36,8 @@ TEST(WetExperiments, IsotropicCompactionWithMenisciReachesTotalStress) {
   ASSERT_NE(r.bridge_table, nullptr);
   ASSERT_NE(r.scene, nullptr);
   ASSERT_NE(r.scene->capillary(), nullptr);
-  EXPECT_EQ(r.scene->capillary()->table, r.bridge_table.get());
-  EXPECT_EQ(r.scene->capillary()->mode, wet::MeniscusMode::contacts_then_stretched);
+  EXPECT_EQ(r.scene->capillary()->table.get(), r.bridge_table.get());
+  EXPECT_EQ(r.scene->capillary()->mode, capillary::MeniscusMode::contacts_then_stretched);
   EXPECT_GT(r.scene->settings().neighbor.range_factor, 0.1);  // from the table (~0.14)
   ASSERT_TRUE(r.converged);
   EXPECT_NEAR(r.p_pa, 10e3, 0.01 * 10e3);
@@ -163,7 +163,7 @@ TEST(WetExperiments, WideGradingReportsPairsWithoutAdmissibleBridge) {
   s.pressure_pa = 10e3;
   s.fluid = water_20kpa();
   s.fluid.suction_pa = 1e3;
-  s.fluid.menisci = wet::MeniscusMode::contacts_only;
+  s.fluid.menisci = capillary::MeniscusMode::contacts_only;
   NullObserver obs;
   const IsotropicResult r = run_isotropic(s, obs);
   ASSERT_TRUE(r.converged);

@@ -10,17 +10,19 @@
 #include "bridge/branch.h"
 #include "bridge/meniscus_stress.h"
 #include "dem/stress.h"
-#include "fixtures.h"
-#include "wet/capillary_pair.h"
+#include "../capillary/fixtures.h"
+#include "capillary/capillary_pair.h"
 #include "wet/wet_stress.h"
 
 namespace pendular::wet {
 namespace {
 
-using test::kGamma;
-using test::kSuction;
-using test::kTheta;
-using test::scene_table;
+using namespace pendular::capillary;
+
+using capillary::test::kGamma;
+using capillary::test::kSuction;
+using capillary::test::kTheta;
+using capillary::test::scene_table;
 
 Eigen::Vector3d random_unit(std::mt19937_64& g) {
   std::normal_distribution<double> N(0, 1);
@@ -32,7 +34,7 @@ Eigen::Vector3d random_unit(std::mt19937_64& g) {
 // from the scalar fields only, for a random set of menisci (unequal radii, contact, overlap and
 // stretched bridges, random orientations).
 TEST(WetStress, TraceOfEq17EqualsEq18ForRandomMenisci) {
-  const CapillaryParams p = test::params(MeniscusMode::all_admissible);
+  const CapillaryParams p = capillary::test::params(MeniscusMode::all_admissible);
   WetStress ws(p);
   std::mt19937_64 g(21);
   std::uniform_real_distribution<double> R(test::kRmin, test::kRmax), U(0, 1);
@@ -63,7 +65,7 @@ TEST(WetStress, TraceOfEq17EqualsEq18ForRandomMenisci) {
 // force term are reported side by side. For an equilibrium bridge they are equal (virial identity,
 // docs/capillary_stress.md); with interpolated table values they agree to the table's accuracy.
 TEST(WetStress, Eq17AndForceBasedSideBySideForOneBridge) {
-  const CapillaryParams p = test::params();
+  const CapillaryParams p = capillary::test::params();
   const double r1 = 0.02e-3, r2 = 0.035e-3;
   const double drupt = scene_table().rupture_distance(r2 / r1, kSuction * r2 / kGamma);
   for (double frac : {0.0, 0.3, 0.8}) {
@@ -105,7 +107,7 @@ TEST(WetStress, Eq17AndForceBasedSideBySideForOneBridge) {
 // accumulates -f1 (x) d with f1 the force on particle 1 and d = l12. Fed the same capillary force,
 // a dem::StressAccumulator must give the same tensor.
 TEST(WetStress, ForceBasedSumFollowsTheDemConvention) {
-  const CapillaryParams p = test::params(MeniscusMode::all_admissible);
+  const CapillaryParams p = capillary::test::params(MeniscusMode::all_admissible);
   WetStress ws(p);
   dem::StressAccumulator acc;
   std::mt19937_64 g(3);
@@ -128,7 +130,7 @@ TEST(WetStress, ForceBasedSumFollowsTheDemConvention) {
 }
 
 TEST(WetStress, EmptyAndInvalid) {
-  WetStress ws(test::params());
+  WetStress ws(capillary::test::params());
   const CapillaryStressReport r = ws.report(1.0);
   EXPECT_EQ(r.menisci, 0u);
   EXPECT_EQ(r.p_cap_pa, 0.0);

@@ -4,7 +4,7 @@
 #include <optional>
 #include <string_view>
 
-namespace pendular::wet {
+namespace pendular::capillary {
 
 enum class MeniscusMode {
   dry,                      // no liquid: no meniscus ever
@@ -24,4 +24,4 @@ std::optional<MeniscusMode> parse_meniscus_mode(std::string_view name) noexcept;
 // True if the mode keeps state across steps (a meniscus's existence depends on its history).
 constexpr bool has_history(MeniscusMode m) noexcept { return m == MeniscusMode::contacts_then_stretched; }
 
-}  // namespace pendular::wet
+}  // namespace pendular::capillary

@@ -8,9 +8,9 @@
 
 #include "bridge/branch.h"
 #include "fixtures.h"
-#include "wet/capillary_pair.h"
+#include "capillary/capillary_pair.h"
 
-namespace pendular::wet {
+namespace pendular::capillary {
 namespace {
 
 using test::kGamma;
@@ -224,4 +224,4 @@ TEST(CapillaryPair, NoAdmissibleBridgeHoldsNoMeniscus) {
 }
 
 }  // namespace
-}  // namespace pendular::wet
+}  // namespace pendular::capillary

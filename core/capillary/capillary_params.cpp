@@ -1,9 +1,9 @@
-#include "wet/capillary_params.h"
+#include "capillary/capillary_params.h"
 
 #include <cmath>
 #include <sstream>
 
-namespace pendular::wet {
+namespace pendular::capillary {
 namespace {
 std::string num(double x) {
   std::ostringstream s;
@@ -44,4 +44,4 @@ std::optional<InputError> validate(const CapillaryParams& p) {
   return std::nullopt;
 }
 
-}  // namespace pendular::wet
+}  // namespace pendular::capillary

@@ -1,11 +1,11 @@
-#include "wet/interaction_range.h"
+#include "capillary/interaction_range.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "tables/table_data.h"
 
-namespace pendular::wet {
+namespace pendular::capillary {
 
 double interaction_range_factor(MeniscusMode mode, const tables::BridgeTable& table) {
   if (mode == MeniscusMode::dry || mode == MeniscusMode::contacts_only) return 0.0;
@@ -29,4 +29,4 @@ double interaction_range_factor(MeniscusMode mode, const tables::BridgeTable& ta
   return dmax * (1.0 + 1e-3);
 }
 
-}  // namespace pendular::wet
+}  // namespace pendular::capillary

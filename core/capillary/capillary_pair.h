@@ -11,10 +11,10 @@
 #include <string>
 
 #include "tables/bridge_table.h"
-#include "wet/capillary_params.h"
-#include "wet/meniscus.h"
+#include "capillary/capillary_params.h"
+#include "capillary/meniscus.h"
 
-namespace pendular::wet {
+namespace pendular::capillary {
 
 enum class CapillaryStatus : std::uint8_t {
   none,           // no meniscus: zero force
@@ -130,4 +130,4 @@ std::string pair_domain_error(const CapillaryParams& p, double r1_m, double r2_m
 // with a table (dry: always nullopt); radii > 0. Empty span: nullopt.
 std::optional<std::string> check_radii(const CapillaryParams& p, std::span<const double> radii_m);
 
-}  // namespace pendular::wet
+}  // namespace pendular::capillary

@@ -2,7 +2,7 @@
 // can hold it (carried across neighbour rebuilds) without pulling in the capillary law.
 #pragma once
 
-namespace pendular::wet {
+namespace pendular::capillary {
 
 // Per-pair persistent state (lives in dem::PairState, carried across neighbour rebuilds).
 // Floats: the values are diagnostics / record-step inputs good to the table's ~1e-4, and the
@@ -14,4 +14,4 @@ struct Meniscus {
   float delta1_rad = 0, delta2_rad = 0;  // filling angles at the last call
 };
 
-}  // namespace pendular::wet
+}  // namespace pendular::capillary

@@ -2,13 +2,14 @@
 // and the scene's bridge table (SI at this boundary).
 #pragma once
 
+#include <memory>
 #include <optional>
 
 #include "bridge/state.h"
 #include "tables/bridge_table.h"
-#include "wet/meniscus_mode.h"
+#include "capillary/meniscus_mode.h"
 
-namespace pendular::wet {
+namespace pendular::capillary {
 
 using InputError = bridge::InputError;
 
@@ -17,7 +18,8 @@ struct CapillaryParams {
   double gamma_n_per_m = 0.073;  // liquid-gas surface tension
   double theta_deg = 0;          // contact angle (must be the table's)
   MeniscusMode mode = kDefaultMeniscusMode;
-  const tables::BridgeTable* table = nullptr;  // not owned; must outlive every use (unused if dry)
+  // The scene's table, shared with whoever built it (a daemon's cache, a protocol); unused if dry.
+  std::shared_ptr<const tables::BridgeTable> table;
 };
 
 // Domain check, first failing field returned ({"table", ...}, {"suction_pa", ...}, ...):
@@ -30,4 +32,4 @@ struct CapillaryParams {
 //    outside then fail per pair, see capillary_pair.h).
 std::optional<InputError> validate(const CapillaryParams& p);
 
-}  // namespace pendular::wet
+}  // namespace pendular::capillary

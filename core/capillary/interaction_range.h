@@ -3,9 +3,9 @@
 #pragma once
 
 #include "tables/bridge_table.h"
-#include "wet/meniscus_mode.h"
+#include "capillary/meniscus_mode.h"
 
-namespace pendular::wet {
+namespace pendular::capillary {
 
 // Range beyond contact as a fraction of the pair's larger radius R2 (the unit of d*):
 //   dry, contacts_only: 0 (a meniscus needs a contact, which the dry list already finds);
@@ -19,4 +19,4 @@ namespace pendular::wet {
 // an empty table gives 0. Cost ~2e4 lookups: call at scene setup, not per step.
 double interaction_range_factor(MeniscusMode mode, const tables::BridgeTable& table);
 
-}  // namespace pendular::wet
+}  // namespace pendular::capillary

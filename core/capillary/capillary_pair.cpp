@@ -1,8 +1,8 @@
-#include "wet/capillary_pair.h"
+#include "capillary/capillary_pair.h"
 
 #include <sstream>
 
-namespace pendular::wet {
+namespace pendular::capillary {
 
 std::string pair_domain_error(const CapillaryParams& p, double r1_m, double r2_m,
                               std::optional<std::uint32_t> id1, std::optional<std::uint32_t> id2) {
@@ -33,4 +33,4 @@ std::optional<std::string> check_radii(const CapillaryParams& p, std::span<const
   return std::nullopt;
 }
 
-}  // namespace pendular::wet
+}  // namespace pendular::capillary

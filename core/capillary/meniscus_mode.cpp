@@ -1,9 +1,9 @@
-#include "wet/meniscus_mode.h"
+#include "capillary/meniscus_mode.h"
 
 #include <array>
 #include <utility>
 
-namespace pendular::wet {
+namespace pendular::capillary {
 namespace {
 constexpr std::array<std::pair<MeniscusMode, const char*>, 4> kNames{{
     {MeniscusMode::dry, "dry"},
@@ -25,4 +25,4 @@ std::optional<MeniscusMode> parse_meniscus_mode(std::string_view name) noexcept 
   return std::nullopt;
 }
 
-}  // namespace pendular::wet
+}  // namespace pendular::capillary

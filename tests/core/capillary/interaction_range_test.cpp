@@ -6,10 +6,10 @@
 #include "bridge/branch.h"
 #include "dem/pair_list.h"
 #include "fixtures.h"
-#include "wet/capillary_pair.h"
-#include "wet/interaction_range.h"
+#include "capillary/capillary_pair.h"
+#include "capillary/interaction_range.h"
 
-namespace pendular::wet {
+namespace pendular::capillary {
 namespace {
 
 TEST(InteractionRange, PerMode) {
@@ -59,4 +59,4 @@ TEST(InteractionRange, NeighbourCutoffCoversEveryMeniscus) {
 }
 
 }  // namespace
-}  // namespace pendular::wet
+}  // namespace pendular::capillary

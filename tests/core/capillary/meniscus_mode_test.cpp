@@ -3,10 +3,10 @@
 #include <string>
 
 #include "fixtures.h"
-#include "wet/capillary_params.h"
-#include "wet/meniscus_mode.h"
+#include "capillary/capillary_params.h"
+#include "capillary/meniscus_mode.h"
 
-namespace pendular::wet {
+namespace pendular::capillary {
 namespace {
 
 TEST(MeniscusMode, NamesRoundTrip) {
@@ -63,4 +63,4 @@ TEST(CapillaryParams, ValidateNamesTheField) {
 }
 
 }  // namespace
-}  // namespace pendular::wet
+}  // namespace pendular::capillary

@@ -2,12 +2,13 @@
 // mm, u_c = 20 kPa, gamma = 0.073 N/m, so u* in [3.97, 11.9], r in [1, 3]. Built once per binary.
 #pragma once
 
+#include <memory>
 #include <stdexcept>
 
 #include "tables/table.h"
-#include "wet/capillary_params.h"
+#include "capillary/capillary_params.h"
 
-namespace pendular::wet::test {
+namespace pendular::capillary::test {
 
 inline constexpr double kTheta = 20, kSuction = 20e3, kGamma = 0.073;
 inline constexpr double kRmin = 0.0145e-3, kRmax = 0.0435e-3;
@@ -29,7 +30,7 @@ inline const tables::BridgeTable& scene_table() {
 }
 
 inline CapillaryParams params(MeniscusMode mode = kDefaultMeniscusMode) {
-  return CapillaryParams{kSuction, kGamma, kTheta, mode, &scene_table()};
+  return CapillaryParams{kSuction, kGamma, kTheta, mode, {std::shared_ptr<const tables::BridgeTable>{}, &scene_table()}};
 }
 
 // A wide grading at low suction: R in [5.27, 52.7] um (Dmax/Dmin = 10), u_c = 1 kPa, so u* in
@@ -51,7 +52,7 @@ inline const tables::BridgeTable& wide_table() {
   return t;
 }
 inline CapillaryParams wide_params(MeniscusMode mode) {
-  return CapillaryParams{kWideSuction, kGamma, kTheta, mode, &wide_table()};
+  return CapillaryParams{kWideSuction, kGamma, kTheta, mode, {std::shared_ptr<const tables::BridgeTable>{}, &wide_table()}};
 }
 
-}  // namespace pendular::wet::test
+}  // namespace pendular::capillary::test

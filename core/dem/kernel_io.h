@@ -1,0 +1,108 @@
+// What the pair kernels read and write (internal to Scene): the kinematics and pair arrays of a
+// step, the force outputs, the measuring sums and the blocked kernel's per-block pair buffer.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "capillary/meniscus.h"
+#include "dem/law/law_params.h"
+#include "dem/pair_state.h"
+#include "dem/simd.h"
+#include "dem/vec3.h"
+
+namespace pendular::dem {
+
+// Which pair kernel dry steps without measurement use (all give the same bits; measuring and wet
+// steps choose their own): automatic = the blocked, vectorised kernel on chunks of at least
+// KernelTable::blocked_min_pairs pairs, else the scalar rows (faster on small lists).
+enum class DryKernel { automatic, scalar, blocked };
+
+}  // namespace pendular::dem
+
+namespace pendular::capillary {
+struct CapillaryParams;
+}
+
+namespace pendular::dem::detail {
+
+struct KernelTable;
+
+// Hot copy of the kinematics, one 96-byte record per particle, 32-byte aligned: x y z r | vx vy
+// vz 1/m | wx wy wz 0 (the AVX-512 lanes load a record's four doubles at once; Scene keeps it).
+inline constexpr std::size_t kKinStride = 12;
+
+struct ForceInputs {
+  const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *radius, *inv_mass;
+  const std::uint32_t* first;   // CSR row starts
+  const std::uint32_t* packed;  // j | image << 27
+  const std::uint32_t* owner;   // i of each pair (PairList::owner)
+  const double* kin = nullptr;           // kKinStride doubles per particle (AVX-512 lanes only)
+  const double* reduced_mass = nullptr;  // PairList::reduced_mass, or nullptr (the kernel divides)
+  PairState* state;
+  RollingState* rolling = nullptr;       // parallel to packed; rolling laws only
+  V3 shift[27];                 // Cartesian image vectors of the current cell
+  double shift_x[27], shift_y[27], shift_z[27];  // the same by component (the SIMD lanes gather them)
+  double l[9];                  // velocity gradient, row-major
+  LawParams params;
+  double dt_s;
+  // The scene's law (its index in law_list.h's compositions, laws.h) and the kernel table of its
+  // lanes (resolved and supported: Scene::simd()).
+  int law = 0;
+  const KernelTable* kernels = nullptr;
+  // Capillary law (validated by Scene, mode != dry), or nullptr for the dry kernel.
+  const capillary::CapillaryParams* capillary = nullptr;
+  capillary::Meniscus* meniscus = nullptr;  // parallel to packed (PairList::meniscus); wet only
+  BridgeCache* bridge = nullptr;            // parallel to packed (PairList::bridge); wet only
+  bool lookup_apart = false;                // wet: mode all_admissible (every pair apart is looked up)
+  DryKernel dry_kernel = DryKernel::automatic;
+  // Parallel to packed: the pair's halo slot (halo.h), or kNoSlot when its partner is in the row's chunk.
+  const std::uint32_t* slot_of = nullptr;
+  double* slots = nullptr;  // kSlotDoubles per slot, written by the rows that own them
+};
+
+struct ForceOutputs {
+  double *fx, *fy, *fz, *tx, *ty, *tz;
+};
+
+// Measuring-step sums of one chunk.
+struct RowSums {
+  double moment[9] = {};  // sum f2 (x) l, row-major
+  double stiffness[3] = {};
+  double force_sum = 0.0;
+  double energy = 0.0;
+  std::int64_t contacts = 0;
+  // Wet kernel only.
+  double capillary_moment[9] = {};  // sum f2_cap (x) l, row-major (f2_cap the capillary force on 2)
+  std::int64_t menisci = 0;         // pairs holding a meniscus after this step's call
+  // First pair (row order) whose (r, u*) the bridge table does not cover: the step must not go on.
+  bool domain_error = false;
+  std::uint32_t error_i = 0, error_j = 0;  // particle indices
+};
+
+// Per-pair results of one block of the blocked kernel (force_kernel.cpp): force on the first
+// particle, n x f_t and the rolling moment on the first particle, zero for a pair apart. Wet: the
+// pairs pass 1 left to the capillary pass.
+inline constexpr std::uint32_t kBlock = 256;
+struct PairBuffer {
+  std::uint32_t slow[kBlock];  // pair indices q, ascending
+  std::uint32_t nslow = 0;
+  alignas(64) double fx[kBlock];
+  alignas(64) double fy[kBlock];
+  alignas(64) double fz[kBlock];
+  alignas(64) double tx[kBlock];
+  alignas(64) double ty[kBlock];
+  alignas(64) double tz[kBlock];
+  alignas(64) double mx[kBlock];  // rolling laws only
+  alignas(64) double my[kBlock];
+  alignas(64) double mz[kBlock];
+};
+
+// Constants of one integration step.
+struct StepConsts {
+  double dt, alpha;
+  double l[9];  // velocity gradient
+  double m[9];  // affine map from the list build to the end of this step
+};
+
+}  // namespace pendular::dem::detail
