@@ -200,6 +200,9 @@ void Scene::run(std::int64_t steps) {
 using detail::StepConsts;
 
 void Scene::step(bool measure) {
+  // A rolling model switched on through settings() after construction: its springs exist from the
+  // next list build on, so build now.
+  if (settings_.rolling != RollingModel::none && pairs_.rolling.size() != pairs_.pairs.size()) rebuild_neighbors();
   Particles& P = particles_;
   const int nt = settings_.threads;
   detail::ForceInputs in;

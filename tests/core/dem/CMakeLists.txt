@@ -1,5 +1,6 @@
 add_executable(dem_tests
   contact_law_test.cpp
+  law_test.cpp
   periodic_test.cpp
   stress_test.cpp
   psd_io_test.cpp

@@ -49,10 +49,13 @@ TEST(Scene, BitwiseDeterministicForAGivenThreadCount) {
 // The unmeasured dry step runs the blocked, vectorised kernel; the measuring step the scalar one.
 // Same law arithmetic: the trajectories agree bit for bit, with a sheared, compressed cell,
 // rebuilds, both laws and 1 or 2 threads.
-void expect_blocked_kernel_matches_scalar(ContactLaw law, int threads, Simd simd, int steps = 2500) {
+void expect_blocked_kernel_matches_scalar(ContactLaw law, int threads, Simd simd, int steps = 2500,
+                                          RollingModel rolling = RollingModel::none) {
   const auto make = [&] {
     Scene s = compressed_cloud(threads, 5, simd);
     s.settings().law = law;
+    s.settings().rolling = rolling;
+    s.settings().params.rolling_friction = 0.1;
     s.settings().dry_kernel = DryKernel::blocked;  // the cloud's list is below the automatic threshold
     if (law == ContactLaw::peer_linear) {
       s.settings().params.kn_n_per_m = 1450.0;
@@ -73,8 +76,10 @@ void expect_blocked_kernel_matches_scalar(ContactLaw law, int threads, Simd simd
   }
   ASSERT_GT(b.last_measure().contacts, 0);
   EXPECT_GT(a.pair_list().rebuild_count, 2);
-  // The peer law's lanes load the pairs' reduced masses (filled from the first rebuild on).
-  EXPECT_EQ(a.pair_list().reduced_mass.size(), law == ContactLaw::peer_linear ? a.pair_list().pairs.size() : 0u);
+  // The laws with a dashpot load the pairs' reduced masses (filled from the first rebuild on).
+  const bool mass = law == ContactLaw::peer_linear || rolling != RollingModel::none;
+  EXPECT_EQ(a.pair_list().reduced_mass.size(), mass ? a.pair_list().pairs.size() : 0u);
+  EXPECT_EQ(a.pair_list().rolling.size(), rolling != RollingModel::none ? a.pair_list().pairs.size() : 0u);
   EXPECT_EQ(a.particles().x, b.particles().x);
   EXPECT_EQ(a.particles().vy, b.particles().vy);
   EXPECT_EQ(a.particles().wz, b.particles().wz);
@@ -88,9 +93,17 @@ TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelPaperLaw) {
 TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelPeerLaw) {
   expect_blocked_kernel_matches_scalar(ContactLaw::peer_linear, 1, GetParam());
 }
+TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelHertzMindlin) {
+  expect_blocked_kernel_matches_scalar(ContactLaw::hertz_mindlin, 1, GetParam());
+}
+TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelRollingResistance) {
+  expect_blocked_kernel_matches_scalar(ContactLaw::linear, 1, GetParam(), 2500, RollingModel::sds);
+  expect_blocked_kernel_matches_scalar(ContactLaw::hertz_mindlin, 1, GetParam(), 2500, RollingModel::sds);
+}
 TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelTwoThreads) {
   expect_blocked_kernel_matches_scalar(ContactLaw::linear, 2, GetParam(), 2000);
   expect_blocked_kernel_matches_scalar(ContactLaw::peer_linear, 2, GetParam(), 2000);
+  expect_blocked_kernel_matches_scalar(ContactLaw::hertz_mindlin, 2, GetParam(), 2000, RollingModel::sds);
 }
 
 // The blocked kernel reads a copy of the kinematics that the integration keeps current; a change
@@ -164,10 +177,13 @@ TEST(Scene, LanesTheCpuLacksAreRefused) {
 // 1, 2, 3 and 5 threads (5 > the 4 chunks) follow the same trajectory bit for bit, and measure the
 // same stresses, energies and unbalanced forces, with blocked (fused) and scalar dry steps,
 // rebuilds and a sheared cell.
-void expect_same_bits_on_any_thread_count(ContactLaw law, DryKernel kernel) {
+void expect_same_bits_on_any_thread_count(ContactLaw law, DryKernel kernel,
+                                         RollingModel rolling = RollingModel::none) {
   const auto make = [&](int threads) {
     Scene s = compressed_cloud(threads);
     s.settings().law = law;
+    s.settings().rolling = rolling;
+    s.settings().params.rolling_friction = 0.1;
     s.settings().dry_kernel = kernel;
     s.settings().particles_per_chunk = 64;  // 300 particles: 4 chunks
     Eigen::Matrix3d l = -500.0 * Eigen::Matrix3d::Identity();
@@ -208,6 +224,9 @@ TEST(Scene, SameBitsOnAnyThreadCountBlockedKernel) {
 }
 TEST(Scene, SameBitsOnAnyThreadCountScalarKernel) {
   expect_same_bits_on_any_thread_count(ContactLaw::linear, DryKernel::scalar);
+}
+TEST(Scene, SameBitsOnAnyThreadCountHertzMindlinWithRolling) {
+  expect_same_bits_on_any_thread_count(ContactLaw::hertz_mindlin, DryKernel::blocked, RollingModel::sds);
 }
 
 // With the default decomposition a small scene is one chunk: its second thread has no rows, and

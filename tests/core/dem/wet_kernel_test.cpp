@@ -79,9 +79,15 @@ void expect_same_trajectory(capillary::MeniscusMode mode, int threads) {
 
 // Unmeasured wet steps run the blocked kernel (vectorised contact law, then a capillary pass),
 // measuring steps the scalar one: same trajectory bit for bit.
-void expect_blocked_matches_scalar(capillary::MeniscusMode mode, int threads, Simd simd, int steps = 1500) {
+void expect_blocked_matches_scalar(capillary::MeniscusMode mode, int threads, Simd simd, int steps = 1500,
+                                   ContactLaw law = ContactLaw::linear, RollingModel rolling = RollingModel::none) {
   Scene a = cloud(mode, threads, 0.0, simd), b = cloud(mode, threads);
   ASSERT_EQ(a.simd(), simd);
+  for (Scene* s : {&a, &b}) {
+    s->settings().law = law;
+    s->settings().rolling = rolling;
+    s->settings().params.rolling_friction = 0.1;
+  }
   for (int k = 0; k < steps; ++k) {
     a.step(false);
     b.step(true);
@@ -108,6 +114,10 @@ TEST_P(WetLanes, BlockedKernelMatchesScalarDefaultMode) {
 }
 TEST_P(WetLanes, BlockedKernelMatchesScalarTwoThreads) {
   expect_blocked_matches_scalar(capillary::MeniscusMode::contacts_then_stretched, 2, GetParam(), 800);
+}
+TEST_P(WetLanes, BlockedKernelMatchesScalarHertzMindlinWithRolling) {
+  expect_blocked_matches_scalar(capillary::MeniscusMode::contacts_then_stretched, 1, GetParam(), 1500,
+                                ContactLaw::hertz_mindlin, RollingModel::sds);
 }
 TEST_P(WetLanes, BlockedKernelMatchesScalarOtherModes) {
   expect_blocked_matches_scalar(capillary::MeniscusMode::contacts_only, 1, GetParam());
