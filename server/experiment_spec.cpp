@@ -113,6 +113,10 @@ v1::ExperimentSpec with_defaults(v1::ExperimentSpec s) {
   if (!m->has_friction_deg()) m->set_friction_deg(30);
   if (m->density_kg_m3() == 0) m->set_density_kg_m3(2650);
   if (!m->has_local_damping()) m->set_local_damping(0.2);
+  if (m->contact_law().empty()) m->set_contact_law("linear");
+  if (!m->has_poisson_ratio()) m->set_poisson_ratio(0.25);
+  if (!m->has_rolling_stiffness_ratio()) m->set_rolling_stiffness_ratio(0.5);
+  if (!m->has_rolling_damping_ratio()) m->set_rolling_damping_ratio(0.3);
   auto* f = s.mutable_fluid();
   if (f->menisci().empty()) f->set_menisci("dry");
   if (f->gamma_n_per_m() == 0) f->set_gamma_n_per_m(0.073);
@@ -159,6 +163,7 @@ std::optional<SpecError> validate(const v1::ExperimentSpec& s, const ExperimentL
     return invalid("protocol", "one of isotropic, triaxial, swcc", "none", "");
   if (auto e = check_size_limits(s, limits)) return e;
   if (auto e = experiments::check_meniscus_mode_name(s.fluid().menisci())) return from_core(*e, s);
+  if (auto e = experiments::check_contact_law_name(s.scene().material().contact_law())) return from_core(*e, s);
   if (s.has_triaxial())
     if (auto e = experiments::check_wetting_name(s.triaxial().wetting())) return from_core(*e, s);
   // preparation.pressure_pa has no meaning of its own: the protocol's pressure is the target.
@@ -198,6 +203,12 @@ experiments::IsotropicSpec to_isotropic(const v1::ExperimentSpec& s) {
   out.material.friction_deg = m.friction_deg();
   out.material.density_kg_m3 = m.density_kg_m3();
   out.material.local_damping = m.local_damping();
+  // An unknown name is caught by validate(), which runs the same parse first.
+  out.material.contact_law = dem::parse_contact_law(m.contact_law()).value_or(dem::ContactLaw::linear);
+  out.material.poisson_ratio = m.poisson_ratio();
+  out.material.rolling_friction = m.rolling_friction();
+  out.material.rolling_stiffness_ratio = m.rolling_stiffness_ratio();
+  out.material.rolling_damping_ratio = m.rolling_damping_ratio();
   out.compaction_friction_deg = s.preparation().compaction_friction_deg();
   out.stress_tolerance = s.preparation().stress_tolerance();
   out.unbalanced_threshold = s.preparation().unbalanced_threshold();

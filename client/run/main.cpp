@@ -68,7 +68,29 @@ struct Common {
   // Size distribution: 0 = Table 1 (D50 = 0.058 mm, Dmax/Dmin = 3); else linear by mass with the
   // same D50 and this Dmax/Dmin.
   double dmax_over_dmin = 0.0;
+  // The contact law (dem/law/): linear (the paper's) or hertz_mindlin; rolling resistance.
+  std::string contact_law = "linear";
+  double poisson_ratio = 0.25;
+  double rolling_friction = 0.0;
+  double rolling_stiffness_ratio = 0.5;
+  double rolling_damping_ratio = 0.3;
 };
+
+// --contact-law, --poisson-ratio and the rolling resistance's three parameters.
+void add_law(CLI::App* c, Common& o) {
+  c->add_option("--contact-law", o.contact_law,
+                "linear (the paper's: kn = 2 Y R1 R2 / (R1 + R2), ks = P kn) or hertz_mindlin (Y is the spheres' E)")
+      ->check(CLI::IsMember({"linear", "hertz_mindlin"}))
+      ->capture_default_str();
+  c->add_option("--poisson-ratio", o.poisson_ratio, "the spheres' Poisson ratio (hertz_mindlin)")->capture_default_str();
+  c->add_option("--rolling-friction", o.rolling_friction,
+                "rolling resistance mu_r: the rolling moment is capped at mu_r R* fn (0: none)")
+      ->capture_default_str();
+  c->add_option("--rolling-stiffness-ratio", o.rolling_stiffness_ratio, "rolling spring k_r / kn")->capture_default_str();
+  c->add_option("--rolling-damping-ratio", o.rolling_damping_ratio,
+                "rolling dashpot, as a fraction of its critical damping")
+      ->capture_default_str();
+}
 
 // --packing FILE [--as-prepared], exclusive with the cloud's --particles and --seed.
 void add_packing(CLI::App* c, Common& o, CLI::Option* particles, CLI::Option* seed) {
@@ -90,6 +112,7 @@ void add_common(CLI::App* c, Common& o) {
   c->add_option("--threads", o.threads, "OpenMP threads");
   c->add_option("--compaction-friction", o.compaction_friction_deg, "contact friction angle during compaction, deg");
   c->add_option("--friction", o.friction_deg, "contact friction angle during loading, deg");
+  add_law(c, o);
   c->add_option("--suction", o.suction, "matric suction with unit, e.g. 20kPa: enables capillary bridges");
   c->add_option("--theta", o.theta_deg, "liquid contact angle, deg (wet)");
   c->add_option("--gamma", o.gamma_n_per_m, "surface tension, N/m (wet)");
@@ -147,6 +170,10 @@ std::string flag_of(const std::string& field, const char* pressure_flag) {
       {"sample.psd_curve", "the size distribution (Table 1)"},
       {"material.friction_deg", "--friction"},
       {"material.timestep_safety", "--timestep-safety"},
+      {"material.poisson_ratio", "--poisson-ratio"},
+      {"material.rolling_friction", "--rolling-friction"},
+      {"material.rolling_stiffness_ratio", "--rolling-stiffness-ratio"},
+      {"material.rolling_damping_ratio", "--rolling-damping-ratio"},
       {"preparation.compaction_friction_deg", "--compaction-friction"},
       {"fluid.suction_pa", "--suction"},
       {"fluid.contact_angle_deg", "--theta"},
@@ -219,6 +246,11 @@ ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
   }
   s.sample.psd_curve = psd_curve(o.dmax_over_dmin);
   s.material.friction_deg = o.friction_deg;
+  s.material.contact_law = pendular::dem::parse_contact_law(o.contact_law).value_or(pendular::dem::ContactLaw::linear);
+  s.material.poisson_ratio = o.poisson_ratio;
+  s.material.rolling_friction = o.rolling_friction;
+  s.material.rolling_stiffness_ratio = o.rolling_stiffness_ratio;
+  s.material.rolling_damping_ratio = o.rolling_damping_ratio;
   s.material.timestep_safety = o.timestep_safety;
   s.compaction_friction_deg = o.compaction_friction_deg;
   s.pressure_pa = pressure_pa;
@@ -389,7 +421,9 @@ int run_swcc_cmd(const Common& o, const std::string& pressure, const std::string
 }
 
 int run_bench_cmd(ex::BenchSpec spec, const std::string& law) {
-  spec.law = law == "paper" ? pendular::dem::ContactLaw::linear : pendular::dem::ContactLaw::peer_linear;
+  spec.law = law == "paper"   ? pendular::dem::ContactLaw::linear
+             : law == "hertz" ? pendular::dem::ContactLaw::hertz_mindlin
+                              : pendular::dem::ContactLaw::peer_linear;
   StderrProgress obs;
   const ex::BenchResult r = ex::run_bench(spec, obs);
   std::printf(
@@ -454,6 +488,7 @@ int main(int argc, char** argv) {
   swcc->add_option("--compaction-friction", swcc_o.compaction_friction_deg,
                    "contact friction angle during compaction, deg");
   swcc->add_option("--friction", swcc_o.friction_deg, "contact friction angle along the suction path, deg");
+  add_law(swcc, swcc_o);
   swcc->add_option("--pressure", swcc_pressure, "constant mean total stress with unit, e.g. 10kPa (100 Pa to 10 MPa)");
   swcc->add_option("--suctions", suctions, "the suction path, in order, with units: e.g. 1kPa,2kPa,5kPa (1 Pa to 100 MPa, "
                                            "at most 64 distinct)")
@@ -476,8 +511,12 @@ int main(int argc, char** argv) {
   bench->add_option("--steps", bs.steps, "timed steps")->check(CLI::Range(1, 100000000));
   bench->add_option("--warmup", bs.warmup_steps, "untimed steps first")->check(CLI::Range(0, 100000000));
   bench->add_option("--threads", bs.threads, "OpenMP threads");
-  bench->add_option("--law", law, "peer: kn=1450 N/m, viscous damping; paper: kn=2YR1R2/(R1+R2), local damping")
-      ->check(CLI::IsMember({"peer", "paper"}));
+  bench->add_option("--law", law,
+                    "peer: kn=1450 N/m, viscous damping; paper: kn=2YR1R2/(R1+R2), local damping; hertz: Hertz-Mindlin "
+                    "(E = 50 MPa, nu = 0.25), local damping")
+      ->check(CLI::IsMember({"peer", "paper", "hertz"}));
+  bench->add_option("--rolling-friction", bs.rolling_friction, "rolling resistance mu_r on top of the law (0: none)")
+      ->check(CLI::Range(0.0, 1.0));
   bench->add_option("--dt", bs.timestep_s, "time step, s")->check(CLI::Range(1e-12, 1e-3));
   bench->add_option("--skin", bs.skin_m, "Verlet skin, m")->check(CLI::Range(1e-9, 1e-2));
   bool no_sort = false;

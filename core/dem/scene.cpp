@@ -199,30 +199,42 @@ void Scene::run(std::int64_t steps) {
 
 using detail::StepConsts;
 
-void Scene::step(bool measure) {
-  // A rolling model switched on through settings() after construction: its springs exist from the
-  // next list build on, so build now.
-  if (settings_.rolling != RollingModel::none && pairs_.rolling.size() != pairs_.pairs.size()) rebuild_neighbors();
+// What one step works on, beyond the scene's members: the kernels' inputs and constants, and the
+// per-chunk results that the reduction sums in chunk order.
+struct Scene::StepWork {
+  detail::ForceInputs in;
+  detail::ForceOutputs out;
+  StepConsts consts;
+  detail::HaloView halo;
+  double* kin = nullptr;
+  bool measure = false;
+  bool fuse = false;  // dry unmeasured: the blocked kernel integrates (FusedIntegration)
+  std::vector<detail::RowSums> sums;
+  std::vector<detail::FusedIntegration> fused;
+  std::vector<double> max_u2, force_sum;
+};
+
+detail::ForceInputs Scene::force_inputs(bool measure) {
   Particles& P = particles_;
-  const int nt = settings_.threads;
   detail::ForceInputs in;
   in.x = P.x.data(); in.y = P.y.data(); in.z = P.z.data();
   in.vx = P.vx.data(); in.vy = P.vy.data(); in.vz = P.vz.data();
   in.wx = P.wx.data(); in.wy = P.wy.data(); in.wz = P.wz.data();
   in.radius = P.radius.data(); in.inv_mass = P.inv_mass.data();
-  // The blocked kernels' AVX-512 lanes (unmeasured steps: dry above blocked_min_pairs(), wet
-  // always) read the kinematics copy; the other lanes and the scalar kernel (measuring steps) do
-  // not, and a scene that runs only them keeps none (a protocol that measures every step).
-  const bool kin_wanted = kernels_->reads_kinematics_records && !measure && (capillary() != nullptr || settings_.dry_kernel == DryKernel::blocked ||
-                                     (settings_.dry_kernel == DryKernel::automatic &&
-                                      pairs_.pairs.size() >= kernels_->blocked_min_pairs));
+  // The lanes that read the kinematics copy (AVX-512; unmeasured steps: dry above the table's
+  // blocked_min_pairs, wet always) get it refreshed; the others and the scalar rows (measuring
+  // steps) do not read it, and a scene that runs only them keeps none (a protocol that measures
+  // every step).
+  const bool kin_wanted = kernels_->reads_kinematics_records && !measure &&
+                          (capillary() != nullptr || settings_.dry_kernel == DryKernel::blocked ||
+                           (settings_.dry_kernel == DryKernel::automatic &&
+                            pairs_.pairs.size() >= kernels_->blocked_min_pairs));
   if (!kin_wanted) {
     kin_valid_ = false;
   } else if (!kin_valid_) {
     refresh_kin();
   }
-  double* const kin = kin_wanted ? kin_ : nullptr;
-  in.kin = kin;
+  in.kin = kin_wanted ? kin_ : nullptr;
   in.first = pairs_.first.data();
   in.packed = pairs_.packed.data();
   in.owner = pairs_.owner.data();
@@ -250,99 +262,90 @@ void Scene::step(bool measure) {
   in.dry_kernel = settings_.dry_kernel;
   in.law = detail::law_index(settings_.law, settings_.rolling);
   in.kernels = kernels_;
-  const detail::IntegrateFn integrate_range = kernels_->integrate;
+  in.slot_of = chunks_.slot_of.data();
+  in.slots = chunks_.slots.data();
+  return in;
+}
 
-  if (chunks_.build != pairs_.rebuild_count) make_chunks();
-  Chunks& ch = chunks_;
-  const std::vector<std::size_t>& cb = ch.bounds;
-  const std::size_t nc = cb.size() - 1;
-  in.slot_of = ch.slot_of.data();
-  in.slots = ch.slots.data();
-  const detail::HaloView halo{ch.halo_targets.data(), ch.halo_targets.size(), ch.halo_first.data(),
-                              ch.halo_list.data(), ch.slots.data()};
-  // Everything summed is summed per chunk, then in chunk order (see kParticlesPerChunk).
-  std::vector<detail::RowSums> sums(nc);
-  std::vector<double> max_u2(nc, 0.0), fsum(nc, 0.0);
+StepConsts Scene::step_consts() const {
   StepConsts k;
   k.dt = dt_;
   k.alpha = settings_.local_damping;
-  {
-    const Eigen::Matrix3d mn = (Eigen::Matrix3d::Identity() + lg * dt_) * pairs_.deformation_since_build(cell_);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) {
-        k.l[3 * r + c] = lg(r, c);
-        k.m[3 * r + c] = mn(r, c);
-      }
-  }
-  // Dry unmeasured steps integrate inside the kernel (FusedIntegration), but for the particles
-  // with a slot from another thread's chunk; a wet step integrates after the pair phase, which
-  // may stop it (an out-of-table pair must not advance the scene).
-  const bool fuse = !measure && in.capillary == nullptr;
-  if (fuse && (ch.deferred_build != ch.build || ch.deferred_threads != nt)) make_deferred(nt);
-  std::vector<detail::FusedIntegration> fused(nc);
-  detail::ForceOutputs out{P.fx.data(), P.fy.data(), P.fz.data(), P.tx.data(), P.ty.data(), P.tz.data()};
-  const auto add_halo = [&](std::size_t lo, std::size_t hi) {
-    detail::add_halo(halo, out.fx, out.fy, out.fz, out.tx, out.ty, out.tz, lo, hi);
-  };
-  // Thread t takes chunks [nc t / nt, nc (t + 1) / nt): whole chunks, so no sum depends on nt.
-  const auto body = [&](int t) {
-    const std::size_t c0 = nc * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
-    const std::size_t c1 = nc * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
-    for (std::size_t c = c0; c < c1; ++c) {
-      const std::size_t lo = cb[c], hi = cb[c + 1];
-      for (double* a : {out.fx, out.fy, out.fz, out.tx, out.ty, out.tz}) std::fill(a + lo, a + hi, 0.0);
-      // Slots of pairs apart are not written by every kernel path: zero for a pair without force.
-      std::fill(ch.slots.begin() + static_cast<std::ptrdiff_t>(detail::kSlotDoubles * ch.slot_base[c]),
-                ch.slots.begin() + static_cast<std::ptrdiff_t>(detail::kSlotDoubles * ch.slot_base[c + 1]), 0.0);
-      detail::FusedIntegration& fi = fused[c];
-      if (fuse) {
-        fi.integrate = integrate_range;
-        fi.particles = &P;
-        fi.pairs = &pairs_;
-        fi.consts = &k;
-        fi.kin = kin;
-        fi.halo = &halo;
-        fi.deferred = ch.deferred[c].data();
-        fi.ndeferred = ch.deferred[c].size();
-      }
-      detail::accumulate_rows(measure, in, out, lo, hi, hi, sums[c], fuse ? &fi : nullptr);
+  const Eigen::Matrix3d& lg = cell_.velocity_gradient();
+  const Eigen::Matrix3d mn = (Eigen::Matrix3d::Identity() + lg * dt_) * pairs_.deformation_since_build(cell_);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      k.l[3 * r + c] = lg(r, c);
+      k.m[3 * r + c] = mn(r, c);
     }
-    if (nt > 1) {
+  return k;
+}
+
+// Thread t of nt: chunks [nc t / nt, nc (t + 1) / nt) (whole chunks, so no sum depends on nt): their
+// rows, then, after the barrier, their halo and their integration.
+void Scene::pair_phase(StepWork& w, int t, int nt) {
+  const Chunks& ch = chunks_;
+  const std::vector<std::size_t>& cb = ch.bounds;
+  const std::size_t nc = cb.size() - 1;
+  const detail::ForceOutputs& out = w.out;
+  const std::size_t c0 = nc * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
+  const std::size_t c1 = nc * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
+  for (std::size_t c = c0; c < c1; ++c) {
+    const std::size_t lo = cb[c], hi = cb[c + 1];
+    for (double* a : {out.fx, out.fy, out.fz, out.tx, out.ty, out.tz}) std::fill(a + lo, a + hi, 0.0);
+    // Slots of pairs apart are not written by every kernel path: zero for a pair without force.
+    std::fill(chunks_.slots.begin() + static_cast<std::ptrdiff_t>(detail::kSlotDoubles * ch.slot_base[c]),
+              chunks_.slots.begin() + static_cast<std::ptrdiff_t>(detail::kSlotDoubles * ch.slot_base[c + 1]), 0.0);
+    detail::FusedIntegration& fi = w.fused[c];
+    if (w.fuse) {
+      fi.integrate = kernels_->integrate;
+      fi.particles = &particles_;
+      fi.pairs = &pairs_;
+      fi.consts = &w.consts;
+      fi.kin = w.kin;
+      fi.halo = &w.halo;
+      fi.deferred = ch.deferred[c].data();
+      fi.ndeferred = ch.deferred[c].size();
+    }
+    detail::accumulate_rows(w.measure, w.in, out, lo, hi, hi, w.sums[c], w.fuse ? &fi : nullptr);
+  }
+  if (nt > 1) {
 #pragma omp barrier
-    }
-    if (in.capillary != nullptr) {  // every thread sees the same flags after the barrier
-      for (std::size_t c = 0; c < nc; ++c)
-        if (sums[c].domain_error) return;
-    }
-    for (std::size_t c = c0; c < c1; ++c) {
-      const detail::FusedIntegration& fi = fused[c];
-      if (!fi.done) {
-        add_halo(cb[c], cb[c + 1]);
-        integrate_range(P, pairs_, k, cb[c], cb[c + 1], measure, kin, max_u2[c], fsum[c]);
-      } else {
-        double u2 = fi.max_u2, unused = 0.0;
-        for (std::size_t r = 0; r < fi.ndeferred; ++r) {
-          double m = 0.0;
-          add_halo(fi.deferred[r].first, fi.deferred[r].second);
-          integrate_range(P, pairs_, k, fi.deferred[r].first, fi.deferred[r].second, false, kin, m, unused);
-          u2 = std::max(u2, m);
-        }
-        max_u2[c] = u2;
-      }
-    }
-  };
-  if (nt == 1) {
-    body(0);
-  } else {
-#pragma omp parallel num_threads(nt)
-    body(omp_get_thread_num());
   }
-  if (in.capillary != nullptr) {
-    for (const detail::RowSums& r : sums) {  // chunk order: the first pair in row order
+  if (w.in.capillary != nullptr) {  // every thread sees the same flags after the barrier
+    for (std::size_t c = 0; c < nc; ++c)
+      if (w.sums[c].domain_error) return;
+  }
+  const auto add_halo = [&](std::size_t lo, std::size_t hi) {
+    detail::add_halo(w.halo, out.fx, out.fy, out.fz, out.tx, out.ty, out.tz, lo, hi);
+  };
+  const detail::IntegrateFn integrate = kernels_->integrate;
+  for (std::size_t c = c0; c < c1; ++c) {
+    const detail::FusedIntegration& fi = w.fused[c];
+    if (!fi.done) {
+      add_halo(cb[c], cb[c + 1]);
+      integrate(particles_, pairs_, w.consts, cb[c], cb[c + 1], w.measure, w.kin, w.max_u2[c], w.force_sum[c]);
+    } else {
+      double u2 = fi.max_u2, unused = 0.0;
+      for (std::size_t r = 0; r < fi.ndeferred; ++r) {
+        double m = 0.0;
+        add_halo(fi.deferred[r].first, fi.deferred[r].second);
+        integrate(particles_, pairs_, w.consts, fi.deferred[r].first, fi.deferred[r].second, false, w.kin, m, unused);
+        u2 = std::max(u2, m);
+      }
+      w.max_u2[c] = u2;
+    }
+  }
+}
+
+double Scene::reduce(const StepWork& w) {
+  const Particles& P = particles_;
+  if (w.in.capillary != nullptr) {
+    for (const detail::RowSums& r : w.sums) {  // chunk order: the first pair in row order
       if (!r.domain_error) continue;
 #if PENDULAR_DEM_WET
-      std::string why = capillary::pair_domain_error(*in.capillary, P.radius[r.error_i], P.radius[r.error_j],
-                                               P.id[r.error_i], P.id[r.error_j]);
+      std::string why = capillary::pair_domain_error(*w.in.capillary, P.radius[r.error_i], P.radius[r.error_j],
+                                                     P.id[r.error_i], P.id[r.error_j]);
       if (why.empty())  // at the table's boundary tolerance: still not a silent zero
         why = "capillary pair (particles " + std::to_string(P.id[r.error_i]) + ", " +
               std::to_string(P.id[r.error_j]) + ") failed the bridge table lookup";
@@ -350,10 +353,10 @@ void Scene::step(bool measure) {
 #endif
     }
   }
-  if (measure) {
+  if (w.measure) {
     measure_ = StepMeasure{};
     Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
-    for (const detail::RowSums& r : sums) {  // chunk order
+    for (const detail::RowSums& r : w.sums) {  // chunk order
       for (int c = 0; c < 9; ++c) m(c / 3, c % 3) += r.moment[c];
       measure_.affine_stiffness_n_m += Eigen::Vector3d(r.stiffness[0], r.stiffness[1], r.stiffness[2]);
       measure_.contacts += r.contacts;
@@ -361,9 +364,9 @@ void Scene::step(bool measure) {
       measure_.elastic_energy_j += r.energy;
     }
     measure_.stress.add(ForceType::kContact, m);
-    if (in.capillary != nullptr) {
+    if (w.in.capillary != nullptr) {
       Eigen::Matrix3d mc = Eigen::Matrix3d::Zero();
-      for (const detail::RowSums& r : sums) {
+      for (const detail::RowSums& r : w.sums) {
         for (int c = 0; c < 9; ++c) mc(c / 3, c % 3) += r.capillary_moment[c];
         measure_.menisci += r.menisci;
       }
@@ -371,11 +374,48 @@ void Scene::step(bool measure) {
     }
   }
   double u2 = 0.0, f_total = 0.0;
-  for (std::size_t c = 0; c < nc; ++c) {
-    u2 = std::max(u2, max_u2[c]);
-    f_total += fsum[c];
+  for (std::size_t c = 0; c < w.max_u2.size(); ++c) {
+    u2 = std::max(u2, w.max_u2[c]);
+    f_total += w.force_sum[c];
   }
-  if (measure) measure_.net_force_sum_n = f_total;
+  if (w.measure) measure_.net_force_sum_n = f_total;
+  return u2;
+}
+
+// inputs, partition (the chunks of this list build), the per-thread pair phase, the reduction.
+void Scene::step(bool measure) {
+  // A rolling model switched on through settings() after construction: its springs exist from the
+  // next list build on, so build now.
+  if (settings_.rolling != RollingModel::none && pairs_.rolling.size() != pairs_.pairs.size()) rebuild_neighbors();
+  if (chunks_.build != pairs_.rebuild_count) make_chunks();
+  const int nt = settings_.threads;
+  StepWork w;
+  w.measure = measure;
+  w.in = force_inputs(measure);
+  w.kin = w.in.kin != nullptr ? kin_ : nullptr;  // the same copy, writable for the integration
+  w.consts = step_consts();
+  Particles& P = particles_;
+  w.out = detail::ForceOutputs{P.fx.data(), P.fy.data(), P.fz.data(), P.tx.data(), P.ty.data(), P.tz.data()};
+  const Chunks& ch = chunks_;
+  w.halo = detail::HaloView{ch.halo_targets.data(), ch.halo_targets.size(), ch.halo_first.data(), ch.halo_list.data(),
+                            ch.slots.data()};
+  const std::size_t nc = ch.bounds.size() - 1;
+  w.sums.assign(nc, detail::RowSums{});
+  w.fused.assign(nc, detail::FusedIntegration{});
+  w.max_u2.assign(nc, 0.0);
+  w.force_sum.assign(nc, 0.0);
+  // Dry unmeasured steps integrate inside the kernel (FusedIntegration), but for the particles
+  // with a slot from another thread's chunk; a wet step integrates after the pair phase, which
+  // may stop it (an out-of-table pair must not advance the scene).
+  w.fuse = !measure && w.in.capillary == nullptr;
+  if (w.fuse && (ch.deferred_build != ch.build || ch.deferred_threads != nt)) make_deferred(nt);
+  if (nt == 1) {
+    pair_phase(w, 0, 1);
+  } else {
+#pragma omp parallel num_threads(nt)
+    pair_phase(w, omp_get_thread_num(), nt);
+  }
+  const double u2 = reduce(w);
   cell_.advance(dt_);
   time_ += dt_;
   ++steps_;

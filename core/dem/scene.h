@@ -153,6 +153,12 @@ class Scene {
   Chunks chunks_;
   void make_chunks();
   void make_deferred(int threads);
+  // The step's parts (scene.cpp): inputs, the per-thread pair phase, the reduction.
+  struct StepWork;
+  detail::ForceInputs force_inputs(bool measure);
+  detail::StepConsts step_consts() const;
+  void pair_phase(StepWork& w, int thread, int threads);
+  double reduce(const StepWork& w);  // throws for an out-of-table pair; returns the max displacement^2
   // The blocked kernel's copy of positions, velocities, radii and 1/m (detail::kKinStride doubles
   // per particle from a 32-byte boundary): refilled after a rebuild or a mutable particles() call,
   // kept current by the integration otherwise.

@@ -18,6 +18,7 @@ void validate(const BenchSpec& spec) {
   require(spec.threads >= 1 && spec.threads <= 256, "threads must be in [1, 256]");
   require(spec.timestep_s > 0 && spec.timestep_s < 1e-3, "dt must be in (0, 1e-3) s");
   require(spec.skin_m > 0 && spec.skin_m < 1e-2, "skin must be in (0, 0.01) m");
+  require(spec.rolling_friction >= 0 && spec.rolling_friction <= 1, "rolling_friction must be in [0, 1]");
 }
 
 BenchResult run_bench(const BenchSpec& spec, Observer& observer) {
@@ -25,6 +26,8 @@ BenchResult run_bench(const BenchSpec& spec, Observer& observer) {
   dem::Packing pk = dem::load_packing(spec.packing_path, spec.density_kg_m3);
   dem::SceneSettings set;
   set.law = spec.law;
+  set.rolling = spec.rolling_friction > 0 ? dem::RollingModel::sds : dem::RollingModel::none;
+  set.params.rolling_friction = spec.rolling_friction;
   set.threads = spec.threads;
   set.particles_per_chunk = spec.particles_per_chunk;
   set.timestep_s = spec.timestep_s;

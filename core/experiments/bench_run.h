@@ -25,6 +25,8 @@ struct BenchSpec {
   bool sort_particles = true;
   // The step's fixed decomposition (dem::SceneSettings::particles_per_chunk), a benchmark knob.
   std::size_t particles_per_chunk = dem::kParticlesPerChunk;
+  // Rolling resistance (dem/law/rolling.h) on top of the law; 0: none.
+  double rolling_friction = 0.0;
 };
 
 struct BenchResult {

@@ -49,9 +49,14 @@ dem::Packing starting_packing(const SampleSpec& s, const MaterialSpec& m) {
 
 dem::SceneSettings paper_scene_settings(const MaterialSpec& m, double friction_deg, int threads) {
   dem::SceneSettings set;
-  set.law = dem::ContactLaw::linear;
+  set.law = m.contact_law;
+  set.rolling = m.rolling_friction > 0 ? dem::RollingModel::sds : dem::RollingModel::none;
   set.params.young_pa = m.young_pa;
   set.params.stiffness_ratio = m.stiffness_ratio;
+  set.params.poisson_ratio = m.poisson_ratio;
+  set.params.rolling_friction = m.rolling_friction;
+  set.params.rolling_stiffness_ratio = m.rolling_stiffness_ratio;
+  set.params.rolling_damping_ratio = m.rolling_damping_ratio;
   set.params.friction_coefficient = std::tan(friction_deg * std::numbers::pi / 180.0);
   set.local_damping = m.local_damping;
   set.timestep_safety = m.timestep_safety;

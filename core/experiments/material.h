@@ -21,7 +21,17 @@ struct MaterialSpec {
   double friction_deg = 30.0;       // contact friction angle phi (loading)
   double density_kg_m3 = 2650.0;
   double local_damping = 0.2;       // Cundall
-  double timestep_safety = 0.5;     // fraction of the critical (P-wave) step
+  double timestep_safety = 0.5;     // fraction of the critical step (the normal model's: dem/law/)
+  // The contact law (dem/law/law_list.h): the paper's linear one, or Hertz-Mindlin with
+  // young_pa as the spheres' E and this Poisson ratio (stiffness_ratio then unused).
+  dem::ContactLaw contact_law = dem::ContactLaw::linear;
+  double poisson_ratio = 0.25;
+  // Rolling resistance (dem/law/rolling.h): off at 0; else the rolling moment is capped at
+  // rolling_friction R* fn, with a spring rolling_stiffness_ratio kn and a dashpot
+  // rolling_damping_ratio of its critical damping.
+  double rolling_friction = 0.0;
+  double rolling_stiffness_ratio = 0.5;
+  double rolling_damping_ratio = 0.3;
 };
 
 struct SampleSpec {

@@ -66,7 +66,10 @@ Err in(const std::string& field, double v, double lo, double hi, const char* uni
 
 Err in_int(const std::string& field, long long v, long long lo, long long hi) {
   if (v >= lo && v <= hi) return std::nullopt;
-  return make(field, "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]", std::to_string(v));
+  // Appended, not operator+: GCC 12 flags that form with a false -Wrestrict.
+  std::string range = "[";
+  range.append(std::to_string(lo)).append(", ").append(std::to_string(hi)).append("]");
+  return make(field, range, std::to_string(v));
 }
 
 const char* kWetModes = "{contacts_only, contacts_then_stretched, all_admissible}";
@@ -306,6 +309,10 @@ std::optional<FieldError> check(const MaterialSpec& m) {
   if (auto e = in("material.density_kg_m3", m.density_kg_m3, 1, 1e5, "kg/m^3")) return e;
   if (auto e = in("material.local_damping", m.local_damping, 0, 0.99)) return e;
   if (auto e = in("material.timestep_safety", m.timestep_safety, 0.01, 1)) return e;
+  if (auto e = in("material.poisson_ratio", m.poisson_ratio, 0, 0.49)) return e;
+  if (auto e = in("material.rolling_friction", m.rolling_friction, 0, 1)) return e;
+  if (auto e = in("material.rolling_stiffness_ratio", m.rolling_stiffness_ratio, 0.01, 10)) return e;
+  if (auto e = in("material.rolling_damping_ratio", m.rolling_damping_ratio, 0, 1)) return e;
   return std::nullopt;
 }
 
@@ -427,16 +434,31 @@ std::optional<FieldError> check(const VtkOutput& v) {
   return in_int("outputs.vtk_every_steps", v.every_steps, 0, 1000000000);
 }
 
+// 'name' quoted, cut at 64 characters (an echoed input stays short). Built with append: GCC 12
+// flags the operator+ form with a false -Wrestrict.
+std::string quoted_name(std::string_view name) {
+  std::string q = "'";
+  q.append(name.substr(0, 64));
+  q.append(name.size() > 64 ? "...'" : "'");
+  return q;
+}
+
 std::optional<FieldError> check_meniscus_mode_name(std::string_view name) {
   if (capillary::parse_meniscus_mode(name)) return std::nullopt;
   return make("fluid.menisci", "{dry, contacts_only, contacts_then_stretched, all_admissible}",
-              "'" + std::string(name.substr(0, 64)) + (name.size() > 64 ? "...'" : "'"));
+              quoted_name(name));
+}
+
+std::optional<FieldError> check_contact_law_name(std::string_view name) {
+  if (dem::parse_contact_law(name) && name != "peer_linear") return std::nullopt;
+  return make("material.contact_law", "{linear, hertz_mindlin}",
+              quoted_name(name));
 }
 
 std::optional<FieldError> check_wetting_name(std::string_view name) {
   if (parse_wetting(name)) return std::nullopt;
   return make("triaxial.wetting", "{before_loading, during_compaction}",
-              "'" + std::string(name.substr(0, 64)) + (name.size() > 64 ? "...'" : "'"));
+              quoted_name(name));
 }
 
 namespace {

@@ -62,6 +62,8 @@ std::optional<FieldError> check(const VtkOutput& v);
 // Text inputs of an adapter: a meniscus mode name ("fluid.menisci") and a wetting name
 // ("triaxial.wetting"); the range lists the accepted names.
 std::optional<FieldError> check_meniscus_mode_name(std::string_view name);
+// The protocols' contact laws: linear (the paper's) and hertz_mindlin (peer_linear is the benchmark's).
+std::optional<FieldError> check_contact_law_name(std::string_view name);
 std::optional<FieldError> check_wetting_name(std::string_view name);
 
 // Throws std::invalid_argument(e.message): what the run_* functions do on a bad spec.
