@@ -36,7 +36,8 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(client/units)
-# pendular-run is the in-process batch runner: it needs core/ only, never gRPC.
+# pendular-run is the in-process batch runner: core/ only, never gRPC (with the service build its
+# `job` subcommand also links proto/ and server/'s spec and result conversions).
 if(EXISTS ${PROJECT_SOURCE_DIR}/client/run/CMakeLists.txt AND "experiments" IN_LIST PENDULAR_CORE_PARTS)
   add_subdirectory(client/run)
 endif()
@@ -48,6 +49,7 @@ if(PENDULAR_BUILD_SERVICE)
   find_package(SQLite3 REQUIRED)
   find_package(spdlog REQUIRED)
   find_package(CLI11 CONFIG REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
   add_subdirectory(proto)
   add_subdirectory(server)
   add_subdirectory(client)

@@ -29,6 +29,13 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   app.add_option("--timeout", ctx.timeout_s, "Seconds to wait for the daemon's answer")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--tls-ca", ctx.security.tls_ca, "CA certificate (PEM) to verify a TLS pendulard with")
+      ->envname("PENDULAR_TLS_CA");
+  app.add_option("--tls-cert", ctx.security.tls_cert, "Client certificate (PEM), for a pendulard with --tls-client-ca")
+      ->envname("PENDULAR_TLS_CERT");
+  app.add_option("--tls-key", ctx.security.tls_key, "Private key of --tls-cert (PEM)")->envname("PENDULAR_TLS_KEY");
+  app.add_option("--token", ctx.security.token, "Bearer token for a pendulard with --tokens (needs --tls-ca)")
+      ->envname("PENDULAR_TOKEN");
   add_info_commands(app, ctx, action);
   add_bridge_commands(app, ctx, action);
   add_table_commands(app, ctx, action);

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -16,6 +17,7 @@
 
 #include "pendular/v1/experiments.grpc.pb.h"
 #include "plot.h"
+#include "result_layout.h"
 #include "plot_wet.h"
 #include "units.h"
 
@@ -36,7 +38,30 @@ v1::JobStatus status_of(const v1::Job& j) {
   s.set_attempts(j.attempts());
   s.set_progress(j.progress());
   s.set_error(j.error());
+  s.set_owner(j.owner());
+  s.set_slurm_job_id(j.slurm_job_id());
   return s;
+}
+
+// A result directory pendular-run --out wrote (DIR/result.json), read back in the common layout.
+struct ResultDir {
+  std::string kind;
+  v1::ResultSummary summary;
+  std::vector<v1::SeriesRow> series;
+};
+std::optional<ResultDir> read_result_dir(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(path, ec)) return std::nullopt;
+  const std::string file = result_json_path(path);
+  std::ifstream in(file);
+  if (!in) throw CliError(kUsage, path + " is a directory without result.json (pendular-run --out DIR writes one)");
+  std::stringstream text;
+  text << in.rdbuf();
+  ResultDir d;
+  std::string why;
+  if (!parse_result_json(text.str(), &d.kind, &d.summary, &d.series, &why))
+    throw CliError(kUsage, file + ": " + why);
+  return d;
 }
 
 // A fresh key per CLI invocation: the CLI's own retries reuse it, so a submit
@@ -166,15 +191,7 @@ void print_swcc_rows(const std::vector<v1::SeriesRow>& series, Format fmt, const
                      std::ostream& out) {
   char buf[512];
   if (fmt == Format::csv) {
-    out << "suction_pa,saturation,menisci,porosity,coordination,p_pa,q_pa,p_cap_pa,q_cap_pa,p_chi_pa,p_gamma_pa,"
-           "p_cap_forces_pa,overlapping_menisci_fraction,step\n";
-    for (const auto& r : series) {
-      std::snprintf(buf, sizeof buf, "%.9g,%.9g,%lld,%.6f,%.5f,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.6f,%lld\n",
-                    r.suction_pa(), r.saturation(), static_cast<long long>(r.menisci()), r.porosity(),
-                    r.coordination(), r.p_pa(), r.q_pa(), r.p_cap_pa(), r.q_cap_pa(), r.p_chi_pa(), r.p_gamma_pa(),
-                    r.p_cap_forces_pa(), r.overlapping_menisci_fraction(), static_cast<long long>(r.step()));
-      out << buf;
-    }
+    write_series_csv(out, "swcc", series);  // the columns of pendular-run's swcc.csv
     return;
   }
   print_message(summary, Format::table, out);
@@ -299,13 +316,15 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
   {
     auto* c = app.add_subcommand("jobs", "List jobs: id, state, attempts, progress, error");
     auto state = std::make_shared<std::string>(), campaign = std::make_shared<std::string>();
+    auto owner = std::make_shared<std::string>();
     auto limit = std::make_shared<int>(1000);
+    c->add_option("--owner", *owner, "Only jobs of this user (a user sees only their own; an admin anyone's)");
     c->add_option("--state", *state, "Only jobs in this state")
         ->check(CLI::IsMember({"queued", "running", "succeeded", "failed", "cancelled"}));
     c->add_option("--campaign", *campaign, "Only jobs of this campaign");
     c->add_option("--limit", *limit, "Most jobs to list")->capture_default_str()->check(CLI::PositiveNumber);
-    c->callback([&ctx, &action, state, campaign, limit] {
-      action = [&ctx, state, campaign, limit] {
+    c->callback([&ctx, &action, state, campaign, owner, limit] {
+      action = [&ctx, state, campaign, owner, limit] {
         auto conn = ctx.connection();
         std::vector<v1::JobStatus> all;
         std::string token;
@@ -313,6 +332,7 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
           v1::ListJobsRequest req;
           req.set_state(*state);
           req.set_campaign_id(*campaign);
+          req.set_owner(*owner);
           req.set_page_size(std::min(*limit - static_cast<int>(all.size()), 1000));
           req.set_page_token(token);
           v1::ListJobsResponse resp;
@@ -413,16 +433,18 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
         auto conn = ctx.connection();
         v1::ResultSummary summary;
         auto series = fetch_series(conn, *id, &summary);
+        v1::GetJobRequest jreq;
+        jreq.set_id(*id);
+        v1::Job job;
+        auto jc = conn.context();
+        check(stub(conn)->GetJob(jc.get(), jreq, &job), conn);
+        // The one result layout: what pendular-run writes for the same kind of run.
         if (ctx.format() == Format::json) {
-          *ctx.out << "{\"summary\": " << to_json(summary) << ", \"series\": [";
-          for (std::size_t i = 0; i < series.size(); ++i) *ctx.out << (i ? "," : "") << to_json(series[i]);
-          *ctx.out << "]}\n";
+          *ctx.out << result_json(job.kind(), summary, series) << "\n";
+        } else if (ctx.format() == Format::csv) {
+          write_series_csv(*ctx.out, job.kind(), series);
         } else if (is_suction_path(series)) {
           print_swcc_rows(series, ctx.format(), summary, *ctx.out);
-        } else if (ctx.format() == Format::csv) {
-          std::vector<const google::protobuf::Message*> rows;
-          for (const auto& r : series) rows.push_back(&r);
-          print_rows(rows, Format::csv, *ctx.out);
         } else {
           print_message(summary, Format::table, *ctx.out);
           *ctx.out << "(" << series.size() << " time-series rows: -o csv or -o json prints them)\n";
@@ -480,8 +502,8 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
     auto suction = std::make_shared<std::string>("20kPa"), confining = std::make_shared<std::string>("20kPa");
     auto seed = std::make_shared<std::uint64_t>(0);
     c->add_option("ID", *ids,
-                  "Job id (j-…) or campaign id (c-…); more campaign ids are merged with the first (other seeds, "
-                  "the dry reference); several swcc job ids are drawn on one figure")
+                  "Job id (j-…), campaign id (c-…) or a pendular-run --out directory; more campaign ids are merged "
+                  "with the first (other seeds, the dry reference); several swcc jobs (or directories) go on one figure")
         ->required();
     c->add_option("--out", *out, "Output file, .png or .svg")->required();
     c->add_option("--figure", *figure, "Campaign figure: strength (Fig. 10), capillary (Figs. 17, 18) or failure (Fig. 19)")
@@ -493,6 +515,29 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
     c->callback([&ctx, &action, ids, out, figure, suction, confining, seed] {
       action = [&ctx, ids, out, figure, suction, confining, seed] {
         const std::string& id = ids->front();
+        // pendular-run --out directories: no daemon needed.
+        if (auto first = read_result_dir(id)) {
+          if (*figure != "strength")
+            throw CliError(kUsage, "plot: --figure is for campaigns; " + id + " is one run's directory");
+          if (ids->size() == 1 && first->kind != "swcc") {
+            plot_job(id, first->series, *out);
+          } else {
+            std::vector<std::string> labels;
+            std::vector<std::vector<v1::SeriesRow>> all;
+            for (const auto& dir : *ids) {
+              auto d = read_result_dir(dir);
+              if (!d) throw CliError(kUsage, "plot: mix of directories and ids (" + id + ", " + dir + ")");
+              if (d->kind != "swcc")
+                throw CliError(kUsage, "plot: several runs go on one figure only for swcc runs; " + dir + " is " +
+                                           (d->kind.empty() ? "unknown" : d->kind));
+              labels.push_back(std::filesystem::path(dir).filename().string());
+              all.push_back(std::move(d->series));
+            }
+            plot_swcc_jobs(labels, all, *out);
+          }
+          *ctx.out << *out << "\n";
+          return int{kOk};
+        }
         const bool campaign = id.rfind("c-", 0) == 0;
         for (const auto& other : *ids)
           if ((other.rfind("c-", 0) == 0) != campaign)

@@ -13,11 +13,12 @@ struct Context {
   std::string server;
   std::string format_name = "table";
   double timeout_s = 60;
+  Security security;
   std::ostream* out = nullptr;
   std::ostream* err = nullptr;
 
   Format format() const { return parse_format(format_name); }
-  Connection connection() const { return connect(server, timeout_s); }
+  Connection connection() const { return connect(server, timeout_s, security); }
 };
 
 }  // namespace pendular::client

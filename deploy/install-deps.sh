@@ -3,20 +3,24 @@
 # when everything is present it only checks, and it never runs apt-get.
 #   deploy/install-deps.sh           build, run and test
 #   deploy/install-deps.sh --peers   also LAMMPS and LIGGGHTS, for bench/dem peer comparison
+#   deploy/install-deps.sh --slurm   also Slurm and munge, for the Slurm executor's tests (deploy/slurm-local.sh)
 set -euo pipefail
 
 packages=(
   build-essential cmake g++ git pkg-config
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libeigen3-dev libspdlog-dev libcli11-dev libboost-dev libsqlite3-dev
-  libgtest-dev
+  libgtest-dev nlohmann-json3-dev openssl
   gnuplot-nox
   python3 python3-grpcio python3-protobuf
   python3-vtk9 python3-venv python3-setuptools python3-pytest python3-pandas
 )
-if [[ "${1:-}" == "--peers" ]]; then
-  packages+=(lammps liggghts openmpi-bin)
-fi
+for arg in "$@"; do
+  case "$arg" in
+    --peers) packages+=(lammps liggghts openmpi-bin) ;;
+    --slurm) packages+=(slurm-wlm slurmctld slurmd slurm-client munge) ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

@@ -40,7 +40,16 @@ void to_proto(const JobRow& j, v1::Job* out) {
   out->set_created_at(j.created_at);
   out->set_started_at(j.started_at);
   out->set_finished_at(j.finished_at);
+  out->set_owner(j.owner);
+  out->set_slurm_job_id(j.slurm_job_id);
+  out->set_executor(j.executor);
   if (!out->mutable_spec()->ParseFromString(j.spec)) out->clear_spec();  // a row always holds a valid spec
+}
+
+// Someone else's job: the same words whether or not it exists would leak less, but a user who
+// mistyped an id is better served by NOT_FOUND, and ids are random.
+grpc::Status not_yours(const std::string& what, const std::string& id) {
+  return {grpc::StatusCode::PERMISSION_DENIED, what + " " + clip(id, kMaxIdBytes) + " belongs to another user"};
 }
 
 grpc::Status no_job(const std::string& id) {
@@ -84,6 +93,13 @@ std::optional<std::uint64_t> grid_size(const std::vector<std::size_t>& axes, std
   return n;
 }
 
+// A WatchJob refused before it opens: finishes at once with `status`.
+class RefusedWatch final : public grpc::ServerWriteReactor<v1::JobProgress> {
+ public:
+  explicit RefusedWatch(const grpc::Status& status) { Finish(status); }
+  void OnDone() override { delete this; }
+};
+
 }  // namespace
 
 ExperimentServiceImpl::ExperimentServiceImpl(Store& store, JobQueue& queue, ExperimentLimits limits,
@@ -100,12 +116,12 @@ ExperimentServiceImpl::~ExperimentServiceImpl() {
 
 void ExperimentServiceImpl::stop_streams() { watchers_->stop(); }
 
-grpc::Status ExperimentServiceImpl::SubmitExperiment(grpc::ServerContext*, const v1::SubmitExperimentRequest* req,
+grpc::Status ExperimentServiceImpl::SubmitExperiment(grpc::ServerContext* ctx, const v1::SubmitExperimentRequest* req,
                                                      v1::SubmitExperimentResponse* resp) {
-  return guarded("SubmitExperiment", options_.data_dir, [&] { return submit_experiment(req, resp); });
+  return guarded("SubmitExperiment", options_.data_dir, [&] { return submit_experiment(caller(ctx), req, resp); });
 }
 
-grpc::Status ExperimentServiceImpl::submit_experiment(const v1::SubmitExperimentRequest* req,
+grpc::Status ExperimentServiceImpl::submit_experiment(const Caller& who, const v1::SubmitExperimentRequest* req,
                                                       v1::SubmitExperimentResponse* resp) {
   if (auto e = check_key(req->idempotency_key())) return *e;
   const v1::ExperimentSpec spec = with_defaults(req->spec());
@@ -120,9 +136,11 @@ grpc::Status ExperimentServiceImpl::submit_experiment(const v1::SubmitExperiment
   row.suction_pa = spec.fluid().suction_pa();
   row.confining_pa = spec.has_triaxial() ? spec.triaxial().confining_pa() : 0;
   row.seed = static_cast<std::int64_t>(spec.scene().seed());
+  row.owner = who.owner();
   // A retry finds its job even when the queue has filled up since.
   if (!row.idempotency_key.empty())
     if (auto existing = store_.job_by_idempotency_key(row.idempotency_key)) {
+      if (!who.may_access(existing->owner)) return not_yours("idempotency key of job", existing->id);
       resp->set_id(existing->id);
       return grpc::Status::OK;
     }
@@ -130,17 +148,18 @@ grpc::Status ExperimentServiceImpl::submit_experiment(const v1::SubmitExperiment
   int queued = 0;
   const InsertOutcome outcome = store_.insert_job(row, limits_.max_queued_jobs, &got, &queued);
   if (outcome == InsertOutcome::queue_full) return queue_full(queued, 1, limits_);
+  if (outcome == InsertOutcome::existing && !who.may_access(got.owner)) return not_yours("idempotency key of job", got.id);
   if (outcome == InsertOutcome::inserted) queue_.notify();
   resp->set_id(got.id);
   return grpc::Status::OK;
 }
 
-grpc::Status ExperimentServiceImpl::SubmitCampaign(grpc::ServerContext*, const v1::SubmitCampaignRequest* req,
+grpc::Status ExperimentServiceImpl::SubmitCampaign(grpc::ServerContext* ctx, const v1::SubmitCampaignRequest* req,
                                                    v1::SubmitCampaignResponse* resp) {
-  return guarded("SubmitCampaign", options_.data_dir, [&] { return submit_campaign(req, resp); });
+  return guarded("SubmitCampaign", options_.data_dir, [&] { return submit_campaign(caller(ctx), req, resp); });
 }
 
-grpc::Status ExperimentServiceImpl::submit_campaign(const v1::SubmitCampaignRequest* req,
+grpc::Status ExperimentServiceImpl::submit_campaign(const Caller& who, const v1::SubmitCampaignRequest* req,
                                                     v1::SubmitCampaignResponse* resp) {
   if (auto e = check_key(req->idempotency_key())) return *e;
   const auto& c = req->campaign();
@@ -205,27 +224,32 @@ grpc::Status ExperimentServiceImpl::submit_campaign(const v1::SubmitCampaignRequ
   std::vector<std::string> ids;
   int queued = 0;
   const InsertOutcome outcome = store_.insert_campaign(campaign_id, c.SerializeAsString(), req->idempotency_key(),
-                                                       jobs, limits_.max_queued_jobs, &id, &ids, &queued);
+                                                       jobs, limits_.max_queued_jobs, &id, &ids, &queued,
+                                                       who.owner());
   if (outcome == InsertOutcome::queue_full) return queue_full(queued, jobs.size(), limits_);
+  if (outcome == InsertOutcome::existing && !who.may_access(store_.campaign_owner(id).value_or("")))
+    return not_yours("idempotency key of campaign", id);
   if (outcome == InsertOutcome::inserted) queue_.notify();
   resp->set_campaign_id(id);
   for (const auto& j : ids) resp->add_job_ids(j);
   return grpc::Status::OK;
 }
 
-grpc::Status ExperimentServiceImpl::GetJob(grpc::ServerContext*, const v1::GetJobRequest* req, v1::Job* resp) {
+grpc::Status ExperimentServiceImpl::GetJob(grpc::ServerContext* ctx, const v1::GetJobRequest* req, v1::Job* resp) {
   return guarded("GetJob", options_.data_dir, [&]() -> grpc::Status {
     if (auto e = check_id("id", req->id(), true)) return *e;
     auto j = store_.get_job(req->id());
     if (!j) return no_job(req->id());
+    if (!caller(ctx).may_access(j->owner)) return not_yours("job", j->id);
     to_proto(*j, resp);
     return grpc::Status::OK;
   });
 }
 
-grpc::Status ExperimentServiceImpl::ListJobs(grpc::ServerContext*, const v1::ListJobsRequest* req,
+grpc::Status ExperimentServiceImpl::ListJobs(grpc::ServerContext* ctx, const v1::ListJobsRequest* req,
                                              v1::ListJobsResponse* resp) {
   return guarded("ListJobs", options_.data_dir, [&]() -> grpc::Status {
+    const Caller who = caller(ctx);
     if (req->campaign_id().size() > kMaxIdBytes) return grpc::Status::OK;  // no campaign has such an id: no jobs
     JobFilter f;
     if (!req->state().empty()) {
@@ -236,6 +260,12 @@ grpc::Status ExperimentServiceImpl::ListJobs(grpc::ServerContext*, const v1::Lis
       f.state = s;
     }
     f.campaign_id = req->campaign_id();
+    f.owner = req->owner();
+    if (who.restricted && !who.who.admin) {
+      // A user lists their own jobs only; asking for someone else's is refused, not emptied.
+      if (!f.owner.empty() && f.owner != who.who.user) return not_yours("owner filter: the jobs of", f.owner);
+      f.owner = who.who.user;
+    }
     f.limit = req->page_size() == 0 ? 100 : req->page_size();
     if (f.limit < 1 || f.limit > 1000)
       return {grpc::StatusCode::INVALID_ARGUMENT, "page_size must be in [1, 1000], got " + std::to_string(f.limit)};
@@ -255,12 +285,26 @@ grpc::Status ExperimentServiceImpl::ListJobs(grpc::ServerContext*, const v1::Lis
 
 grpc::ServerWriteReactor<v1::JobProgress>* ExperimentServiceImpl::WatchJob(grpc::CallbackServerContext* ctx,
                                                                            const v1::WatchJobRequest* req) {
+  const Caller who = caller(ctx);
+  if (who.restricted && !who.who.admin) {
+    std::optional<grpc::Status> refused;
+    try {
+      if (auto j = store_.get_job(req->id()); j && !who.may_access(j->owner)) refused = not_yours("job", j->id);
+    } catch (const std::exception&) {
+      // The hub answers store faults itself when it opens the stream.
+    }
+    if (refused) {
+      auto* r = new RefusedWatch(*refused);
+      return r;
+    }
+  }
   return watchers_->open(ctx, req);
 }
 
-grpc::Status ExperimentServiceImpl::CancelJob(grpc::ServerContext*, const v1::CancelJobRequest* req, v1::Job* resp) {
+grpc::Status ExperimentServiceImpl::CancelJob(grpc::ServerContext* ctx, const v1::CancelJobRequest* req, v1::Job* resp) {
   return guarded("CancelJob", options_.data_dir, [&]() -> grpc::Status {
     if (auto e = check_id("id", req->id(), true)) return *e;
+    if (auto j = store_.get_job(req->id()); j && !caller(ctx).may_access(j->owner)) return not_yours("job", j->id);
     auto state = store_.cancel_queued_job(req->id());
     if (!state) return no_job(req->id());
     if (*state == JobState::cancelled) queue_.publish_end(req->id(), "cancelled");
@@ -272,19 +316,21 @@ grpc::Status ExperimentServiceImpl::CancelJob(grpc::ServerContext*, const v1::Ca
   });
 }
 
-grpc::Status ExperimentServiceImpl::GetResults(grpc::ServerContext*, const v1::GetResultsRequest* req,
+grpc::Status ExperimentServiceImpl::GetResults(grpc::ServerContext* ctx, const v1::GetResultsRequest* req,
                                                v1::GetResultsResponse* resp) {
   return guarded("GetResults", options_.data_dir, [&] {
-    grpc::Status st = get_results(req, resp);
+    grpc::Status st = get_results(caller(ctx), req, resp);
     if (!st.ok()) resp->Clear();  // never a partial answer beside an error
     return st;
   });
 }
 
-grpc::Status ExperimentServiceImpl::get_results(const v1::GetResultsRequest* req, v1::GetResultsResponse* resp) {
+grpc::Status ExperimentServiceImpl::get_results(const Caller& who, const v1::GetResultsRequest* req,
+                                                v1::GetResultsResponse* resp) {
   if (auto e = check_id("id", req->id(), true)) return *e;
   auto j = store_.get_job(req->id());
   if (!j) return no_job(req->id());
+  if (!who.may_access(j->owner)) return not_yours("job", j->id);
   if (j->state != JobState::succeeded)
     return {grpc::StatusCode::FAILED_PRECONDITION,
             "job " + j->id + " is " + to_string(j->state) + "; results exist once it has succeeded"};
@@ -364,17 +410,17 @@ CohesionAtFriction cohesion_at_friction(const std::vector<std::pair<double, doub
   return out;
 }
 
-grpc::Status ExperimentServiceImpl::GetCampaignSummary(grpc::ServerContext*,
+grpc::Status ExperimentServiceImpl::GetCampaignSummary(grpc::ServerContext* ctx,
                                                        const v1::GetCampaignSummaryRequest* req,
                                                        v1::CampaignSummary* resp) {
   return guarded("GetCampaignSummary", options_.data_dir, [&] {
-    grpc::Status st = campaign_summary(req, resp);
+    grpc::Status st = campaign_summary(caller(ctx), req, resp);
     if (!st.ok()) resp->Clear();
     return st;
   });
 }
 
-grpc::Status ExperimentServiceImpl::campaign_summary(const v1::GetCampaignSummaryRequest* req,
+grpc::Status ExperimentServiceImpl::campaign_summary(const Caller& who, const v1::GetCampaignSummaryRequest* req,
                                                      v1::CampaignSummary* resp) {
   if (auto e = check_id("campaign_id", req->campaign_id(), false)) return *e;
   if (req->merge_campaign_ids_size() > kMaxMergedCampaigns)
@@ -395,6 +441,7 @@ grpc::Status ExperimentServiceImpl::campaign_summary(const v1::GetCampaignSummar
     f.limit = 1000000;
     auto some = store_.list_jobs(f);
     if (some.empty()) return {grpc::StatusCode::NOT_FOUND, "no campaign " + clip(id, kMaxIdBytes)};
+    if (!who.may_access(store_.campaign_owner(id).value_or(some.front().owner))) return not_yours("campaign", id);
     jobs.insert(jobs.end(), std::make_move_iterator(some.begin()), std::make_move_iterator(some.end()));
   }
   resp->set_campaign_id(req->campaign_id());

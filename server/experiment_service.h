@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "auth.h"
 #include "experiment_spec.h"
 #include "job_queue.h"
 #include "pendular/v1/experiments.grpc.pb.h"
@@ -23,6 +24,9 @@ inline constexpr std::size_t kMaxKeyBytes = 256;  // idempotency keys
 struct ServiceOptions {
   std::string data_dir;  // named in "disk full" errors
   int max_watchers = 256;
+  // pendulard --tokens: callers see and cancel only their own jobs and campaigns (admins all).
+  // Null: no tokens, every caller sees everything (the loopback default).
+  std::shared_ptr<const TokenTable> tokens;
 };
 
 // Every RPC is answered with a status, never an exception: store faults map
@@ -52,10 +56,14 @@ class ExperimentServiceImpl final
                                   pendular::v1::CampaignSummary*) override;
 
  private:
-  grpc::Status submit_experiment(const pendular::v1::SubmitExperimentRequest*, pendular::v1::SubmitExperimentResponse*);
-  grpc::Status submit_campaign(const pendular::v1::SubmitCampaignRequest*, pendular::v1::SubmitCampaignResponse*);
-  grpc::Status get_results(const pendular::v1::GetResultsRequest*, pendular::v1::GetResultsResponse*);
-  grpc::Status campaign_summary(const pendular::v1::GetCampaignSummaryRequest*, pendular::v1::CampaignSummary*);
+  grpc::Status submit_experiment(const Caller&, const pendular::v1::SubmitExperimentRequest*,
+                                 pendular::v1::SubmitExperimentResponse*);
+  grpc::Status submit_campaign(const Caller&, const pendular::v1::SubmitCampaignRequest*,
+                               pendular::v1::SubmitCampaignResponse*);
+  grpc::Status get_results(const Caller&, const pendular::v1::GetResultsRequest*, pendular::v1::GetResultsResponse*);
+  grpc::Status campaign_summary(const Caller&, const pendular::v1::GetCampaignSummaryRequest*,
+                                pendular::v1::CampaignSummary*);
+  Caller caller(const grpc::ServerContextBase* ctx) const { return caller_of(*ctx, options_.tokens.get()); }
 
   Store& store_;
   JobQueue& queue_;

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <string>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "experiment_spec.h"
+#include "slurm_executor.h"
 #include "pendular/v1/experiments.pb.h"
 #include "store.h"
 #include "table_cache.h"
@@ -34,7 +36,12 @@ class JobQueue {
   JobQueue(const JobQueue&) = delete;
   JobQueue& operator=(const JobQueue&) = delete;
 
-  // Puts jobs a dead daemon left running back in the queue, then starts the workers.
+  // Runs jobs on Slurm instead of local worker threads (pendulard --executor slurm). Before start().
+  void use_slurm(SlurmOptions options);
+  bool uses_slurm() const { return slurm_ != nullptr; }
+
+  // Puts jobs a dead daemon left running back in the queue (with Slurm: only those it ran
+  // itself; Slurm's are reattached), then starts the workers or the Slurm executor.
   void start();
   // Stops the workers: running jobs are interrupted and go back to the queue,
   // so the next start runs them again from the beginning.
@@ -88,6 +95,7 @@ class JobQueue {
   std::set<std::string> running_;
   std::map<std::string, Live> live_;
   std::map<std::string, std::pair<JobState, std::string>> unsettled_;  // ends the store could not write yet
+  std::unique_ptr<SlurmExecutor> slurm_;
 };
 
 }  // namespace pendular::server

@@ -12,9 +12,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "bridge_service.h"
+#include "auth.h"
 #include "daemon_lock.h"
 #include "experiment_service.h"
 #include "job_queue.h"
@@ -33,6 +36,27 @@ std::string default_data_dir() {
   if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg) return std::string(xdg) + "/pendular";
   if (const char* home = std::getenv("HOME"); home && *home) return std::string(home) + "/.local/share/pendular";
   return "./pendular-data";
+}
+
+// The host part of host:port ("[::1]:5" -> "[::1]").
+std::string listen_host(const std::string& s) { return s.substr(0, s.rfind(':')); }
+
+std::string read_pem(const std::string& flag, const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(flag + " " + path + " cannot be read");
+  std::stringstream s;
+  s << in.rdbuf();
+  if (s.str().find("-----BEGIN ") == std::string::npos)
+    throw std::invalid_argument(flag + " " + path + " is not a PEM file");
+  return s.str();
+}
+
+// pendular-run beside this pendulard (build/bin, or the install's bin).
+std::string default_runner() {
+  std::error_code ec;
+  auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return "pendular-run";
+  return (self.parent_path() / "pendular-run").string();
 }
 
 // host:port with a numeric port in [0, 65535]; 0 asks the kernel for a free one.
@@ -60,6 +84,10 @@ int main(int argc, char** argv) {
   pendular::server::StartupOptions startup;
   int max_attempts = 3;
   int max_watchers = 256;
+  std::string executor = "local";
+  pendular::server::SlurmOptions slurm;
+  slurm.runner = default_runner();
+  std::string tls_cert, tls_key, tls_client_ca, tokens_path;
   app.add_option("--listen", listen, "Address to serve on, host:port (port 0 picks a free one)")
       ->capture_default_str();
   app.add_option("--data-dir", data_dir, "Directory for the SQLite store, logs and lock")->capture_default_str();
@@ -99,6 +127,29 @@ int main(int argc, char** argv) {
   init_flag->excludes(recover_flag);
   init_flag->excludes(restore_flag);
   recover_flag->excludes(restore_flag);
+  app.add_option("--executor", executor,
+                 "Where jobs run: local (this daemon's --workers threads) or slurm (one sbatch per job)")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->capture_default_str();
+  app.add_option("--slurm-partition", slurm.partition, "Slurm partition for jobs (default: the cluster's default)");
+  app.add_option("--slurm-cpus-per-job", slurm.cpus_per_job, "CPUs (and OpenMP threads) per Slurm job")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  app.add_option("--slurm-time", slurm.time_limit, "Time limit per Slurm job, as sbatch --time (minutes, or D-HH:MM:SS)")
+      ->capture_default_str();
+  app.add_option("--slurm-work-dir", slurm.work_dir,
+                 "Directory the nodes share with this daemon, for each job's spec, progress and result files "
+                 "(default DATA_DIR/slurm)");
+  app.add_option("--slurm-runner", slurm.runner, "pendular-run as the nodes see it")->capture_default_str();
+  app.add_option("--slurm-poll-ms", slurm.poll_ms, "How often Slurm is asked for job states, ms")
+      ->check(CLI::Range(100, 600000))
+      ->capture_default_str();
+  app.add_option("--tls-cert", tls_cert, "Server certificate (PEM): serve TLS");
+  app.add_option("--tls-key", tls_key, "Private key of --tls-cert (PEM)");
+  app.add_option("--tls-client-ca", tls_client_ca, "Also require client certificates signed by this CA (PEM)");
+  app.add_option("--tokens", tokens_path,
+                 "Bearer tokens, one 'TOKEN USER ROLE' per line (role user or admin), mode 0600: every call needs "
+                 "one; users see only their own jobs");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")
       ->capture_default_str();
   app.set_version_flag("--version", std::string(pendular::kVersion) + " (" + pendular::kGitRevision + ")");
@@ -114,6 +165,44 @@ int main(int argc, char** argv) {
   }
   if (!valid_listen(listen)) {
     std::cerr << "pendulard: --listen must be host:port with port in [0, 65535], got '" << listen << "'\n";
+    return 2;
+  }
+  const bool tls = !tls_cert.empty() || !tls_key.empty();
+  if (tls && (tls_cert.empty() || tls_key.empty())) {
+    std::cerr << "pendulard: --tls-cert and --tls-key go together\n";
+    return 2;
+  }
+  if (!tls_client_ca.empty() && !tls) {
+    std::cerr << "pendulard: --tls-client-ca needs --tls-cert and --tls-key\n";
+    return 2;
+  }
+  if (!tokens_path.empty() && !tls) {
+    std::cerr << "pendulard: --tokens needs --tls-cert and --tls-key (a token sent in plaintext can be read on the "
+                 "way)\n";
+    return 2;
+  }
+  if (!pendular::server::is_loopback_host(listen_host(listen)) && (!tls || tokens_path.empty())) {
+    std::cerr << "pendulard: --listen " << listen << " is reachable beyond this machine: add"
+              << (tls ? "" : " --tls-cert FILE --tls-key FILE") << (tokens_path.empty() ? " --tokens FILE" : "")
+              << " (or listen on 127.0.0.1)\n";
+    return 2;
+  }
+  std::shared_ptr<const pendular::server::TokenTable> tokens;
+  std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
+  try {
+    if (!tokens_path.empty()) tokens = pendular::server::TokenTable::load(tokens_path);
+    if (tls) {
+      grpc::SslServerCredentialsOptions ssl(tls_client_ca.empty()
+                                                ? GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE
+                                                : GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY);
+      ssl.pem_key_cert_pairs.push_back({read_pem("--tls-key", tls_key), read_pem("--tls-cert", tls_cert)});
+      if (!tls_client_ca.empty()) ssl.pem_root_certs = read_pem("--tls-client-ca", tls_client_ca);
+      credentials = grpc::SslServerCredentials(ssl);
+      if (tokens)
+        credentials->SetAuthMetadataProcessor(std::make_shared<pendular::server::TokenAuthProcessor>(tokens));
+    }
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "pendulard: " << e.what() << "\n";
     return 2;
   }
 
@@ -161,8 +250,18 @@ int main(int argc, char** argv) {
     pendular::server::TableCache table_cache(*store, static_cast<std::size_t>(table_cache_mb) << 20, build_threads);
     pendular::server::TableServiceImpl table_service(table_cache, *store, data_dir);
     pendular::server::JobQueue job_queue(*store, workers, &table_cache, max_attempts, data_dir);
-    pendular::server::ExperimentServiceImpl experiment_service(*store, job_queue, limits, {data_dir, max_watchers});
-    pendular::server::StoreServiceImpl store_service(*store, data_dir);
+    if (executor == "slurm") {
+      if (slurm.work_dir.empty()) slurm.work_dir = data_dir + "/slurm";
+      slurm.work_dir = std::filesystem::absolute(slurm.work_dir).lexically_normal().string();
+      if (const std::string why = pendular::server::SlurmExecutor::preflight(slurm); !why.empty()) {
+        spdlog::critical("--executor slurm: {}", why);
+        return 2;
+      }
+      job_queue.use_slurm(slurm);
+    }
+    pendular::server::ExperimentServiceImpl experiment_service(*store, job_queue, limits,
+                                                               {data_dir, max_watchers, tokens});
+    pendular::server::StoreServiceImpl store_service(*store, data_dir, tokens);
 
     grpc::EnableDefaultHealthCheckService(true);
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -171,7 +270,7 @@ int main(int argc, char** argv) {
     // gRPC sets SO_REUSEPORT by default, which would let a second daemon
     // silently share a busy port; we want the bind to fail instead.
     builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
-    builder.AddListeningPort(listen, grpc::InsecureServerCredentials(), &bound_port);
+    builder.AddListeningPort(listen, credentials, &bound_port);
     builder.RegisterService(&server_service);
     builder.RegisterService(&bridge_service);
     builder.RegisterService(&table_service);
@@ -188,8 +287,15 @@ int main(int argc, char** argv) {
     opened->mark_running(run_id);
     job_queue.start();
     server->GetHealthCheckService()->SetServingStatus(true);
-    spdlog::info("pendulard {} ({}) serving on {} with {} worker(s), data in {}", pendular::kVersion,
-                 pendular::kGitRevision, bound, workers, data_dir);
+    if (job_queue.uses_slurm())
+      spdlog::info("pendulard {} ({}) serving on {}{}{}, jobs on Slurm (partition {}, {} CPU(s), time {}, work dir {}), "
+                   "data in {}", pendular::kVersion, pendular::kGitRevision, bound, tls ? " (TLS)" : "",
+                   tokens ? ", tokens required" : "", slurm.partition.empty() ? "default" : slurm.partition,
+                   slurm.cpus_per_job, slurm.time_limit, slurm.work_dir, data_dir);
+    else
+      spdlog::info("pendulard {} ({}) serving on {}{}{} with {} worker(s), data in {}", pendular::kVersion,
+                   pendular::kGitRevision, bound, tls ? " (TLS)" : "", tokens ? ", tokens required" : "", workers,
+                   data_dir);
     // Machine-readable readiness line: tests and scripts wait for it instead of sleeping.
     std::cout << "listening on " << bound << std::endl;
 

@@ -18,7 +18,7 @@ namespace {
 // Numbered migrations. Entry i takes the schema from version i to i + 1.
 // Append only: a released migration is never edited, because databases in
 // the field have already run it.
-constexpr std::array<std::string_view, 5> kMigrations = {
+constexpr std::array<std::string_view, 6> kMigrations = {
     // 0 -> 1: key/value facts about the store itself.
     R"sql(
       CREATE TABLE meta (
@@ -108,6 +108,18 @@ constexpr std::array<std::string_view, 5> kMigrations = {
       UPDATE job_results SET crc = pendular_crc(job_id, summary, series_rows);
       UPDATE job_series SET crc = pendular_crc(job_id, seq, row);
       INSERT OR IGNORE INTO meta(key, value) VALUES ('store_id', lower(hex(randomblob(8))));
+    )sql",
+    // 5 -> 6: who owns a job or campaign (pendulard --tokens), and where a job runs: the executor
+    // and, for Slurm, its Slurm job id, so a restarted daemon reattaches instead of resubmitting.
+    // The owner has its own checksum (owner_crc), verified at read like the row's.
+    R"sql(
+      ALTER TABLE jobs ADD COLUMN owner TEXT NOT NULL DEFAULT '';
+      ALTER TABLE jobs ADD COLUMN owner_crc INTEGER;
+      ALTER TABLE jobs ADD COLUMN executor TEXT NOT NULL DEFAULT 'local';
+      ALTER TABLE jobs ADD COLUMN slurm_job_id TEXT NOT NULL DEFAULT '';
+      ALTER TABLE campaigns ADD COLUMN owner TEXT NOT NULL DEFAULT '';
+      UPDATE jobs SET owner_crc = pendular_crc(id, owner);
+      CREATE INDEX jobs_owner ON jobs(owner, seq);
     )sql",
 };
 

@@ -80,11 +80,16 @@ struct JobRow {
   double theta_deg = 0, suction_pa = 0, confining_pa = 0;
   std::int64_t seed = 0;
   std::string created_at, started_at, finished_at;
+  std::string owner;               // the submitting user (pendulard --tokens), empty without
+  std::string executor = "local";  // local or slurm: where its current run is
+  std::string slurm_job_id;        // the Slurm job running it, once submitted
 };
 
 struct JobFilter {
   std::optional<JobState> state;
   std::string campaign_id;
+  std::string owner;     // empty: every owner
+  std::string executor;  // empty: every executor
   std::int64_t after_seq = 0;  // pagination: jobs with seq > after_seq
   int limit = 100;
 };
@@ -180,19 +185,27 @@ class Store {
   // returns the existing campaign's job ids when the key was seen before.
   InsertOutcome insert_campaign(const std::string& id, const std::string& spec, const std::string& idempotency_key,
                                 const std::vector<JobRow>& jobs, int max_queued, std::string* campaign_id,
-                                std::vector<std::string>* job_ids, int* queued_now = nullptr);
+                                std::vector<std::string>* job_ids, int* queued_now = nullptr,
+                                const std::string& owner = {});
+  // A campaign's owner; nullopt when there is no such campaign.
+  std::optional<std::string> campaign_owner(const std::string& id) const;
   std::optional<JobRow> get_job(const std::string& id) const;
   std::optional<JobRow> job_by_idempotency_key(const std::string& key) const;
   std::vector<JobRow> list_jobs(const JobFilter& filter) const;
   int count_jobs(JobState state) const;
   // Moves the next queued job (highest priority, then oldest) to running and
-  // counts the attempt; nullopt when the queue is empty.
-  std::optional<JobRow> claim_next_job();
+  // counts the attempt, recording which executor runs it; nullopt when the queue is empty.
+  std::optional<JobRow> claim_next_job(const std::string& executor = "local");
   // At start-up: jobs left running by a dead daemon go back to the queue,
   // unless they already had `max_attempts` starts: those end failed ("crashed
   // N times"), so a job that kills the daemon is not retried forever. Returns
   // how many were queued again; `failed` (optional) how many were given up.
-  int requeue_running_jobs(int max_attempts = 1 << 30, int* failed = nullptr);
+  // `executor` non-empty: only jobs of that executor (a Slurm daemon reattaches to its own).
+  int requeue_running_jobs(int max_attempts = 1 << 30, int* failed = nullptr, const std::string& executor = {});
+  // Records the Slurm job that runs a running job (and executor slurm); false when it is not running.
+  bool set_slurm_job_id(const std::string& id, const std::string& slurm_job_id);
+  // Raises a running job's attempt count to `attempts` (Slurm requeued it); never lowers it.
+  void set_attempts(const std::string& id, int attempts);
   void set_progress(const std::string& id, double fraction);
   // Writes results and marks the job succeeded in one transaction, only if it
   // is still running (a job cancelled meanwhile keeps no results). Returns

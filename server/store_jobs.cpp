@@ -17,19 +17,19 @@ constexpr const char* kJobColumns =
     "COALESCE(idempotency_key, ''), COALESCE(theta_deg, 0), COALESCE(suction_pa, 0), COALESCE(confining_pa, 0), "
     "COALESCE(seed, 0), created_at, COALESCE(started_at, ''), COALESCE(finished_at, ''), "
     "COALESCE(crc = pendular_crc(id, campaign_id, kind, spec, priority, idempotency_key, theta_deg, suction_pa, "
-    "confining_pa, seed), 0)";
+    "confining_pa, seed), 0), owner, executor, slurm_job_id, COALESCE(owner_crc = pendular_crc(id, owner), 0)";
 
 // The checksum of a job row's fields fixed at submit, set right after the insert.
 constexpr const char* kSetJobCrc =
     "UPDATE jobs SET crc = pendular_crc(id, campaign_id, kind, spec, priority, idempotency_key, theta_deg, "
-    "suction_pa, confining_pa, seed) WHERE id = ?";
+    "suction_pa, confining_pa, seed), owner_crc = pendular_crc(id, owner) WHERE id = ?";
 
 JobRow read_job(const Stmt& s) {
   JobRow j;
   j.seq = s.int64(0);
   j.id = s.text(1);
   // A damaged row is named, never served with a guessed state or spec.
-  if (s.int64(18) != 1)
+  if (s.int64(18) != 1 || s.int64(22) != 1)
     throw StoreError("job " + j.id.substr(0, 64) + " fails its checksum: the store is damaged", StoreFault::corrupt,
                      j.id);
   if (!parse_job_state(s.text(5), j.state))
@@ -50,6 +50,9 @@ JobRow read_job(const Stmt& s) {
   j.created_at = s.text(15);
   j.started_at = s.text(16);
   j.finished_at = s.text(17);
+  j.owner = s.text(19);
+  j.executor = s.text(20);
+  j.slurm_job_id = s.text(21);
   return j;
 }
 
@@ -60,10 +63,10 @@ std::string select_jobs(const std::string& where) {
 void insert_job_row(sqlite3* db, const JobRow& j) {
   Stmt s(db,
          "INSERT INTO jobs(id, campaign_id, kind, spec, priority, idempotency_key, theta_deg, suction_pa, "
-         "confining_pa, seed) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+         "confining_pa, seed, owner) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   s.bind(1, j.id).bind_or_null(2, j.campaign_id).bind(3, j.kind).bind_blob(4, j.spec);
   s.bind(5, static_cast<std::int64_t>(j.priority)).bind_or_null(6, j.idempotency_key);
-  s.bind(7, j.theta_deg).bind(8, j.suction_pa).bind(9, j.confining_pa).bind(10, j.seed);
+  s.bind(7, j.theta_deg).bind(8, j.suction_pa).bind(9, j.confining_pa).bind(10, j.seed).bind(11, j.owner);
   s.run();
   Stmt(db, kSetJobCrc).bind(1, j.id).run();
 }
@@ -120,7 +123,7 @@ InsertOutcome Store::insert_job(const JobRow& job, int max_queued, JobRow* out, 
 InsertOutcome Store::insert_campaign(const std::string& id, const std::string& spec,
                                      const std::string& idempotency_key, const std::vector<JobRow>& jobs,
                                      int max_queued, std::string* campaign_id, std::vector<std::string>* job_ids,
-                                     int* queued_now) {
+                                     int* queued_now, const std::string& owner) {
   std::lock_guard<std::recursive_mutex> lock(mu_);
   Tx tx(db_);
   job_ids->clear();
@@ -140,12 +143,13 @@ InsertOutcome Store::insert_campaign(const std::string& id, const std::string& s
   if (static_cast<long long>(queued) + static_cast<long long>(jobs.size()) > max_queued)
     return InsertOutcome::queue_full;
   {
-    Stmt s(db_, "INSERT INTO campaigns(id, spec, idempotency_key) VALUES (?, ?, ?)");
-    s.bind(1, id).bind_blob(2, spec).bind_or_null(3, idempotency_key);
+    Stmt s(db_, "INSERT INTO campaigns(id, spec, idempotency_key, owner) VALUES (?, ?, ?, ?)");
+    s.bind(1, id).bind_blob(2, spec).bind_or_null(3, idempotency_key).bind(4, owner);
     s.run();
   }
   for (JobRow j : jobs) {
     j.campaign_id = id;  // a campaign's jobs belong to it, whatever the caller filled in
+    j.owner = owner;
     insert_job_row(db_, j);
     job_ids->push_back(j.id);
   }
@@ -173,11 +177,12 @@ std::optional<JobRow> Store::job_by_idempotency_key(const std::string& key) cons
 std::vector<JobRow> Store::list_jobs(const JobFilter& f) const {
   std::lock_guard<std::recursive_mutex> lock(mu_);
   Stmt s(db_, select_jobs("WHERE seq > ? AND (? = '' OR state = ?) AND (? = '' OR campaign_id = ?) "
-                          "ORDER BY seq LIMIT ?")
+                          "AND (? = '' OR owner = ?) AND (? = '' OR executor = ?) ORDER BY seq LIMIT ?")
                   .c_str());
   const std::string state = f.state ? to_string(*f.state) : "";
   s.bind(1, f.after_seq).bind(2, state).bind(3, state).bind(4, f.campaign_id).bind(5, f.campaign_id);
-  s.bind(6, static_cast<std::int64_t>(f.limit));
+  s.bind(6, f.owner).bind(7, f.owner).bind(8, f.executor).bind(9, f.executor);
+  s.bind(10, static_cast<std::int64_t>(f.limit));
   std::vector<JobRow> out;
   while (s.row()) out.push_back(read_job(s));
   return out;
@@ -191,22 +196,24 @@ int Store::count_jobs(JobState state) const {
   return static_cast<int>(s.int64(0));
 }
 
-std::optional<JobRow> Store::claim_next_job() {
+std::optional<JobRow> Store::claim_next_job(const std::string& executor) {
   std::lock_guard<std::recursive_mutex> lock(mu_);
   // One statement: the claim is atomic even with several workers.
   Stmt s(db_, (std::string("UPDATE jobs SET state = 'running', attempts = attempts + 1, progress = 0, "
+                           "executor = ?, slurm_job_id = '', "
                            "started_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') "
                            "WHERE seq = (SELECT seq FROM jobs WHERE state = 'queued' ORDER BY priority DESC, seq "
                            "LIMIT 1) RETURNING ") +
                kJobColumns)
                   .c_str());
+  s.bind(1, executor);
   if (!s.row()) return std::nullopt;
   JobRow j = read_job(s);
   s.run();
   return j;
 }
 
-int Store::requeue_running_jobs(int max_attempts, int* failed) {
+int Store::requeue_running_jobs(int max_attempts, int* failed, const std::string& executor) {
   std::lock_guard<std::recursive_mutex> lock(mu_);
   Tx tx(db_);
   // attempts counts the starts that did not end in a clean stop (end_job
@@ -214,15 +221,40 @@ int Store::requeue_running_jobs(int max_attempts, int* failed) {
   Stmt f(db_, "UPDATE jobs SET state = 'failed', finished_at = strftime('%Y-%m-%dT%H:%M:%fZ','now'), "
               "error = 'pendulard stopped uncleanly during each of its ' || attempts || ' runs (crashed ' || "
               "attempts || ' times); not retried (pendulard --max-attempts ' || ? || ')' "
-              "WHERE state = 'running' AND attempts >= ?");
+              "WHERE state = 'running' AND attempts >= ? AND (? = '' OR executor = ?)");
   f.bind(1, static_cast<std::int64_t>(max_attempts)).bind(2, static_cast<std::int64_t>(max_attempts));
+  f.bind(3, executor).bind(4, executor);
   f.run();
   if (failed) *failed = sqlite3_changes(db_);
-  Stmt s(db_, "UPDATE jobs SET state = 'queued', progress = 0 WHERE state = 'running'");
+  Stmt s(db_, "UPDATE jobs SET state = 'queued', progress = 0 WHERE state = 'running' AND (? = '' OR executor = ?)");
+  s.bind(1, executor).bind(2, executor);
   s.run();
   const int requeued = sqlite3_changes(db_);
   tx.commit();
   return requeued;
+}
+
+bool Store::set_slurm_job_id(const std::string& id, const std::string& slurm_job_id) {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
+  Stmt s(db_, "UPDATE jobs SET slurm_job_id = ?, executor = 'slurm' WHERE id = ? AND state = 'running'");
+  s.bind(1, slurm_job_id).bind(2, id);
+  s.run();
+  return sqlite3_changes(db_) == 1;
+}
+
+void Store::set_attempts(const std::string& id, int attempts) {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
+  Stmt s(db_, "UPDATE jobs SET attempts = ? WHERE id = ? AND state = 'running' AND attempts < ?");
+  s.bind(1, static_cast<std::int64_t>(attempts)).bind(2, id).bind(3, static_cast<std::int64_t>(attempts));
+  s.run();
+}
+
+std::optional<std::string> Store::campaign_owner(const std::string& id) const {
+  std::lock_guard<std::recursive_mutex> lock(mu_);
+  Stmt s(db_, "SELECT owner FROM campaigns WHERE id = ?");
+  s.bind(1, id);
+  if (!s.row()) return std::nullopt;
+  return s.text(0);
 }
 
 void Store::set_progress(const std::string& id, double fraction) {

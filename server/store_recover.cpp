@@ -19,7 +19,7 @@ constexpr const char* kSalvageTables[] = {"meta", "daemon_runs", "bridge_tables"
 const char* crc_check(const std::string& table) {
   if (table == "jobs")
     return "COALESCE(crc = pendular_crc(id, campaign_id, kind, spec, priority, idempotency_key, theta_deg, "
-           "suction_pa, confining_pa, seed), 0)";
+           "suction_pa, confining_pa, seed), 0) AND (owner_crc IS NULL OR owner_crc = pendular_crc(id, owner))";
   if (table == "job_results") return "COALESCE(crc = pendular_crc(job_id, summary, series_rows), 0)";
   if (table == "job_series") return "COALESCE(crc = pendular_crc(job_id, seq, row), 0)";
   return nullptr;
@@ -131,6 +131,7 @@ std::vector<std::string> Store::salvage_from(const std::string& damaged_path) {
   sql::exec(db_,
             "UPDATE jobs SET crc = pendular_crc(id, campaign_id, kind, spec, priority, idempotency_key, theta_deg, "
             "suction_pa, confining_pa, seed) WHERE crc IS NULL");
+  sql::exec(db_, "UPDATE jobs SET owner_crc = pendular_crc(id, owner) WHERE owner_crc IS NULL");
   sql::exec(db_, "UPDATE job_results SET crc = pendular_crc(job_id, summary, series_rows) WHERE crc IS NULL");
   sql::exec(db_, "UPDATE job_series SET crc = pendular_crc(job_id, seq, row) WHERE crc IS NULL");
   sql::exec(db_,

@@ -36,6 +36,8 @@ void StoreServiceImpl::remove_leftovers(const std::string& data_dir) {
 
 grpc::Status StoreServiceImpl::Backup(grpc::ServerContext* ctx, const v1::BackupRequest*,
                                       grpc::ServerWriter<v1::BackupChunk>* writer) {
+  if (const Caller who = caller_of(*ctx, tokens_.get()); who.restricted && !who.who.admin)
+    return {grpc::StatusCode::PERMISSION_DENIED, "a backup holds every user's jobs: only an admin may take one"};
   std::unique_lock<std::mutex> lock(one_at_a_time_, std::try_to_lock);
   if (!lock.owns_lock())
     return {grpc::StatusCode::RESOURCE_EXHAUSTED, "a backup is already being taken; retry when it is done"};

@@ -8,11 +8,15 @@
 #include "pendular/v1/store.grpc.pb.h"
 #include "store.h"
 
+#include "auth.h"
+
 namespace pendular::server {
 
 class StoreServiceImpl final : public pendular::v1::StoreService::Service {
  public:
-  StoreServiceImpl(Store& store, std::string data_dir) : store_(store), data_dir_(std::move(data_dir)) {}
+  // `tokens` (pendulard --tokens): a backup holds every user's jobs, so only an admin may take one.
+  StoreServiceImpl(Store& store, std::string data_dir, std::shared_ptr<const TokenTable> tokens = nullptr)
+      : store_(store), data_dir_(std::move(data_dir)), tokens_(std::move(tokens)) {}
 
   grpc::Status Backup(grpc::ServerContext* ctx, const pendular::v1::BackupRequest* req,
                       grpc::ServerWriter<pendular::v1::BackupChunk>* writer) override;
@@ -25,6 +29,7 @@ class StoreServiceImpl final : public pendular::v1::StoreService::Service {
 
   Store& store_;
   const std::string data_dir_;
+  std::shared_ptr<const TokenTable> tokens_;
   std::mutex one_at_a_time_;
 };
 

@@ -1,10 +1,14 @@
-// pendular-run: runs one experiment in-process and prints a JSON summary on stdout.
+// pendular-run: runs one experiment in-process and prints its result as JSON on stdout, in the
+// layout `pendular results -o json` uses for a daemon's job (experiments/result_io.h).
+//   pendular-run job --spec spec.json --result result.pb [--progress FILE] [--job-id ID] [--out DIR]
+//     the spec file of a daemon's job (protobuf JSON of pendular.v1.ExperimentSpec), as the Slurm
+//     executor runs it; the result file is what the daemon ingests
 //   pendular-run triaxial --particles N --confining 20kPa --max-strain 0.2 --seed S [--threads T] [--out DIR]
 //   pendular-run isotropic --particles N --pressure 10kPa --seed S [--save FILE]
 //   wet: add --suction 20kPa [--theta 20] [--gamma 0.073] [--menisci contacts_then_stretched]
 //   pendular-run swcc --theta DEG --pressure 10kPa --suctions 1kPa,2kPa,... --menisci MODE [--gamma 0.073]
 //                     --particles N --seed S [--threads T] [--out DIR] [--table]
-//     one JSON object per suction on stdout (--table: an aligned table with units), swcc.csv in DIR
+//     {"kind", "summary", "series"} on stdout (--table: the rows as an aligned table), swcc.csv in DIR
 //   pendular-run bench --packing FILE --steps K [--threads T] [--law peer|paper]
 // Bad input: exit code 2 and one line on stderr naming the field and its allowed range.
 #include <algorithm>
@@ -20,12 +24,16 @@
 
 #include "dem/packing_io.h"
 #include "experiments/bench_run.h"
-#include "experiments/csv.h"
+#include "experiments/result_io.h"
+#include "experiments/runner.h"
 #include "experiments/isotropic.h"
 #include "experiments/swcc.h"
 #include "experiments/triaxial.h"
 #include "experiments/units.h"
 #include "experiments/validate.h"
+#ifdef PENDULAR_RUN_JOBS
+#include "job_command.h"
+#endif
 #include "experiments/vtk_recorder.h"
 
 namespace ex = pendular::experiments;
@@ -198,11 +206,6 @@ std::unique_ptr<ex::VtkRecorder> vtk_recorder(const VtkFlags& v, bool strain, ex
   return std::make_unique<ex::VtkRecorder>(inner, out);
 }
 
-// ", \"vtk_dir\": ..., \"vtk_records\": N" for a run with --vtk.
-std::string vtk_fields(const ex::VtkRecorder* v) {
-  if (!v) return "";
-  return ", \"vtk_dir\": \"" + v->dir() + "\", \"vtk_records\": " + std::to_string(v->records().size());
-}
 
 ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
   ex::IsotropicSpec s;
@@ -234,35 +237,47 @@ ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
   return s;
 }
 
-// The wet summary fields, appended to the JSON object of a wet run (nothing for a dry one).
-std::string wet_fields(const ex::WetSummary& w) {
-  if (!w.wet) return "";
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                ", \"saturation\": %.6g, \"menisci\": %zu, \"p_cap_pa\": %.4f, \"q_cap_pa\": %.4f, "
-                "\"p_chi_pa\": %.4f, \"p_gamma_pa\": %.4f, \"p_cap_forces_pa\": %.4f, "
-                "\"overlapping_menisci_fraction\": %.5f, \"pairs_without_bridge\": %zu",
-                w.saturation, w.menisci, w.p_cap_pa, w.q_cap_pa, w.p_chi_pa, w.p_gamma_pa, w.p_cap_forces_pa,
-                w.overlapping_menisci_fraction, w.pairs_without_bridge);
-  return buf;
+// Runs a checked spec through core's one runner and prints its result: `{"kind", "summary"}` on
+// stdout (a suction path adds its "series", one row per suction; --table prints those rows as an
+// aligned table instead; a run with --vtk adds "vtk_dir" and "vtk_records"); --out DIR also writes
+// DIR/result.json and DIR/<kind>.csv, the layout of `pendular results`.
+int run_and_print(const ex::ExperimentSpec& spec, const VtkFlags& vf, bool vtk_by_strain, const std::string& out_dir,
+                  const std::string& save = "", bool table = false) {
+  if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
+  StderrProgress progress;
+  const auto vtk = vtk_recorder(vf, vtk_by_strain, progress);
+  ex::Observer& obs = vtk ? static_cast<ex::Observer&>(*vtk) : progress;
+  const ex::RunResult r = ex::run_experiment(spec, obs);
+  if (!save.empty() && r.scene) pendular::dem::save_packing(save, r.scene->cell(), r.scene->particles());
+  std::vector<std::string> files;
+  if (!out_dir.empty()) files = ex::write_result_dir(out_dir, r);
+  if (table) {
+    std::printf("%10s %10s %8s %9s %7s %9s %11s %11s %11s %13s %13s %10s %8s\n", "u_c[kPa]", "S_r[%]", "menisci",
+                "porosity", "Z[-]", "p[kPa]", "p_cap[kPa]", "q_cap[kPa]", "p_chi[kPa]", "p_gamma[kPa]", "p_capF[kPa]",
+                "overlap[-]", "no_bridge");
+    for (const auto& x : r.series)
+      std::printf("%10.4g %10.4g %8lld %9.4f %7.3f %9.4f %11.4f %11.4f %11.4f %13.4f %13.4f %10.4f %8lld\n",
+                  x.suction_pa / 1e3, 100 * x.saturation, static_cast<long long>(x.menisci), x.porosity,
+                  x.coordination, x.p_pa / 1e3, x.p_cap_pa / 1e3, x.q_cap_pa / 1e3, x.p_chi_pa / 1e3,
+                  x.p_gamma_pa / 1e3, x.p_cap_forces_pa / 1e3, x.overlapping_menisci_fraction,
+                  static_cast<long long>(x.pairs_without_bridge));
+  } else {
+    ex::ResultExtras extras;
+    if (vtk) extras = {true, vtk->dir(), vtk->records().size()};
+    std::printf("%s\n", ex::result_json(r, r.kind == "swcc", extras).c_str());
+  }
+  std::fflush(stdout);
+  for (const auto& f : files) std::fprintf(stderr, "wrote %s\n", f.c_str());
+  if (vtk) std::fprintf(stderr, "vtk %s (%zu records)\n", vtk->dir().c_str(), vtk->records().size());
+  if (!r.failure.empty()) std::fprintf(stderr, "error: %s\n", r.failure.c_str());
+  return r.failure.empty() && r.summary.completed ? 0 : 1;
 }
 
 int run_isotropic_cmd(const Common& o, const std::string& pressure, const std::string& save, const VtkFlags& vf) {
   const double p = ex::parse_pressure_pa(pressure, "--pressure", 100.0, 10e6);
   const ex::IsotropicSpec spec = isotropic_spec(o, p);
   check_or_exit2(spec, "--pressure");
-  StderrProgress progress;
-  const auto vtk = vtk_recorder(vf, false, progress);
-  ex::Observer& obs = vtk ? static_cast<ex::Observer&>(*vtk) : progress;
-  ex::IsotropicResult r = ex::run_isotropic(spec, obs);
-  if (!save.empty()) pendular::dem::save_packing(save, r.scene->cell(), r.scene->particles());
-  std::printf(
-      "{\"particles\": %zu, \"porosity\": %.5f, \"p_pa\": %.2f, \"coordination\": %.4f, \"unbalanced\": %.5f, "
-      "\"converged\": %s, \"timestep_s\": %.4e, \"critical_timestep_s\": %.4e, \"steps\": %lld, \"wall_s\": %.3f%s%s}\n",
-      spec.sample.particles, r.porosity, r.p_pa, r.coordination, r.unbalanced, r.converged ? "true" : "false", r.timestep_s,
-      r.critical_timestep_s,
-      static_cast<long long>(r.steps), r.wall_s, wet_fields(r.wet).c_str(), vtk_fields(vtk.get()).c_str());
-  return r.converged ? 0 : 1;
+  return run_and_print(spec, vf, false, "", save);
 }
 
 int run_triaxial_cmd(const Common& o, const std::string& confining, double max_strain, double inertial,
@@ -279,33 +294,7 @@ int run_triaxial_cmd(const Common& o, const std::string& confining, double max_s
   spec.inertial_number = inertial;
   spec.threads = o.threads;
   check_or_exit2(spec, "--confining");
-  if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
-  StderrProgress progress;
-  const auto vtk = vtk_recorder(vf, true, progress);
-  ex::Observer& obs = vtk ? static_cast<ex::Observer&>(*vtk) : progress;
-  const ex::TriaxialResult r = ex::run_triaxial(spec, obs);
-  std::string csv;
-  if (!out_dir.empty()) {
-    csv = (std::filesystem::path(out_dir) / "triaxial.csv").string();
-    ex::write_triaxial_csv(csv, r.records);
-  }
-  const auto& s = r.summary;
-  std::printf(
-      "{\"particles\": %zu, \"porosity_initial\": %.5f, \"peak_q_pa\": %.2f, \"peak_p_pa\": %.2f, "
-      "\"phi_peak_deg\": %.3f, \"strain_at_peak\": %.4f, \"residual_q_pa\": %.2f, \"residual_p_pa\": %.2f, "
-      "\"phi_residual_deg\": %.3f, \"max_lateral_error\": %.5f, \"axial_strain_rate_per_s\": %.4g, "
-      "\"inertial_number\": %.3g, \"timestep_s\": %.4e, \"critical_timestep_s\": %.4e, \"preparation_steps\": %lld, \"loading_steps\": %lld, "
-      "\"steps\": %lld, \"wall_s\": %.3f, \"particle_steps_per_s\": %.4g, \"contacts_per_particle\": %.4f, "
-      "\"eta_cont_peak\": %.5f, \"p_cont_at_peak_pa\": %.2f, \"q_cont_at_peak_pa\": %.2f, "
-      "\"preparation_converged\": %s, \"completed\": %s, \"csv\": \"%s\"%s%s}\n",
-      spec.preparation.sample.particles, r.porosity_initial, s.peak_q_pa, s.peak_p_pa, s.phi_peak_deg, s.strain_at_peak, s.residual_q_pa,
-      s.residual_p_pa, s.phi_residual_deg, s.max_lateral_error, r.axial_strain_rate_per_s, r.inertial_number,
-      r.timestep_s, r.preparation.critical_timestep_s, static_cast<long long>(r.preparation.steps + r.stabilisation_steps),
-      static_cast<long long>(r.loading_steps), static_cast<long long>(r.steps), r.wall_s, r.particle_steps_per_s,
-      r.contacts_per_particle, s.eta_cont_peak, s.p_cont_at_peak_pa, s.q_cont_at_peak_pa,
-      r.preparation.converged ? "true" : "false", r.completed ? "true" : "false", csv.c_str(),
-      wet_fields(r.wet_initial).c_str(), vtk_fields(vtk.get()).c_str());
-  return r.completed ? 0 : 1;
+  return run_and_print(spec, vf, true, out_dir);
 }
 
 // "1kPa,2kPa,5kPa" -> Pa, in order; each entry named "--suctions[i]" in errors.
@@ -325,14 +314,6 @@ std::vector<double> parse_suctions(const std::string& list) {
   return out;
 }
 
-// A finite number as printf would print it, or JSON null (never "nan").
-std::string jnum(const char* fmt, double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[64];
-  std::snprintf(b, sizeof b, fmt, v);
-  return b;
-}
-
 int run_swcc_cmd(const Common& o, const std::string& pressure, const std::string& suctions, const std::string& out_dir,
                  bool table, const VtkFlags& vf) {
   ex::SwccSpec spec;
@@ -345,47 +326,7 @@ int run_swcc_cmd(const Common& o, const std::string& pressure, const std::string
   spec.fluid.surface_tension_n_per_m = o.gamma_n_per_m;
   spec.fluid.menisci = meniscus_mode(o.menisci);
   check_or_exit2(spec, "--pressure");
-  if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
-  StderrProgress progress;
-  const auto vtk = vtk_recorder(vf, false, progress);
-  ex::Observer& obs = vtk ? static_cast<ex::Observer&>(*vtk) : progress;
-  const ex::SwccResult r = ex::run_swcc(spec, obs);
-  if (table) {
-    std::printf("%10s %10s %8s %9s %7s %9s %11s %11s %11s %13s %13s %10s %8s %s\n", "u_c[kPa]", "S_r[%]", "menisci",
-                "porosity", "Z[-]", "p[kPa]", "p_cap[kPa]", "q_cap[kPa]", "p_chi[kPa]", "p_gamma[kPa]", "p_capF[kPa]",
-                "overlap[-]", "steps", "converged");
-    for (const auto& x : r.records)
-      std::printf("%10.4g %10.4g %8zu %9.4f %7.3f %9.4f %11.4f %11.4f %11.4f %13.4f %13.4f %10.4f %8lld %s\n",
-                  x.suction_pa / 1e3, 100 * x.saturation, x.menisci, x.porosity, x.coordination, x.p_pa / 1e3,
-                  x.p_cap_pa / 1e3, x.q_cap_pa / 1e3, x.p_chi_pa / 1e3, x.p_gamma_pa / 1e3, x.p_cap_forces_pa / 1e3,
-                  x.overlapping_menisci_fraction, static_cast<long long>(x.steps), x.converged ? "yes" : "no");
-  } else {
-    for (const auto& x : r.records)
-      std::printf(
-          "{\"suction_pa\": %s, \"theta_deg\": %s, \"menisci_mode\": \"%s\", \"saturation\": %s, \"menisci\": %zu, "
-          "\"porosity\": %s, \"coordination\": %s, \"p_pa\": %s, \"q_pa\": %s, \"p_cap_pa\": %s, \"q_cap_pa\": %s, "
-          "\"p_chi_pa\": %s, \"p_gamma_pa\": %s, \"p_cap_forces_pa\": %s, \"overlapping_menisci_fraction\": %s, "
-          "\"unbalanced\": %s, \"steps\": %lld, \"converged\": %s, \"pairs_without_bridge\": %zu}\n",
-          jnum("%.6g", x.suction_pa).c_str(), jnum("%.6g", o.theta_deg).c_str(), o.menisci.c_str(),
-          jnum("%.6g", x.saturation).c_str(), x.menisci, jnum("%.5f", x.porosity).c_str(),
-          jnum("%.4f", x.coordination).c_str(), jnum("%.2f", x.p_pa).c_str(), jnum("%.2f", x.q_pa).c_str(),
-          jnum("%.4f", x.p_cap_pa).c_str(), jnum("%.4f", x.q_cap_pa).c_str(), jnum("%.4f", x.p_chi_pa).c_str(),
-          jnum("%.4f", x.p_gamma_pa).c_str(), jnum("%.4f", x.p_cap_forces_pa).c_str(),
-          jnum("%.5f", x.overlapping_menisci_fraction).c_str(), jnum("%.5f", x.unbalanced).c_str(),
-          static_cast<long long>(x.steps), x.converged ? "true" : "false", x.pairs_without_bridge);
-  }
-  std::fflush(stdout);
-  std::string csv;
-  if (!out_dir.empty()) {
-    csv = (std::filesystem::path(out_dir) / "swcc.csv").string();
-    ex::write_swcc_csv(csv, r.records);
-  }
-  std::fprintf(stderr,
-               "swcc: %zu of %zu suctions, preparation porosity %.4f, %lld steps, %.1f s%s%s%s%s%s\n", r.records.size(),
-               spec.suctions_pa.size(), r.preparation.porosity, static_cast<long long>(r.steps), r.wall_s,
-               r.converged ? "" : ", NOT all converged", csv.empty() ? "" : ", csv ", csv.c_str(),
-               vtk ? ", vtk " : "", vtk ? (vtk->dir() + " (" + std::to_string(vtk->records().size()) + " records)").c_str() : "");
-  return r.converged ? 0 : 1;
+  return run_and_print(spec, vf, false, out_dir, "", table);
 }
 
 int run_bench_cmd(ex::BenchSpec spec, const std::string& law) {
@@ -428,7 +369,7 @@ int main(int argc, char** argv) {
                   "wetted and re-balanced at sigma3) or during_compaction (the sample is compacted wet)")
       ->check(CLI::IsMember({"during_compaction", "before_loading"}))
       ->capture_default_str();
-  tri->add_option("--out", out_dir, "directory for triaxial.csv");
+  tri->add_option("--out", out_dir, "directory for result.json and triaxial.csv (the layout of `pendular results`)");
   VtkFlags tri_vtk;
   add_vtk(tri, tri_vtk, "axial strain between VTK loading records (default 0.01); the prepared sample is recorded too");
 
@@ -464,7 +405,7 @@ int main(int argc, char** argv) {
                    "contacts_only (pseudo-wetting), all_admissible (pseudo-drying) or contacts_then_stretched")
       ->required()
       ->check(CLI::IsMember({"contacts_only", "contacts_then_stretched", "all_admissible"}));
-  swcc->add_option("--out", swcc_out, "directory for swcc.csv");
+  swcc->add_option("--out", swcc_out, "directory for result.json and swcc.csv (the layout of `pendular results`)");
   swcc->add_flag("--table", swcc_table, "print an aligned table with units instead of one JSON object per suction");
   VtkFlags swcc_vtk;
   add_vtk(swcc, swcc_vtk, "steps between VTK records while the servo works (default: the prepared sample and each suction)");
@@ -487,6 +428,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000000))
       ->capture_default_str();
 
+#ifdef PENDULAR_RUN_JOBS
+  JobArgs job_args;
+  CLI::App* job = add_job_command(app, job_args);
+#endif
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -498,6 +444,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+#ifdef PENDULAR_RUN_JOBS
+    if (*job) return run_job_command(job_args);
+#endif
     if (*tri) return run_triaxial_cmd(tri_o, confining, max_strain, inertial, wetting, out_dir, tri_vtk);
     if (*iso) return run_isotropic_cmd(iso_o, pressure, save, iso_vtk);
     if (*swcc) return run_swcc_cmd(swcc_o, swcc_pressure, suctions, swcc_out, swcc_table, swcc_vtk);
