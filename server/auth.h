@@ -37,7 +37,9 @@ struct Caller {
   bool restricted = false;
   Identity who;
   // May this caller see or change a job or campaign owned by `owner`?
-  bool may_access(const std::string& owner) const { return !restricted || who.admin || owner == who.user; }
+  bool may_access(const std::string& owner) const {
+    return !restricted || who.admin || (!who.user.empty() && owner == who.user);
+  }
   // The owner recorded for what this caller submits.
   std::string owner() const { return restricted ? who.user : std::string(); }
 };

@@ -38,3 +38,19 @@ add_test(NAME python_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_package.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:pendulard> $<TARGET_FILE:pendular>)
 set_tests_properties(python_package PROPERTIES TIMEOUT 600)
+
+# The Slurm executor against a real single-node Slurm: the fixture starts it (deploy/slurm-local.sh,
+# idempotent) before and stops it after; the tests share it one at a time (the requeue test
+# restarts slurmd). A cluster that cannot start makes them skip, saying what the script said.
+set(PENDULAR_SLURM_START_LOG ${PROJECT_BINARY_DIR}/slurm-start.log)
+add_test(NAME slurm_cluster_start
+         COMMAND /bin/sh -c "${PROJECT_SOURCE_DIR}/deploy/slurm-local.sh start > ${PENDULAR_SLURM_START_LOG} 2>&1; cat ${PENDULAR_SLURM_START_LOG}; exit 0")
+add_test(NAME slurm_cluster_stop COMMAND ${PROJECT_SOURCE_DIR}/deploy/slurm-local.sh stop)
+set_tests_properties(slurm_cluster_start PROPERTIES FIXTURES_SETUP slurm_cluster TIMEOUT 300)
+set_tests_properties(slurm_cluster_stop PROPERTIES FIXTURES_CLEANUP slurm_cluster TIMEOUT 120)
+add_executable(cluster_tests cluster_test.cpp)
+target_link_libraries(cluster_tests PRIVATE pendular_test_support pendular_proto SQLite::SQLite3
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_options(cluster_tests PRIVATE ${PENDULAR_WARNINGS})
+gtest_discover_tests(cluster_tests PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED slurm_cluster RESOURCE_LOCK slurm_cluster
+                     ENVIRONMENT PENDULAR_SLURM_START_LOG=${PENDULAR_SLURM_START_LOG})

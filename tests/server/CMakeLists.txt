@@ -12,3 +12,8 @@ add_executable(experiment_spec_tests experiment_spec_test.cpp)
 target_link_libraries(experiment_spec_tests PRIVATE pendular_services GTest::gtest_main)
 target_compile_options(experiment_spec_tests PRIVATE ${PENDULAR_WARNINGS})
 gtest_discover_tests(experiment_spec_tests)
+
+add_executable(runner_tests runner_test.cpp)
+target_link_libraries(runner_tests PRIVATE pendular_services pendular_result_layout GTest::gtest_main)
+target_compile_options(runner_tests PRIVATE ${PENDULAR_WARNINGS})
+gtest_discover_tests(runner_tests PROPERTIES TIMEOUT 300)

@@ -21,6 +21,8 @@ namespace pendular::testing {
 
 std::string pendulard_path() { return PENDULARD_PATH; }
 std::string pendular_path() { return PENDULAR_PATH; }
+std::string pendular_run_path() { return PENDULAR_RUN_PATH; }
+std::string source_dir() { return PENDULAR_SOURCE_DIR; }
 
 namespace {
 

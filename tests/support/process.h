@@ -50,5 +50,8 @@ class Daemon {
 // Paths to the built programs, set by CMake.
 std::string pendulard_path();
 std::string pendular_path();
+std::string pendular_run_path();
+// The checkout the tests were built from (for deploy/ scripts).
+std::string source_dir();
 
 }  // namespace pendular::testing
