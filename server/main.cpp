@@ -167,6 +167,15 @@ int main(int argc, char** argv) {
     std::cerr << "pendulard: --listen must be host:port with port in [0, 65535], got '" << listen << "'\n";
     return 2;
   }
+  // Block the stop signals in every thread; one thread waits for them, so the
+  // shutdown runs in ordinary code rather than in a signal handler. Before anything
+  // of gRPC starts (credentials do), so no thread of its own can take them.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
   const bool tls = !tls_cert.empty() || !tls_key.empty();
   if (tls && (tls_cert.empty() || tls_key.empty())) {
     std::cerr << "pendulard: --tls-cert and --tls-key go together\n";
@@ -206,13 +215,6 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  // Block the stop signals in every thread; one thread waits for them, so the
-  // shutdown runs in ordinary code rather than in a signal handler.
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGTERM);
-  sigaddset(&stop_signals, SIGINT);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
   std::error_code ec;
   std::filesystem::create_directories(data_dir, ec);

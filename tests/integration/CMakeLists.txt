@@ -54,3 +54,9 @@ target_link_libraries(cluster_tests PRIVATE pendular_test_support pendular_proto
 target_compile_options(cluster_tests PRIVATE ${PENDULAR_WARNINGS})
 gtest_discover_tests(cluster_tests PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED slurm_cluster RESOURCE_LOCK slurm_cluster
                      ENVIRONMENT PENDULAR_SLURM_START_LOG=${PENDULAR_SLURM_START_LOG})
+
+# TLS and tokens: a throwaway CA and server certificate made with openssl.
+add_executable(tls_tests tls_test.cpp)
+target_link_libraries(tls_tests PRIVATE pendular_test_support GTest::gtest_main)
+target_compile_options(tls_tests PRIVATE ${PENDULAR_WARNINGS})
+gtest_discover_tests(tls_tests PROPERTIES TIMEOUT 120)

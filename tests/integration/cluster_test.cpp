@@ -207,7 +207,7 @@ TEST_F(Cluster, CampaignRunsAsSlurmJobsUnderOurIdsAndLandsExactlyOnce) {
 
 TEST_F(Cluster, WatchFollowsASlurmJobFromItsProgressFile) {
   Daemon d(slurm_args());
-  const std::string id = submit(d, 500, 0.1);  // several seconds of work
+  const std::string id = submit(d, 500, 0.2);  // about ten seconds of work: several progress files
   grpc::ClientContext c;
   c.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(300));
   v1::WatchJobRequest req;
@@ -293,12 +293,15 @@ TEST_F(Cluster, KillNineAndRestartNeitherLosesNorDoublesAJob) {
   std::filesystem::remove_all(dir);
 }
 
-// Kills the job's batch step (slurmstepd and what it runs) and slurmd, then starts slurmd again:
-// Slurm finds the job gone, requeues it (--requeue) and runs it again after cred_expire (30 s here).
+// Kills the job's batch step (slurmstepd and what it runs) and slurmd, as a node failure would, then
+// starts slurmd again: at its registration slurmctld finds the batch job missing and requeues it
+// (--requeue), to run again after cred_expire (30 s here). slurmctld only declares a batch job
+// missing once it has been started for longer than BatchStartTimeout (10 s): slurmd comes back
+// 15 s after the kill.
 void kill_step(const std::string& slurm_id, const std::string& job_id) {
   sh("for p in $(pgrep -f 'slurmstepd: \\[" + slurm_id + "\\.batch\\]'); do kill -9 $p; done; "
      "for p in $(pgrep -f 'job --job-id .?" + job_id + "'); do kill -9 $p; done; "
-     "kill -9 $(cat /tmp/pendular-slurm/slurmd.pid) 2>/dev/null; sleep 1; slurmd");
+     "kill -9 $(cat /tmp/pendular-slurm/slurmd.pid) 2>/dev/null; sleep 15; slurmd");
 }
 
 TEST_F(Cluster, AJobWhoseStepIsKilledIsRequeuedBySlurmAndCompletesOnce) {
