@@ -19,6 +19,11 @@ if [[ "${1:-}" == "--sanitize" ]]; then
 fi
 [[ $# -eq 0 ]] || { echo "usage: deploy/test.sh [--sanitize]" >&2; exit 2; }
 build="${PENDULAR_BUILD_DIR:-$root/build}"
+# The Slurm executor's tests need a real Slurm: its packages too (deploy/slurm-local.sh starts it,
+# as a ctest fixture, and stops it when the tests are done).
+"$root/deploy/install-deps.sh" --slurm
 "$root/deploy/build.sh"
+# The ctest fixture stops the local cluster; this covers a run cut short.
+trap '"$root/deploy/slurm-local.sh" stop >/dev/null 2>&1 || true' EXIT
 cd "$build"
 ctest --output-on-failure -j"$(nproc)" --timeout 900

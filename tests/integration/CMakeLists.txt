@@ -60,3 +60,9 @@ add_executable(tls_tests tls_test.cpp)
 target_link_libraries(tls_tests PRIVATE pendular_test_support GTest::gtest_main)
 target_compile_options(tls_tests PRIVATE ${PENDULAR_WARNINGS})
 gtest_discover_tests(tls_tests PROPERTIES TIMEOUT 120)
+
+# The Python client over TLS with tokens (pendular_secure.py: a helper the Python package can adopt).
+add_test(NAME python_tls_client
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python_tls.py $<TARGET_FILE:pendulard>
+                 $<TARGET_FILE:protobuf::protoc> ${CMAKE_SOURCE_DIR}/proto)
+set_tests_properties(python_tls_client PROPERTIES TIMEOUT 120)
