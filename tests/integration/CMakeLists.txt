@@ -66,3 +66,9 @@ add_test(NAME python_tls_client
          COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python_tls.py $<TARGET_FILE:pendulard>
                  $<TARGET_FILE:protobuf::protoc> ${CMAKE_SOURCE_DIR}/proto)
 set_tests_properties(python_tls_client PROPERTIES TIMEOUT 120)
+
+# One result layout for pendular-run and the daemon.
+add_executable(layout_tests layout_test.cpp)
+target_link_libraries(layout_tests PRIVATE pendular_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_options(layout_tests PRIVATE ${PENDULAR_WARNINGS})
+gtest_discover_tests(layout_tests PROPERTIES TIMEOUT 300)

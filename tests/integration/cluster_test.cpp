@@ -296,12 +296,12 @@ TEST_F(Cluster, KillNineAndRestartNeitherLosesNorDoublesAJob) {
 // Kills the job's batch step (slurmstepd and what it runs) and slurmd, as a node failure would, then
 // starts slurmd again: at its registration slurmctld finds the batch job missing and requeues it
 // (--requeue), to run again after cred_expire (30 s here). slurmctld only declares a batch job
-// missing once it has been started for longer than BatchStartTimeout (10 s): slurmd comes back
-// 15 s after the kill.
+// missing once both its start and its last report from the node are older than BatchStartTimeout
+// plus MessageTimeout (10 + 10 s by default): slurmd comes back 25 s after the kill.
 void kill_step(const std::string& slurm_id, const std::string& job_id) {
   sh("for p in $(pgrep -f 'slurmstepd: \\[" + slurm_id + "\\.batch\\]'); do kill -9 $p; done; "
      "for p in $(pgrep -f 'job --job-id .?" + job_id + "'); do kill -9 $p; done; "
-     "kill -9 $(cat /tmp/pendular-slurm/slurmd.pid) 2>/dev/null; sleep 15; slurmd");
+     "kill -9 $(cat /tmp/pendular-slurm/slurmd.pid) 2>/dev/null; sleep 25; slurmd");
 }
 
 TEST_F(Cluster, AJobWhoseStepIsKilledIsRequeuedBySlurmAndCompletesOnce) {

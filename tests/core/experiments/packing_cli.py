@@ -40,8 +40,8 @@ def main():
             p = pr("triaxial", "--packing", os.path.join(packings, name), "--confining", "20kPa", "--max-strain", "0.002")
             check(p.returncode == 0, f"{name}: exit {p.returncode}: {p.stderr[-300:]}")
             if p.returncode == 0:
-                s = json.loads(p.stdout)
-                check(s["particles"] == n and s["completed"] and s["preparation_converged"], f"{name}: {p.stdout[:300]}")
+                s = json.loads(p.stdout)["summary"]  # the layout of `pendular results -o json`
+                check(s["particles"] == n and s["completed"] and s["converged"], f"{name}: {p.stdout[:300]}")
                 print(f"{name}: {n} particles, porosity at loading {s['porosity_initial']}, peak q {s['peak_q_pa']} Pa")
 
         # A sample saved at 20 kPa, loaded as prepared: no compaction.
@@ -51,7 +51,7 @@ def main():
         p = pr("triaxial", "--packing", saved, "--as-prepared", "--confining", "20kPa", "--max-strain", "0.002")
         check(p.returncode == 0, f"--as-prepared: exit {p.returncode}: {p.stderr[-300:]}")
         if p.returncode == 0:
-            s = json.loads(p.stdout)
+            s = json.loads(p.stdout)["summary"]
             check(s["preparation_steps"] == 1, f"--as-prepared compacted: {s['preparation_steps']} preparation steps")
         # The same sample is not at 40 kPa; a peer packing (made with a softer law) is not at 20 kPa.
         bad(["triaxial", "--packing", saved, "--as-prepared", "--confining", "40kPa"], ["--as-prepared", "40000 Pa"])

@@ -70,7 +70,7 @@ def main():
         # The prepared sample plus loading records at 0, 0.005, 0.01, 0.015, 0.02.
         check(summary["vtk_records"] == 6, f"vtk_records {summary['vtk_records']}")
         rows = list(csv.DictReader(open(os.path.join(out, "triaxial.csv"))))
-        by_strain = {r["axial_strain"]: r for r in rows}
+        strains_csv = [(float(r["axial_strain"]), r) for r in rows]
 
         entries = {k: series(vdir, k) for k in ("particles", "contacts", "menisci", "cell")}
         for k, e in entries.items():
@@ -129,8 +129,9 @@ def main():
             check(all(v > 0 for v in vol) and all(f > 0 for f in force), f"record {i}: volumes/forces not positive")
             check(all(0 < a < 90 for a in d1) and all(0 < a < 90 for a in d2), f"record {i}: filling angles out of (0, 90)")
             check(all((s == 1) == (gp > 0) for s, gp in zip(st, gap)), f"record {i}: stretched flag vs gap")
-            # The run's own record at this strain (csv prints 6 decimals).
-            row = by_strain.get(f"{float(e['strain']):.6f}")
+            # The run's own record at this strain: the csv holds the double (shortest round-trip form),
+            # the .pvd 10 significant digits; records are 0.005 apart.
+            row = next((r for s, r in strains_csv if abs(s - float(e["strain"])) <= 1e-10), None)
             if row is None:
                 check(False, f"record {i}: no csv row at strain {e['strain']}")
                 continue
