@@ -19,6 +19,8 @@ namespace v1 = pendular::v1;
 namespace {
 
 constexpr double kCommandTimeoutS = 30;
+// At start a Slurm that does not answer soon is a set-up fault, said at once.
+constexpr double kPreflightTimeoutS = 10;
 constexpr auto kPersistInterval = std::chrono::seconds(2);
 
 std::string job_name(const std::string& id) { return "pendular-" + id; }
@@ -83,11 +85,12 @@ std::string SlurmExecutor::preflight(const SlurmOptions& o) {
   }
   if (::access(o.runner.c_str(), X_OK) != 0)
     return "--slurm-runner " + o.runner + " is not an executable pendular-run";
-  const CommandResult r = run_command({"squeue", "--json"}, kCommandTimeoutS);
+  const CommandResult r = run_command({"squeue", "--json"}, kPreflightTimeoutS);
   if (r.exit_code != 0)
     return "Slurm does not answer (squeue --json: " +
-           first_line(r.err.empty() ? (r.exit_code == 127 ? "not installed" : r.out) : r.err) +
-           "); start the cluster's controller or use --executor local";
+           (r.timed_out ? "no answer within " + std::to_string(static_cast<int>(kPreflightTimeoutS)) + " s"
+                        : first_line(r.err.empty() ? (r.exit_code == 127 ? "not installed" : r.out) : r.err)) +
+           "); check SLURM_CONF and the controller, or use --executor local";
   return "";
 }
 

@@ -101,9 +101,10 @@ class WatchHub::Watcher final : public grpc::ServerWriteReactor<v1::JobProgress>
       last_look_ = now;
       first_ = false;
       if (!fresh) {
-        // The newest live progress when there is one (the last one, for a job
-        // that just ended); the store's view otherwise.
-        if (!(terminal(j->state) && queue.wait_progress(id_, 0, 0, &p, &v))) {
+        // The newest live progress when there is one (the last one, for a job that just ended,
+        // or one whose updates come seldom, as a Slurm job's progress file): the store's copy
+        // lags it and would run backwards. The store's view otherwise (queued, or before a restart).
+        if (!((terminal(j->state) || j->state == JobState::running) && queue.wait_progress(id_, 0, 0, &p, &v))) {
           p.Clear();
           p.set_id(j->id);
           p.set_fraction(j->progress);
