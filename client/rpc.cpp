@@ -43,7 +43,7 @@ Connection connect(const std::string& server, double timeout_s, const Security& 
     if (!sec.token.empty())
       creds = grpc::CompositeChannelCredentials(creds, grpc::AccessTokenCredentials(sec.token));
   }
-  return Connection{server, timeout_s, grpc::CreateCustomChannel(server, creds, args)};
+  return Connection{server, timeout_s, grpc::CreateCustomChannel(server, creds, args), !sec.tls_ca.empty()};
 }
 
 void check(const grpc::Status& status, const Connection& conn) {
@@ -57,7 +57,8 @@ void check(const grpc::Status& status, const Connection& conn) {
     case grpc::StatusCode::UNAVAILABLE:
       throw CliError(kUnreachable, "no pendulard is reachable at " + conn.server +
                                        "; start one with `pendulard --listen " + conn.server +
-                                       "` (or deploy/demo.sh), or point --server / $PENDULAR_SERVER at it");
+                                       "` (or deploy/demo.sh), or point --server / $PENDULAR_SERVER at it" +
+                                       (conn.tls ? "" : "; if it serves TLS, pass --tls-ca FILE (or $PENDULAR_TLS_CA)"));
     case grpc::StatusCode::DEADLINE_EXCEEDED:
       throw CliError(kFailure, "pendulard at " + conn.server + " did not answer within " +
                                    std::to_string(static_cast<int>(conn.timeout_s)) + " s (raise --timeout)");

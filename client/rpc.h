@@ -34,6 +34,7 @@ struct Connection {
   std::string server;
   double timeout_s = 60;
   std::shared_ptr<grpc::Channel> channel;
+  bool tls = false;
 
   // A context whose deadline is `timeout_s` from now.
   std::unique_ptr<grpc::ClientContext> context() const;

@@ -422,3 +422,83 @@ TEST_F(StoreTest, SalvageReadsTheWalOfAStoreThatWasNeverClosed) {
 }
 
 }  // namespace
+
+namespace {
+
+using pendular::server::JobFilter;
+using pendular::server::JobState;
+
+TEST_F(StoreTest, OwnersAreStoredFilteredAndCheckedLikeTheRestOfTheRow) {
+  {
+    auto s = Store::open(path_);
+    auto a = job_row("a");
+    a.owner = "alice";
+    add(*s, a);
+    auto b = job_row("b");
+    b.owner = "bob";
+    add(*s, b);
+    std::string cid;
+    std::vector<std::string> ids;
+    ASSERT_EQ(s->insert_campaign("c-1", "spec", "", {job_row("c1"), job_row("c2")}, 100, &cid, &ids, nullptr, "alice"),
+              InsertOutcome::inserted);
+    EXPECT_EQ(s->get_job("a")->owner, "alice");
+    EXPECT_EQ(s->get_job("c2")->owner, "alice") << "a campaign's jobs are its owner's";
+    EXPECT_EQ(s->campaign_owner("c-1"), "alice");
+    EXPECT_FALSE(s->campaign_owner("c-none"));
+    JobFilter f;
+    f.owner = "alice";
+    EXPECT_EQ(s->list_jobs(f).size(), 3u);
+    f.owner = "bob";
+    ASSERT_EQ(s->list_jobs(f).size(), 1u);
+    EXPECT_EQ(s->list_jobs(f)[0].id, "b");
+  }
+  // An owner changed behind the store's back is damage, never another user's job.
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE jobs SET owner = 'mallory' WHERE id = 'b'", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  auto s = Store::open(path_);
+  EXPECT_EQ(s->get_job("a")->owner, "alice");
+  try {
+    s->get_job("b");
+    ADD_FAILURE() << "a changed owner was served";
+  } catch (const StoreError& e) {
+    EXPECT_EQ(e.fault(), StoreFault::corrupt);
+    EXPECT_EQ(e.job_id(), "b");
+  }
+}
+
+TEST_F(StoreTest, SlurmJobsKeepTheirIdAndAreNotRequeuedByARestart) {
+  auto s = Store::open(path_);
+  add(*s, job_row("local"));
+  add(*s, job_row("slurm"));
+  auto l = s->claim_next_job();
+  ASSERT_EQ(l->id, "local");
+  EXPECT_EQ(l->executor, "local");
+  auto j = s->claim_next_job("slurm");
+  ASSERT_EQ(j->id, "slurm");
+  EXPECT_EQ(j->executor, "slurm");
+  EXPECT_TRUE(j->slurm_job_id.empty());
+  EXPECT_TRUE(s->set_slurm_job_id("slurm", "4242"));
+  EXPECT_FALSE(s->set_slurm_job_id("nope", "1"));
+  EXPECT_EQ(s->get_job("slurm")->slurm_job_id, "4242");
+  s->set_attempts("slurm", 3);
+  EXPECT_EQ(s->get_job("slurm")->attempts, 3);
+  s->set_attempts("slurm", 2);
+  EXPECT_EQ(s->get_job("slurm")->attempts, 3) << "never lowered";
+  // A Slurm daemon's restart queues again only what its own workers ran.
+  EXPECT_EQ(s->requeue_running_jobs(10, nullptr, "local"), 1);
+  EXPECT_EQ(s->get_job("local")->state, JobState::queued);
+  EXPECT_EQ(s->get_job("slurm")->state, JobState::running);
+  JobFilter f;
+  f.state = JobState::running;
+  f.executor = "slurm";
+  ASSERT_EQ(s->list_jobs(f).size(), 1u);
+  // Its result lands once: a second complete finds it succeeded and writes nothing.
+  EXPECT_TRUE(s->complete_job("slurm", "summary", {"r0", "r1"}));
+  EXPECT_FALSE(s->complete_job("slurm", "other", {"x"}));
+  EXPECT_EQ(s->job_series_count("slurm"), 2);
+  EXPECT_EQ(s->job_results("slurm")->summary, "summary");
+}
+
+}  // namespace
