@@ -88,6 +88,7 @@ start_munge() {
   chown munge:munge /run/munge /var/lib/munge /var/log/munge
   chmod 755 /run/munge
   runuser -u munge -- /usr/sbin/munged
+  touch "$dir/munged.ours"  # stop ends only a munged this script started
   for _ in $(seq 50); do
     munge -n 2>/dev/null | unmunge >/dev/null 2>&1 && return 0
     sleep 0.1
@@ -126,19 +127,24 @@ case "$cmd" in
     ;;
   stop)
     if [[ -f "$conf" ]] && scontrol ping >/dev/null 2>&1; then
-      scancel --full "$(squeue -h -o %i | tr '\n' ' ')" >/dev/null 2>&1 || true
+      # Its jobs first (their steps would outlive slurmd), then the daemons.
+      ids="$(squeue -h -o %i 2>/dev/null | tr '\n' ' ')"
+      if [[ -n "${ids// /}" ]]; then
+        # shellcheck disable=SC2086
+        scancel $ids >/dev/null 2>&1 || true
+        for _ in $(seq 100); do [[ -z "$(squeue -h -t running,completing -o %i 2>/dev/null)" ]] && break; sleep 0.1; done
+      fi
       scontrol shutdown >/dev/null 2>&1 || true
     fi
     for p in "$dir/slurmctld.pid" "$dir/slurmd.pid"; do
       for _ in $(seq 50); do pid_alive "$p" || break; sleep 0.1; done
       pid_alive "$p" && kill "$(cat "$p")" 2>/dev/null || true
     done
-    # Job steps outlive slurmd: end those of our spool only.
-    for p in $(pgrep -x slurmstepd 2>/dev/null || true); do
-      grep -q "$dir" "/proc/$p/cmdline" 2>/dev/null && kill "$p" 2>/dev/null || true
-    done
-    if [[ -f /run/munge/munged.pid ]] && pid_alive /run/munge/munged.pid; then
-      kill "$(cat /run/munge/munged.pid)" 2>/dev/null || true
+    if [[ -f "$dir/munged.ours" ]]; then
+      if [[ -f /run/munge/munged.pid ]] && pid_alive /run/munge/munged.pid; then
+        kill "$(cat /run/munge/munged.pid)" 2>/dev/null || true
+      fi
+      rm -f "$dir/munged.ours"
     fi
     say "stopped"
     ;;
