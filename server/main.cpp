@@ -230,6 +230,16 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // Slurm is checked before the store is touched: a refusal here leaves the data directory as it was.
+  if (executor == "slurm") {
+    if (slurm.work_dir.empty()) slurm.work_dir = data_dir + "/slurm";
+    slurm.work_dir = std::filesystem::absolute(slurm.work_dir).lexically_normal().string();
+    if (const std::string why = pendular::server::SlurmExecutor::preflight(slurm); !why.empty()) {
+      std::cerr << "pendulard: --executor slurm: " << why << "\n";
+      return 2;
+    }
+  }
+
   try {
     pendular::server::DaemonLock lock(data_dir + "/pendulard.lock");
     std::unique_ptr<pendular::server::DataDirStore> opened;
@@ -252,15 +262,7 @@ int main(int argc, char** argv) {
     pendular::server::TableCache table_cache(*store, static_cast<std::size_t>(table_cache_mb) << 20, build_threads);
     pendular::server::TableServiceImpl table_service(table_cache, *store, data_dir);
     pendular::server::JobQueue job_queue(*store, workers, &table_cache, max_attempts, data_dir);
-    if (executor == "slurm") {
-      if (slurm.work_dir.empty()) slurm.work_dir = data_dir + "/slurm";
-      slurm.work_dir = std::filesystem::absolute(slurm.work_dir).lexically_normal().string();
-      if (const std::string why = pendular::server::SlurmExecutor::preflight(slurm); !why.empty()) {
-        spdlog::critical("--executor slurm: {}", why);
-        return 2;
-      }
-      job_queue.use_slurm(slurm);
-    }
+    if (executor == "slurm") job_queue.use_slurm(slurm);
     pendular::server::ExperimentServiceImpl experiment_service(*store, job_queue, limits,
                                                                {data_dir, max_watchers, tokens});
     pendular::server::StoreServiceImpl store_service(*store, data_dir, tokens);

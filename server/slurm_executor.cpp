@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "run_convert.h"
@@ -67,6 +68,28 @@ long long mtime_ns(const std::string& path) {
 
 }  // namespace
 
+bool valid_slurm_time(const std::string& t) {
+  if (t == "UNLIMITED" || t == "INFINITE") return true;
+  // [D-]numbers separated by ':' (at most three), D and each number all digits.
+  std::string rest = t;
+  if (const auto dash = t.find('-'); dash != std::string::npos) {
+    const std::string d = t.substr(0, dash);
+    if (d.empty() || d.find_first_not_of("0123456789") != std::string::npos) return false;
+    rest = t.substr(dash + 1);
+  }
+  int parts = 0;
+  std::size_t start = 0;
+  for (;;) {
+    const auto colon = rest.find(':', start);
+    const std::string part = rest.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
+    if (part.empty() || part.size() > 6 || part.find_first_not_of("0123456789") != std::string::npos) return false;
+    ++parts;
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  return parts <= 3;  // 0 is sbatch's "no limit"
+}
+
 SlurmExecutor::SlurmExecutor(Store& store, SlurmOptions options, ExecutorHooks hooks)
     : store_(store), opt_(std::move(options)), hooks_(std::move(hooks)) {}
 
@@ -85,12 +108,27 @@ std::string SlurmExecutor::preflight(const SlurmOptions& o) {
   }
   if (::access(o.runner.c_str(), X_OK) != 0)
     return "--slurm-runner " + o.runner + " is not an executable pendular-run";
+  if (!valid_slurm_time(o.time_limit))
+    return "--slurm-time must be an sbatch time limit (minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS or "
+           "UNLIMITED), got '" + o.time_limit + "'";
   const CommandResult r = run_command({"squeue", "--json"}, kPreflightTimeoutS);
   if (r.exit_code != 0)
     return "Slurm does not answer (squeue --json: " +
            (r.timed_out ? "no answer within " + std::to_string(static_cast<int>(kPreflightTimeoutS)) + " s"
                         : first_line(r.err.empty() ? (r.exit_code == 127 ? "not installed" : r.out) : r.err)) +
            "); check SLURM_CONF and the controller, or use --executor local";
+  if (!o.partition.empty()) {
+    const CommandResult p = run_command({"sinfo", "-h", "-o", "%R"}, kPreflightTimeoutS);
+    std::string names, line;
+    std::istringstream lines(p.out);
+    bool found = false;
+    while (std::getline(lines, line)) {
+      if (line == o.partition) found = true;
+      names += (names.empty() ? "" : ", ") + line;
+    }
+    if (p.exit_code == 0 && !found)
+      return "--slurm-partition " + o.partition + " is not a partition of this cluster (sinfo lists: " + names + ")";
+  }
   return "";
 }
 

@@ -25,6 +25,9 @@
 
 namespace pendular::server {
 
+// An sbatch --time value: minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS, or UNLIMITED.
+bool valid_slurm_time(const std::string& t);
+
 struct SlurmOptions {
   std::string partition;          // empty: the cluster's default partition
   int cpus_per_job = 1;
@@ -57,8 +60,9 @@ class SlurmExecutor {
   // scancel of a job this executor follows; false when it follows no such job.
   bool cancel(const std::string& id);
 
-  // Checks that Slurm answers (squeue) and the work directory is writable: empty when fine, else
-  // one line saying what is wrong.
+  // Checks the time limit's form, that the work directory is writable and the runner executable,
+  // that Slurm answers (squeue) and has the partition asked for: empty when fine, else one line
+  // saying what is wrong.
   static std::string preflight(const SlurmOptions& options);
 
  private:

@@ -8,6 +8,7 @@
 #include <signal.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -325,13 +326,33 @@ TEST_F(Cluster, AJobWhoseStepIsKilledIsRequeuedBySlurmAndCompletesOnce) {
   EXPECT_NE(d.stderr_text().find("Slurm requeued job " + sid), std::string::npos);
 }
 
-TEST_F(Cluster, ABadPartitionFailsTheJobWithSlurmsWords) {
+TEST_F(Cluster, AJobSbatchRefusesFailsWithSlurmsWords) {
+  // A partition that exists at start and is gone when the job is submitted.
+  sh("scontrol delete PartitionName=pendular_gone 2>/dev/null; scontrol create PartitionName=pendular_gone Nodes=ALL");
   auto args = slurm_args();
-  args.insert(args.end(), {"--slurm-partition", "nosuchpartition"});
+  args.insert(args.end(), {"--slurm-partition", "pendular_gone"});
   Daemon d(args);
+  sh("scontrol delete PartitionName=pendular_gone");
   const std::string id = submit(d, 200, 0.02);
   ASSERT_TRUE(wait_for([&] { return job(d, id).state() == "failed"; }, 60));
   EXPECT_NE(job(d, id).error().find("sbatch refused the job"), std::string::npos) << job(d, id).error();
+  EXPECT_NE(job(d, id).error().find("artition"), std::string::npos) << "sbatch's own words: " << job(d, id).error();
+}
+
+TEST_F(Cluster, ABadPartitionOrTimeLimitIsRefusedAtStart) {
+  const std::string dir = "/tmp/pendular-preflight-p" + std::to_string(::getpid());
+  auto p = run({pendular::testing::pendulard_path(), "--listen", "127.0.0.1:0", "--data-dir", dir, "--executor",
+                "slurm", "--slurm-partition", "nosuchpartition"});
+  EXPECT_EQ(p.exit_code, 2) << p.err;
+  EXPECT_EQ(std::count(p.err.begin(), p.err.end(), '\n'), 1) << p.err;
+  EXPECT_NE(p.err.find("--slurm-partition nosuchpartition is not a partition of this cluster (sinfo lists: debug"),
+            std::string::npos)
+      << p.err;
+  auto t = run({pendular::testing::pendulard_path(), "--listen", "127.0.0.1:0", "--data-dir", dir, "--executor",
+                "slurm", "--slurm-time", "ten minutes"});
+  EXPECT_EQ(t.exit_code, 2) << t.err;
+  EXPECT_NE(t.err.find("--slurm-time must be an sbatch time limit"), std::string::npos) << t.err;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(ClusterPreflight, NoSlurmIsRefusedAtStartWithOneLine) {

@@ -16,6 +16,7 @@
 #include "experiments/runner.h"
 #include "result_layout.h"
 #include "run_convert.h"
+#include "slurm_executor.h"
 
 namespace {
 
@@ -223,4 +224,13 @@ TEST(Caller, OwnersAndAdmins) {
   EXPECT_FALSE(nobody.may_access("")) << "an unknown caller sees nothing";
 }
 
+}  // namespace
+
+namespace {
+TEST(SlurmTime, SbatchForms) {
+  for (const char* t : {"60", "5:00", "1:00:00", "1-0", "2-12:30", "1-00:00:00", "UNLIMITED", "INFINITE"})
+    EXPECT_TRUE(pendular::server::valid_slurm_time(t)) << t;
+  for (const char* t : {"", "abc", "1h", "1:2:3:4", "-5", "1-", "1--2", "1:", ":5", "10 minutes", "1-2-3"})
+    EXPECT_FALSE(pendular::server::valid_slurm_time(t)) << t;
+}
 }  // namespace
