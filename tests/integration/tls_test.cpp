@@ -33,6 +33,10 @@ class Pki {
   }
   ~Pki() { std::filesystem::remove_all(dir); }
   std::string dir, ca, cert, key, tokens, other_ca;
+  std::string client_cert() const { return dir + "/client.pem"; }
+  std::string client_key() const { return dir + "/client.key"; }
+  std::string rogue_cert() const { return dir + "/rogue.pem"; }
+  std::string rogue_key() const { return dir + "/rogue.key"; }
 
  private:
   Pki() {
@@ -53,7 +57,13 @@ class Pki {
         "openssl req -newkey rsa:2048 -nodes -subj /CN=localhost -keyout server.key -out server.csr 2>/dev/null; "
         "printf 'subjectAltName=IP:127.0.0.1,DNS:localhost\\n' > san.ext; "
         "openssl x509 -req -in server.csr -CA ca.pem -CAkey ca.key -CAcreateserial -days 2 -extfile san.ext "
-        "-out server.pem 2>/dev/null";
+        "-out server.pem 2>/dev/null; "
+        // A client certificate from the same CA, and one from another, for --tls-client-ca.
+        "openssl req -newkey rsa:2048 -nodes -subj /CN=alice -keyout client.key -out client.csr 2>/dev/null; "
+        "openssl x509 -req -in client.csr -CA ca.pem -CAkey ca.key -CAcreateserial -days 2 -out client.pem 2>/dev/null; "
+        "openssl req -newkey rsa:2048 -nodes -subj /CN=mallory -keyout rogue.key -out rogue.csr 2>/dev/null; "
+        "openssl x509 -req -in rogue.csr -CA other-ca.pem -CAkey other.key -CAcreateserial -days 2 -out rogue.pem "
+        "2>/dev/null";
     auto r = run({"/bin/sh", "-c", script});
     if (r.exit_code != 0) throw std::runtime_error("openssl failed: " + r.err);
     std::ofstream(tokens) << "# test tokens\n"
@@ -166,6 +176,21 @@ TEST(Tls, ATokenIsNeverSentInPlaintext) {
   auto r = run({pendular_path(), "--server", d.address(), "--token", kAlice, "info"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("--token needs --tls-ca"), std::string::npos) << r.err;
+}
+
+TEST(Tls, ClientCertificatesWhenTheDaemonAsksForThem) {
+  const Pki& p = Pki::get();
+  auto args = secure_args();
+  args.insert(args.end(), {"--tls-client-ca", p.ca});
+  Daemon d(args);
+  auto none = cli(d, kAlice, {"--timeout", "5", "info"});
+  EXPECT_NE(none.exit_code, 0) << "no client certificate: " << none.out;
+  auto rogue = cli(d, kAlice, {"--timeout", "5", "--tls-cert", p.rogue_cert(), "--tls-key", p.rogue_key(), "info"});
+  EXPECT_NE(rogue.exit_code, 0) << "a certificate from another CA: " << rogue.out;
+  auto ok = cli(d, kAlice, {"--tls-cert", p.client_cert(), "--tls-key", p.client_key(), "info"});
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  auto no_token = cli(d, "", {"--tls-cert", p.client_cert(), "--tls-key", p.client_key(), "info"});
+  EXPECT_EQ(no_token.exit_code, 4) << "a certificate does not replace the token: " << no_token.err;
 }
 
 RunResult start(std::vector<std::string> args) {
