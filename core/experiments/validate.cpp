@@ -249,9 +249,11 @@ FieldError renamed(FieldError e, std::string field) {
 void throw_field_error(const FieldError& e) { throw std::invalid_argument(e.message); }
 
 std::optional<FieldError> check(const SampleSpec& s) {
-  if (auto e = in_int("sample.particles", static_cast<long long>(std::min<std::size_t>(s.particles, 1ULL << 62)), 50,
-                      2000000))
-    return e;
+  // With a packing its own count is checked (below), and named as the packing's.
+  if (!s.packing)
+    if (auto e = in_int("sample.particles", static_cast<long long>(std::min<std::size_t>(s.particles, 1ULL << 62)), 50,
+                        2000000))
+      return e;
   if (auto e = in("sample.cloud_solid_fraction", s.cloud_solid_fraction, 0.01, 0.4, "", true, true)) return e;
   if (auto e = in_int("sample.particles_per_chunk",
                       static_cast<long long>(std::min<std::size_t>(s.particles_per_chunk, 1ULL << 62)), 1, 100000000))

@@ -1,5 +1,7 @@
 #include "experiments/vtk_recorder.h"
 
+#include <string>
+
 #include "dem/scene.h"
 #include "experiments/validate.h"
 
@@ -22,6 +24,14 @@ void VtkRecorder::on_record(const dem::Scene& scene, const RecordPoint& r) {
     if (write) next_step_ = scene.steps_done() + settings_.every_steps;
   }
   if (!write) return;
+  if (settings_.max_records > 0 && written_.size() >= settings_.max_records)
+    throw VtkLimitReached("VTK output reached its limit of " + std::to_string(settings_.max_records) +
+                          " records (record " + std::to_string(written_.size() + 1) + " at step " +
+                          std::to_string(scene.steps_done()) + ")");
+  if (settings_.max_bytes > 0 && series_.bytes() + series_.last_record_bytes() > settings_.max_bytes)
+    throw VtkLimitReached("VTK output reached its limit of " + std::to_string(settings_.max_bytes) + " bytes (" +
+                          std::to_string(series_.bytes()) + " bytes in " + std::to_string(written_.size()) +
+                          " records, the next about " + std::to_string(series_.last_record_bytes()) + " more)");
   io::FrameInfo info;
   info.step = scene.steps_done();
   info.time_s = scene.time_s();
@@ -29,6 +39,10 @@ void VtkRecorder::on_record(const dem::Scene& scene, const RecordPoint& r) {
   info.phase = std::string(r.phase);
   info.suction_pa = scene.capillary() ? scene.capillary()->suction_pa : 0.0;
   written_.push_back(series_.write(scene, info));
+  if (settings_.max_bytes > 0 && series_.bytes() > settings_.max_bytes)
+    throw VtkLimitReached("VTK output reached its limit of " + std::to_string(settings_.max_bytes) + " bytes (" +
+                          std::to_string(series_.bytes()) + " bytes after record " + std::to_string(written_.size()) +
+                          ")");
 }
 
 }  // namespace pendular::experiments

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -23,9 +24,20 @@ struct VtkOutput {
   std::string dir;               // where the series go (created); empty: no VTK output
   double every_strain = 0.01;    // triaxial loading, axial strain between records; in (0, 0.5]
   std::int64_t every_steps = 0;  // the servo phases, steps between records; 0: only the states at rest
+  // Bounds on what one run may write (a daemon's per-job limits); 0: none. The recorder stops the
+  // run (VtkLimitReached) rather than write record max_records + 1, or a record that would take
+  // the series past max_bytes by the size of the previous record (or that did take it past).
+  std::size_t max_records = 0;
+  std::uint64_t max_bytes = 0;
 };
 
 // Checked by experiments/validate.h's check(const VtkOutput&).
+
+// Thrown from on_record when a bound of VtkOutput is reached; the message says which.
+class VtkLimitReached : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 class VtkRecorder final : public Observer {
  public:
@@ -38,6 +50,9 @@ class VtkRecorder final : public Observer {
 
   const std::vector<io::RecordSummary>& records() const { return written_; }
   const std::string& dir() const { return settings_.dir; }
+  // The files written (relative to dir()) and their size: io::VtkSeries::files() and bytes().
+  std::vector<std::string> files() const { return series_.files(); }
+  std::uint64_t bytes() const { return series_.bytes(); }
 
  private:
   Observer& inner_;

@@ -1,5 +1,6 @@
 #include "io/vtk_series.h"
 
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -25,11 +26,12 @@ std::string record_file_name(const std::string& kind, std::size_t index) {
 }
 
 VtkSeries::VtkSeries(std::string dir) : dir_(std::move(dir)) {
-  if (dir_.empty()) throw std::runtime_error("vtk: empty output directory");
+  if (dir_.empty()) throw WriteError("vtk: empty output directory", EINVAL);
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec || !std::filesystem::is_directory(dir_))
-    throw std::runtime_error("vtk: cannot create directory " + dir_ + (ec ? ": " + ec.message() : ""));
+    throw WriteError("vtk: cannot create directory " + dir_ + (ec ? ": " + ec.message() : ""),
+                     ec ? ec.value() : ENOTDIR);
 }
 
 RecordSummary VtkSeries::write(const dem::Scene& scene, const FrameInfo& info) {
@@ -37,9 +39,16 @@ RecordSummary VtkSeries::write(const dem::Scene& scene, const FrameInfo& info) {
   const std::size_t index = entries_.size();
   const std::filesystem::path d(dir_);
   const UnstructuredPiece* pieces[] = {&f.particles, &f.contacts, &f.menisci, &f.cell};
-  for (int k = 0; k < 4; ++k)
-    write_file_atomically((d / record_file_name(kKinds[k], index)).string(), unstructured_grid_xml(*pieces[k]));
+  std::uint64_t bytes = 0;
+  for (int k = 0; k < 4; ++k) {
+    const std::string text = unstructured_grid_xml(*pieces[k]);
+    write_file_atomically((d / record_file_name(kKinds[k], index)).string(), text);
+    bytes += text.size();
+  }
   entries_.push_back(info);
+  record_bytes_ += bytes;
+  last_record_bytes_ = bytes;
+  pvd_bytes_ = 0;
   for (const char* kind : kKinds) {
     std::vector<PvdEntry> list;
     for (std::size_t i = 0; i < entries_.size(); ++i) {
@@ -51,7 +60,9 @@ RecordSummary VtkSeries::write(const dem::Scene& scene, const FrameInfo& info) {
                        {"suction_pa", fmt("%.10g", e.suction_pa)},
                        {"phase", e.phase}}});
     }
-    write_file_atomically((d / (std::string(kind) + ".pvd")).string(), pvd_xml(list));
+    const std::string text = pvd_xml(list);
+    write_file_atomically((d / (std::string(kind) + ".pvd")).string(), text);
+    pvd_bytes_ += text.size();
   }
   RecordSummary s;
   s.index = index;
@@ -59,7 +70,18 @@ RecordSummary VtkSeries::write(const dem::Scene& scene, const FrameInfo& info) {
   s.contacts = f.contacts_count;
   s.menisci = f.menisci_count;
   s.liquid_volume_m3 = f.liquid_volume_m3;
+  s.bytes = bytes;
   return s;
+}
+
+std::vector<std::string> VtkSeries::files() const {
+  std::vector<std::string> out;
+  out.reserve(4 * entries_.size() + 4);
+  for (std::size_t i = 0; i < entries_.size(); ++i)
+    for (const char* kind : kKinds) out.push_back(record_file_name(kind, i));
+  if (!entries_.empty())
+    for (const char* kind : kKinds) out.push_back(std::string(kind) + ".pvd");
+  return out;
 }
 
 }  // namespace pendular::io

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -21,24 +22,33 @@ struct RecordSummary {
   std::size_t index = 0;  // NNNN
   std::size_t particles = 0, contacts = 0, menisci = 0;
   double liquid_volume_m3 = 0;
+  std::uint64_t bytes = 0;  // of the record's four .vtu files
 };
 
 class VtkSeries {
  public:
-  // Creates `dir` (and its parents) if needed. Throws std::runtime_error naming the directory if it
-  // cannot be created or is not a directory.
+  // Creates `dir` (and its parents) if needed. Throws WriteError (io/vtk_xml.h) naming the
+  // directory if it cannot be created or is not a directory.
   explicit VtkSeries(std::string dir);
 
-  // Writes record records() of `scene`. Throws std::runtime_error naming the file on a write
-  // error (disk full, ...); the records written before stay listed.
+  // Writes record records() of `scene`. Throws WriteError naming the file on a write error (disk
+  // full, ...); the records written before stay listed.
   RecordSummary write(const dem::Scene& scene, const FrameInfo& info);
 
   std::size_t records() const { return entries_.size(); }
   const std::string& dir() const { return dir_; }
+  // The files this series wrote, relative to dir(): each record's four .vtu files in record order,
+  // then the four .pvd files. Files of another run in the same directory are not listed.
+  std::vector<std::string> files() const;
+  // Their total size now, bytes (the .pvd files as last rewritten).
+  std::uint64_t bytes() const { return record_bytes_ + pvd_bytes_; }
+  // Size of the last record's .vtu files (0 before the first): the estimate of the next one.
+  std::uint64_t last_record_bytes() const { return last_record_bytes_; }
 
  private:
   std::string dir_;
   std::vector<FrameInfo> entries_;
+  std::uint64_t record_bytes_ = 0, pvd_bytes_ = 0, last_record_bytes_ = 0;
 };
 
 // The file name of record `index` of series `kind` ("particles", "contacts", "menisci", "cell").

@@ -178,7 +178,10 @@ std::string pvd_xml(const std::vector<PvdEntry>& entries) {
 void write_file_atomically(const std::string& path, std::string_view text) {
   const std::string tmp = path + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error("vtk: cannot write " + tmp + ": " + std::strerror(errno));
+  if (!f) {
+    const int e = errno;
+    throw WriteError("vtk: cannot write " + tmp + ": " + std::strerror(e), e);
+  }
   const std::size_t n = std::fwrite(text.data(), 1, text.size(), f);
   const int werr = n == text.size() ? 0 : errno;
   const bool flushed = std::fflush(f) == 0;
@@ -187,12 +190,12 @@ void write_file_atomically(const std::string& path, std::string_view text) {
   if (n != text.size() || !flushed || !closed) {
     std::remove(tmp.c_str());
     const int e = werr ? werr : (ferr ? ferr : errno);
-    throw std::runtime_error("vtk: error writing " + path + ": " + std::strerror(e ? e : EIO));
+    throw WriteError("vtk: error writing " + path + ": " + std::strerror(e ? e : EIO), e ? e : EIO);
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int e = errno;
     std::remove(tmp.c_str());
-    throw std::runtime_error("vtk: cannot rename " + tmp + " to " + path + ": " + std::strerror(e));
+    throw WriteError("vtk: cannot rename " + tmp + " to " + path + ": " + std::strerror(e), e);
   }
 }
 

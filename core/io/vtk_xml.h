@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -54,9 +55,20 @@ struct PvdEntry {
 };
 std::string pvd_xml(const std::vector<PvdEntry>& entries);
 
+// A file or directory that could not be written, with the system's errno (ENOSPC: the disk is
+// full), so that a caller can tell a full disk from another fault without reading the message.
+class WriteError : public std::runtime_error {
+ public:
+  WriteError(const std::string& what, int error_number) : std::runtime_error(what), error_number_(error_number) {}
+  int error_number() const { return error_number_; }
+
+ private:
+  int error_number_;
+};
+
 // Writes `text` to `path` through `path.tmp` and a rename, so that a reader never sees half a
-// file. Throws std::runtime_error naming the file and the system's reason (disk full, no such
-// directory, ...).
+// file. Throws WriteError naming the file and the system's reason (disk full, no such directory,
+// ...).
 void write_file_atomically(const std::string& path, std::string_view text);
 
 }  // namespace pendular::io

@@ -4,6 +4,7 @@ add_executable(experiments_tests
   triaxial_test.cpp
   packing_test.cpp
   units_test.cpp
+  vtk_recorder_test.cpp
 )
 target_link_libraries(experiments_tests PRIVATE pendular_experiments GTest::gtest_main)
 target_compile_options(experiments_tests PRIVATE ${PENDULAR_WARNINGS})

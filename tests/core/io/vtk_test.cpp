@@ -1,5 +1,6 @@
 // core/io: the VTK XML pieces (base64 bodies, array checks, atomic writes) and the scene frame:
 // wrapped centres, pairs across the periodic boundary drawn to the nearest image, contact forces.
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -49,8 +50,9 @@ TEST(VtkXml, WriteErrorNamesTheFile) {
   try {
     write_file_atomically(path, "x");
     FAIL() << "no error";
-  } catch (const std::runtime_error& e) {
+  } catch (const WriteError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent-dir-for-vtk-test/"), std::string::npos) << e.what();
+    EXPECT_EQ(e.error_number(), ENOENT);  // the system's reason, for a caller to tell a full disk apart
   }
 }
 
