@@ -11,7 +11,7 @@ target_link_libraries(pendular_store PRIVATE SQLite::SQLite3 ZLIB::ZLIB)
 target_compile_options(pendular_store PRIVATE ${PENDULAR_WARNINGS})
 
 # The spec and result conversions and core's one runner: pendulard and pendular-run link it.
-add_library(pendular_runner STATIC experiment_spec.cpp run_convert.cpp)
+add_library(pendular_runner STATIC experiment_spec.cpp run_convert.cpp spec_packing.cpp vtk_output.cpp)
 target_include_directories(pendular_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pendular_runner PUBLIC pendular_proto pendular_experiments PRIVATE ZLIB::ZLIB)
 target_compile_options(pendular_runner PRIVATE ${PENDULAR_WARNINGS})

@@ -2,6 +2,8 @@
 
 #include "experiments/validate.h"
 #include "format.h"
+#include "spec_packing.h"
+#include "vtk_output.h"
 #include "capillary/meniscus_mode.h"
 
 #include <algorithm>
@@ -21,6 +23,7 @@ constexpr double kDefaultRecordStrainInterval = 0.001;
 // prefix first. "preparation.pressure_pa" is the protocol's own pressure (handled below).
 constexpr std::pair<const char*, const char*> kFieldNames[] = {
     {"sample.psd_curve", "scene.psd.curve"},
+    {"sample.as_prepared", "scene.packing.as_prepared"},
     {"sample.", "scene."},
     {"material.", "scene.material."},
     {"fluid.contact_angle_deg", "fluid.theta_deg"},
@@ -104,7 +107,7 @@ std::optional<SpecError> check_row_limits(const v1::ExperimentSpec& s, const Exp
 
 v1::ExperimentSpec with_defaults(v1::ExperimentSpec s) {
   auto* sc = s.mutable_scene();
-  if (sc->particles() == 0) sc->set_particles(2000);
+  if (sc->particles() == 0 && !sc->has_packing()) sc->set_particles(2000);  // a packing: its own count
   if (sc->seed() == 0) sc->set_seed(1);
   auto* m = sc->mutable_material();
   if (m->young_pa() == 0) m->set_young_pa(50e6);
@@ -179,6 +182,7 @@ std::optional<SpecError> validate(const v1::ExperimentSpec& s, const ExperimentL
   if (!s.has_triaxial() && s.outputs().record_strain_interval() != kDefaultRecordStrainInterval)
     return invalid("outputs.record_strain_interval", "unset (" + kind_of(s) + " records no strain series)",
                    format_number(s.outputs().record_strain_interval()), "");
+  if (auto e = check_scene_packing(s, limits)) return e;
   std::optional<experiments::FieldError> e;
   switch (s.protocol_case()) {
     case v1::ExperimentSpec::kIsotropic: e = experiments::check(to_isotropic(s)); break;
@@ -187,6 +191,7 @@ std::optional<SpecError> validate(const v1::ExperimentSpec& s, const ExperimentL
     case v1::ExperimentSpec::PROTOCOL_NOT_SET: break;
   }
   if (e) return from_core(*e, s);
+  if (auto v = check_vtk_output(s, limits)) return v;
   return check_row_limits(s, limits);
 }
 
@@ -197,6 +202,11 @@ experiments::IsotropicSpec to_isotropic(const v1::ExperimentSpec& s) {
   out.sample.seed = s.scene().seed();
   if (s.scene().particles_per_chunk() > 0) out.sample.particles_per_chunk = s.scene().particles_per_chunk();
   for (const auto& pt : s.scene().psd().curve()) out.sample.psd_curve.push_back({pt.diameter_m(), pt.passing_fraction()});
+  if (s.scene().has_packing()) {  // parsed by check_scene_packing's rules (validate() runs it first)
+    out.sample.packing = scene_packing(s);
+    if (s.scene().particles() == 0) out.sample.particles = out.sample.packing->particles.size();
+    out.sample.as_prepared = s.scene().packing().as_prepared();
+  }
   const auto& m = s.scene().material();
   out.material.young_pa = m.young_pa();
   out.material.stiffness_ratio = m.stiffness_ratio();

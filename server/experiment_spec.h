@@ -6,6 +6,7 @@
 // them.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -22,6 +23,9 @@ struct ExperimentLimits {
   int max_queued_jobs = 1000;
   int max_series_rows = 100000;  // rows a job may record
   int max_threads = 64;          // OpenMP threads one job may take
+  std::int64_t max_packing_bytes = std::int64_t{8} << 20;  // scene.packing.content (--max-packing-mb)
+  int max_vtk_records = 1000;                              // VTK records per job (--max-vtk-records)
+  std::int64_t max_vtk_bytes = std::int64_t{2048} << 20;   // VTK bytes per job (--max-vtk-mb)
 };
 
 struct SpecError {
