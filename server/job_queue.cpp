@@ -7,7 +7,10 @@
 #include <functional>
 
 #include "experiments/observer.h"
+#include "experiments/vtk_recorder.h"
+#include "job_vtk_files.h"
 #include "run_convert.h"
+#include "vtk_output.h"
 
 namespace pendular::server {
 
@@ -267,16 +270,28 @@ void JobQueue::run_job(const JobRow& job) {
       spdlog::info("job {}: bridge table {} ({})", id, c.id, to_string(c.source));
       return c.table;
     };
+  // VTK records (outputs.vtk_interval): written into DATA_DIR/vtk/JOB (a previous attempt's
+  // files go first), kept with their manifest only when the job succeeds.
+  const std::string vtk_dir = wants_vtk(spec) ? job_vtk_dir(data_dir_, job.id) : std::string();
+  std::unique_ptr<ex::VtkRecorder> vtk;
   v1::RunOutput out;
   try {
-    out = run_spec(spec, obs, provider);
+    if (!vtk_dir.empty()) {
+      remove_vtk_files(vtk_dir);
+      vtk = std::make_unique<ex::VtkRecorder>(obs, vtk_output_of(spec, vtk_dir, max_vtk_records_, max_vtk_bytes_));
+    }
+    out = run_spec(spec, vtk ? static_cast<ex::Observer&>(*vtk) : obs, provider);
     if (!out.cancelled() && !out.failure().empty()) throw std::runtime_error(out.failure());
+    if (vtk && !out.cancelled()) keep_vtk_files(vtk_dir, job.id, vtk->files());
   } catch (const std::exception& e) {
-    spdlog::warn("job {} failed: {}", job.id, e.what());
-    settle(job.id, JobState::failed, e.what());
+    const std::string why = vtk_write_failure(e, data_dir_);
+    spdlog::warn("job {} failed: {}", job.id, why);
+    if (!vtk_dir.empty()) remove_vtk_files(vtk_dir);
+    settle(job.id, JobState::failed, why);
     publish_end(job.id, "failed");
     return;
   }
+  if (!vtk_dir.empty() && out.cancelled()) remove_vtk_files(vtk_dir);
   const bool cancelled = out.cancelled();
   if (cancelled) {
     if (shutdown_hit) {
@@ -304,12 +319,15 @@ void JobQueue::run_job(const JobRow& job) {
                                       " rows) could not be stored; submit it again when there is room"
                                 : std::string("its results could not be stored: ") + e.what();
     spdlog::error("job {}: {}", job.id, why);
+    if (!vtk_dir.empty()) remove_vtk_files(vtk_dir);
     settle(job.id, JobState::failed, why);
     publish_end(job.id, "failed");
     return;
   }
+  if (!stored && !vtk_dir.empty()) remove_vtk_files(vtk_dir);
   if (stored) {
-    spdlog::info("job {} succeeded: {} rows, {:.1f} s", job.id, series.size(), out.summary().wall_s());
+    spdlog::info("job {} succeeded: {} rows, {:.1f} s{}", job.id, series.size(), out.summary().wall_s(),
+                 vtk ? ", " + std::to_string(vtk->records().size()) + " VTK records" : std::string());
     publish_end(job.id, "succeeded");
   }
 }

@@ -36,6 +36,12 @@ class JobQueue {
   JobQueue(const JobQueue&) = delete;
   JobQueue& operator=(const JobQueue&) = delete;
 
+  // Per-job bounds on VTK records (pendulard --max-vtk-records, --max-vtk-mb). Before start().
+  void set_vtk_limits(std::size_t max_records, std::uint64_t max_bytes) {
+    max_vtk_records_ = max_records;
+    max_vtk_bytes_ = max_bytes;
+  }
+
   // Runs jobs on Slurm instead of local worker threads (pendulard --executor slurm). Before start().
   void use_slurm(SlurmOptions options);
   bool uses_slurm() const { return slurm_ != nullptr; }
@@ -82,6 +88,8 @@ class JobQueue {
   TableCache* tables_;
   const int max_attempts_;
   const std::string data_dir_;
+  std::size_t max_vtk_records_ = 1000;
+  std::uint64_t max_vtk_bytes_ = std::uint64_t{2048} << 20;
   std::function<void()> listener_;
   std::vector<std::thread> threads_;
   std::mutex mu_;

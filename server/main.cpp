@@ -22,6 +22,7 @@
 #include "experiment_service.h"
 #include "job_queue.h"
 #include "logging.h"
+#include "result_files_service.h"
 #include "server_service.h"
 #include "store.h"
 #include "store_service.h"
@@ -106,6 +107,18 @@ int main(int argc, char** argv) {
   app.add_option("--max-series-rows", limits.max_series_rows, "Most time-series rows a job may record")
       ->check(CLI::Range(10, 100000000))
       ->capture_default_str();
+  double max_packing_mb = static_cast<double>(limits.max_packing_bytes) / (1 << 20);
+  double max_vtk_mb = static_cast<double>(limits.max_vtk_bytes) / (1 << 20);
+  app.add_option("--max-packing-mb", max_packing_mb,
+                 "Largest packing file a spec may carry (scene.packing, pendular submit --packing), MiB")
+      ->check(CLI::Range(0.001, 4096.0))
+      ->capture_default_str();
+  app.add_option("--max-vtk-records", limits.max_vtk_records, "Most VTK records one job may write (outputs.vtk_interval)")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--max-vtk-mb", max_vtk_mb, "Most VTK bytes one job may keep in the data directory, MiB")
+      ->check(CLI::Range(1.0, 16.0 * 1024 * 1024))
+      ->capture_default_str();
   app.add_option("--max-attempts", max_attempts,
                  "Starts a job gets: one found running after that many daemon crashes is failed, not retried")
       ->check(CLI::Range(1, 1000))
@@ -163,6 +176,8 @@ int main(int argc, char** argv) {
     std::cerr << "pendulard: " << e.what() << " (see pendulard --help)\n";
     return 2;
   }
+  limits.max_packing_bytes = static_cast<std::int64_t>(max_packing_mb * (1 << 20));
+  limits.max_vtk_bytes = static_cast<std::int64_t>(max_vtk_mb * (1 << 20));
   if (!valid_listen(listen)) {
     std::cerr << "pendulard: --listen must be host:port with port in [0, 65535], got '" << listen << "'\n";
     return 2;
@@ -262,10 +277,13 @@ int main(int argc, char** argv) {
     pendular::server::TableCache table_cache(*store, static_cast<std::size_t>(table_cache_mb) << 20, build_threads);
     pendular::server::TableServiceImpl table_service(table_cache, *store, data_dir);
     pendular::server::JobQueue job_queue(*store, workers, &table_cache, max_attempts, data_dir);
+    job_queue.set_vtk_limits(static_cast<std::size_t>(limits.max_vtk_records),
+                             static_cast<std::uint64_t>(limits.max_vtk_bytes));
     if (executor == "slurm") job_queue.use_slurm(slurm);
     pendular::server::ExperimentServiceImpl experiment_service(*store, job_queue, limits,
                                                                {data_dir, max_watchers, tokens});
     pendular::server::StoreServiceImpl store_service(*store, data_dir, tokens);
+    pendular::server::ResultFilesServiceImpl result_files_service(*store, data_dir, tokens);
 
     grpc::EnableDefaultHealthCheckService(true);
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -275,11 +293,16 @@ int main(int argc, char** argv) {
     // silently share a busy port; we want the bind to fail instead.
     builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
     builder.AddListeningPort(listen, credentials, &bound_port);
+    // A spec may carry a packing of up to --max-packing-mb: room for it and the rest of the request,
+    // so that one a little over the limit gets the limit's own message (spec_packing.h).
+    builder.SetMaxReceiveMessageSize(static_cast<int>(
+        std::min<std::int64_t>(std::max<std::int64_t>(4 << 20, limits.max_packing_bytes + (4 << 20)), INT32_MAX)));
     builder.RegisterService(&server_service);
     builder.RegisterService(&bridge_service);
     builder.RegisterService(&table_service);
     builder.RegisterService(&experiment_service);
     builder.RegisterService(&store_service);
+    builder.RegisterService(&result_files_service);
     std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
     if (!server || bound_port == 0) {
       spdlog::error("cannot listen on {}: address in use or not valid; pass another --listen", listen);
