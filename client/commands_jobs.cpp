@@ -20,6 +20,7 @@
 #include "result_layout.h"
 #include "plot_wet.h"
 #include "units.h"
+#include "vtk_fetch.h"
 
 namespace pendular::client {
 
@@ -92,9 +93,11 @@ struct SpecFlags {
   std::optional<int> particles, threads;
   std::optional<std::uint64_t> seed;
   std::optional<std::string> pressure, confining, suction;
-  std::optional<double> max_strain, inertial_number, theta, friction, compaction_friction, record_interval;
+  std::optional<double> max_strain, inertial_number, theta, friction, compaction_friction, record_interval,
+      vtk_interval;
   std::optional<std::string> menisci, wetting;
-  std::string key;
+  std::string key, packing;
+  bool as_prepared = false;
   int priority = 0;
 
   void add(CLI::App* c, bool triaxial, bool isotropic) {
@@ -117,6 +120,18 @@ struct SpecFlags {
                     "wetted at σ3) or during_compaction (compacted wet)");
     }
     if (isotropic) c->add_option("--pressure", pressure, "Mean stress p with unit, e.g. 10kPa (default 10kPa)");
+    c->add_option("--vtk-interval", vtk_interval,
+                  triaxial ? "VTK records kept with the job: axial strain between loading records, e.g. 0.01 "
+                             "(fetch them with pendular results ID --vtk DIR)"
+                           : "VTK records kept with the job: steps between records while the servo works, e.g. "
+                             "5000 (the states at rest always; fetch them with pendular results ID --vtk DIR)");
+    c->add_option("--packing", packing,
+                  "Start from this packing file instead of a random cloud (sent with the spec, at most pendulard "
+                  "--max-packing-mb): xyzr with a '# cell Lx Ly Lz' header (pendular-run isotropic --save) or a "
+                  "LAMMPS data file (atom_style sphere); SI units");
+    c->add_flag("--as-prepared", as_prepared,
+                "With --packing: no compaction, the packing must already be at the protocol's stress")
+        ->needs("--packing");
     c->add_option("--key", key, "Idempotency key: a resubmit with the same key returns the same job");
     c->add_option("--priority", priority, "Higher runs first; FIFO within a priority")->capture_default_str();
   }
@@ -139,6 +154,17 @@ struct SpecFlags {
     if (theta) s.mutable_fluid()->set_theta_deg(*theta);
     if (menisci) s.mutable_fluid()->set_menisci(*menisci);
     if (suction) s.mutable_fluid()->set_suction_pa(units::parse_pressure_pa(*suction, "--suction"));
+    if (vtk_interval) s.mutable_outputs()->set_vtk_interval(*vtk_interval);
+    if (!packing.empty()) {
+      std::ifstream in(packing, std::ios::binary);
+      if (!in) throw units::UnitError("--packing " + packing + " cannot be read");
+      std::stringstream text;
+      text << in.rdbuf();
+      auto* p = s.mutable_scene()->mutable_packing();
+      p->set_content(text.str());
+      p->set_name(std::filesystem::path(packing).filename().string());
+      if (as_prepared) p->set_as_prepared(true);
+    }
     return s;
   }
   void triaxial_into(v1::ExperimentSpec& s) const {
@@ -427,10 +453,24 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
   {
     auto* c = app.add_subcommand("results", "A finished job's summary and time series (-o json: both; -o csv: the series)");
     auto id = std::make_shared<std::string>();
+    auto vtk = std::make_shared<std::string>();
     c->add_option("ID", *id, "Job id")->required();
-    c->callback([&ctx, &action, id] {
-      action = [&ctx, id] {
+    c->add_option("--vtk", *vtk,
+                  "Fetch the job's VTK records (outputs.vtk_interval) into DIR instead, each file checked against "
+                  "the daemon's manifest (size, CRC-32); DIR is left as it was unless every file arrives whole");
+    c->callback([&ctx, &action, id, vtk] {
+      action = [&ctx, id, vtk] {
         auto conn = ctx.connection();
+        if (!vtk->empty()) {
+          const VtkFetched got = fetch_vtk(conn, *id, *vtk);
+          if (ctx.format() == Format::json)
+            *ctx.out << "{\"vtk_dir\": \"" << got.dir << "\", \"files\": " << got.files
+                     << ", \"bytes\": " << got.bytes << "}\n";
+          else
+            *ctx.out << got.files << " VTK files (" << got.bytes << " bytes) of job " << *id << " in " << got.dir
+                     << " (open the .pvd files in ParaView)\n";
+          return int{kOk};
+        }
         v1::ResultSummary summary;
         auto series = fetch_series(conn, *id, &summary);
         v1::GetJobRequest jreq;
