@@ -72,3 +72,10 @@ add_executable(layout_tests layout_test.cpp)
 target_link_libraries(layout_tests PRIVATE pendular_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_options(layout_tests PRIVATE ${PENDULAR_WARNINGS})
 gtest_discover_tests(layout_tests PROPERTIES TIMEOUT 300)
+
+# A job's VTK records and its own packing through the daemon: pendular submit --packing
+# --vtk-interval, pendular results --vtk, read back with Debian's python3-vtk9; damage is DATA_LOSS.
+add_test(NAME vtk_packing_daemon
+         COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/vtk_packing_daemon.py $<TARGET_FILE:pendulard>
+                 $<TARGET_FILE:pendular>)
+set_tests_properties(vtk_packing_daemon PROPERTIES TIMEOUT 600)
