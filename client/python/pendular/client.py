@@ -54,24 +54,54 @@ def _call(fn, request, timeout, metadata):
         raise Error(e.code(), e.details()) from None
 
 
-class Client:
-    """A connection to pendulard.
+def _read(path: str) -> bytes:
+    with open(path, "rb") as f:
+        return f.read()
 
-    server: host:port (default $PENDULAR_SERVER, else 127.0.0.1:50051). token: sent as
-    `authorization: Bearer <token>` on every call. tls_ca: path of a PEM CA certificate; given, the
-    channel uses TLS and verifies the daemon against it, else it is plaintext (loopback)."""
+
+def _channel(server: str, token: Optional[str], tls_ca: Optional[str], tls_cert: Optional[str],
+             tls_key: Optional[str]) -> grpc.Channel:
+    """The channel the `pendular` CLI would open (client/rpc.cpp): plaintext without a CA; with one,
+    TLS verified against it, the client certificate when given, and the token as call credentials
+    (which grpcio attaches only to secure channels). A token without a CA is refused, never sent
+    in plaintext."""
+    if (tls_cert is None) != (tls_key is None):
+        raise ValueError("tls_cert and tls_key go together (pendulard --tls-client-ca asks for both)")
+    if not tls_ca:
+        if token:
+            raise ValueError("a token needs tls_ca (or $PENDULAR_TLS_CA): it is never sent in plaintext")
+        if tls_cert:
+            raise ValueError("tls_cert needs tls_ca (or $PENDULAR_TLS_CA)")
+        return grpc.insecure_channel(server)
+    creds = grpc.ssl_channel_credentials(root_certificates=_read(tls_ca),
+                                         private_key=_read(tls_key) if tls_key else None,
+                                         certificate_chain=_read(tls_cert) if tls_cert else None)
+    if token:
+        creds = grpc.composite_channel_credentials(creds, grpc.access_token_call_credentials(token))
+    return grpc.secure_channel(server, creds)
+
+
+class Client:
+    """A connection to pendulard, set up as the `pendular` CLI's global flags do.
+
+    server: host:port (default $PENDULAR_SERVER, else 127.0.0.1:50051). tls_ca: path of a PEM CA
+    certificate (default $PENDULAR_TLS_CA); given, the channel uses TLS and verifies the daemon
+    against it, else it is plaintext (a loopback daemon without --tls-cert). token: a bearer token
+    of pendulard --tokens (default $PENDULAR_TOKEN), sent as `authorization: Bearer <token>` on
+    every call; it needs tls_ca. tls_cert, tls_key: a client certificate and its key (default
+    $PENDULAR_TLS_CERT, $PENDULAR_TLS_KEY) for a daemon started with --tls-client-ca.
+    Raises ValueError for a token without a CA or a certificate without its key, OSError for a
+    file that cannot be read."""
 
     def __init__(self, server: Optional[str] = None, token: Optional[str] = None, tls_ca: Optional[str] = None,
-                 timeout: float = DEFAULT_TIMEOUT_S):
-        self.server = server or os.environ.get("PENDULAR_SERVER") or "127.0.0.1:50051"
+                 timeout: float = DEFAULT_TIMEOUT_S, tls_cert: Optional[str] = None, tls_key: Optional[str] = None):
+        env = os.environ.get
+        self.server = server or env("PENDULAR_SERVER") or "127.0.0.1:50051"
         self.timeout = timeout
-        self._metadata = (("authorization", f"Bearer {token}"),) if token else None
-        if tls_ca:
-            with open(tls_ca, "rb") as f:
-                creds = grpc.ssl_channel_credentials(root_certificates=f.read())
-            self._channel = grpc.secure_channel(self.server, creds)
-        else:
-            self._channel = grpc.insecure_channel(self.server)
+        self._channel = _channel(self.server, token or env("PENDULAR_TOKEN") or None,
+                                 tls_ca or env("PENDULAR_TLS_CA") or None, tls_cert or env("PENDULAR_TLS_CERT") or None,
+                                 tls_key or env("PENDULAR_TLS_KEY") or None)
+        self._metadata = None  # the token travels as call credentials of the channel
         self._bridge = bridge_pb2_grpc.BridgeServiceStub(self._channel)
         self._tables = tables_pb2_grpc.TableServiceStub(self._channel)
         self._exp = experiments_pb2_grpc.ExperimentServiceStub(self._channel)
