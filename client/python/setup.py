@@ -11,7 +11,7 @@ from setuptools import setup
 from setuptools.command.build_py import build_py
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-PROTOS = ["bridge", "experiments", "server", "store", "tables"]
+PROTOS = ["bridge", "experiments", "files", "server", "store", "tables"]
 
 
 def proto_dir():

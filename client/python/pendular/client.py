@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import os
+import shutil
+import zlib
 from typing import Any, Dict, Iterable, Iterator, List, Optional, Sequence, Tuple, Union
 
 import grpc
@@ -11,6 +13,7 @@ from google.protobuf.message import Message
 
 from pendular.v1 import bridge_pb2, bridge_pb2_grpc
 from pendular.v1 import experiments_pb2, experiments_pb2_grpc
+from pendular.v1 import files_pb2, files_pb2_grpc
 from pendular.v1 import server_pb2, server_pb2_grpc
 from pendular.v1 import tables_pb2, tables_pb2_grpc
 
@@ -106,6 +109,7 @@ class Client:
         self._tables = tables_pb2_grpc.TableServiceStub(self._channel)
         self._exp = experiments_pb2_grpc.ExperimentServiceStub(self._channel)
         self._server = server_pb2_grpc.ServerServiceStub(self._channel)
+        self._files = files_pb2_grpc.ResultFilesServiceStub(self._channel)
 
     def close(self) -> None:
         self._channel.close()
@@ -243,6 +247,57 @@ class Client:
             token = resp.next_page_token
             if not token:
                 return {"summary": summary, "series": series}
+
+    def vtk_files(self, job_id: str, directory: str, timeout: float = LONG_TIMEOUT_S) -> Dict[str, Any]:
+        """The job's VTK records (spec outputs.vtk_interval) into `directory`, as `pendular results
+        ID --vtk DIR`: each file's size and CRC-32 checked against the daemon's manifest as it
+        arrives, the files moved into `directory` only when all arrived whole. Returns
+        {"vtk_dir", "files", "bytes"}. A missing or damaged file on the daemon's side is
+        Error(DATA_LOSS) naming it; one damaged on the way is Error(DATA_LOSS) too."""
+        os.makedirs(directory, exist_ok=True)
+        partial = os.path.join(directory, f".vtk-partial-{os.getpid()}")
+        shutil.rmtree(partial, ignore_errors=True)
+        os.mkdir(partial)
+        manifest, done, total, out, crc, got = None, 0, 0, None, 0, 0
+        try:
+            try:
+                for chunk in self._files.GetVtkFiles(files_pb2.GetVtkFilesRequest(id=job_id), timeout=timeout,
+                                                     metadata=self._metadata):
+                    if manifest is None:
+                        manifest = list(chunk.manifest)
+                        for f in manifest:
+                            if not f.name or "/" in f.name or f.name in (".", ".."):
+                                raise Error(grpc.StatusCode.DATA_LOSS, f"the manifest names a bad file {f.name!r}")
+                        continue
+                    i = chunk.file_index
+                    if i != done or i >= len(manifest):  # files one after the other, in manifest order
+                        raise Error(grpc.StatusCode.DATA_LOSS, f"a chunk of file {i} arrived out of order")
+                    f = manifest[i]
+                    if out is None:
+                        out, crc, got = open(os.path.join(partial, f.name), "wb"), 0, 0
+                    if chunk.offset != got:
+                        raise Error(grpc.StatusCode.DATA_LOSS, f"VTK file {f.name} arrived out of order")
+                    out.write(chunk.data)
+                    crc, got = zlib.crc32(chunk.data, crc), got + len(chunk.data)
+                    if chunk.last:
+                        out.close()
+                        out = None
+                        if got != f.size or crc != f.crc32:
+                            raise Error(grpc.StatusCode.DATA_LOSS,
+                                        f"VTK file {f.name} arrived damaged ({got} of {f.size} bytes, CRC-32 {crc}, "
+                                        f"the manifest says {f.crc32})")
+                        done, total = done + 1, total + got
+            except grpc.RpcError as e:
+                raise Error(e.code(), e.details()) from None
+            if manifest is None or done != len(manifest):
+                raise Error(grpc.StatusCode.DATA_LOSS, f"the VTK stream of job {job_id} ended early")
+            for f in manifest:
+                os.replace(os.path.join(partial, f.name), os.path.join(directory, f.name))
+        finally:
+            if out is not None:
+                out.close()
+            shutil.rmtree(partial, ignore_errors=True)
+        return {"vtk_dir": directory, "files": done, "bytes": total}
 
     def results_frame(self, job_id: str):
         """The series as a pandas.DataFrame (one row per record, columns as the series keys)."""

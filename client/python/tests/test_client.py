@@ -102,3 +102,31 @@ def test_campaign_and_summary(client):
     assert s["campaign_id"] == campaign and s["jobs_succeeded"] == 2
     assert len(s["rows"]) == 1 and s["rows"][0]["jobs"] == 2
     assert {p["job_id"] for p in s["points"]} == set(jobs)
+
+
+def test_vtk_files_and_a_packing_of_ones_own(client, tmp_path):
+    # A loose 5 x 5 x 5 lattice, sent as text in the spec (what `pendular submit --packing` does).
+    lines = ["# cell 1.5e-3 1.5e-3 1.5e-3"]
+    for i in range(125):
+        x, y, z = ((n + 0.5) * 3e-4 for n in (i % 5, i // 5 % 5, i // 25))
+        lines.append(f"{x:.6e} {y:.6e} {z:.6e} {0.9e-4 + 0.2e-4 * (i % 7) / 6:.6e}")
+    spec = {"scene": {"packing": {"content": "\n".join(lines) + "\n", "name": "lattice.xyzr"}},
+            "triaxial": {"confining_pa": 20e3, "max_axial_strain": 0.01}, "outputs": {"vtk_interval": 0.005}}
+    job = client.submit(spec)
+    assert [p["state"] for p in client.watch(job, timeout=600)][-1] == "succeeded"
+    assert client.results(job)["summary"]["particles"] == 125
+    back = client.status(job)["spec"]["scene"]["packing"]  # the content left out, its size in its place
+    assert back["content"] == "" and back["content_bytes"] == len(spec["scene"]["packing"]["content"])
+    got = client.vtk_files(job, str(tmp_path / "vtk"))
+    names = sorted(os.listdir(tmp_path / "vtk"))
+    assert got["files"] == len(names) == 4 * 4 + 4 and got["bytes"] > 0
+    assert "particles.pvd" in names and "menisci_0003.vtu" in names
+    pvd = (tmp_path / "vtk" / "particles.pvd").read_text()
+    assert pvd.count("<DataSet ") == 4 and 'phase="prepared"' in pvd
+    with pytest.raises(pendular.Error) as e:
+        client.vtk_files(job + "x", str(tmp_path / "no"))
+    assert e.value.code == grpc.StatusCode.NOT_FOUND
+    bad = dict(spec, scene={"packing": {"content": lines[0] + "\n1e-4 1e-4 1e-4 1e-4\n1.2e-4 1e-4 1e-4 1e-4\n"}})
+    with pytest.raises(pendular.Error) as e:
+        client.submit(bad)
+    assert e.value.code == grpc.StatusCode.INVALID_ARGUMENT and "scene.packing" in e.value.details
