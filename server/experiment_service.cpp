@@ -9,7 +9,6 @@
 
 #include "spec_packing.h"
 #include "store_status.h"
-#include "vtk_output.h"
 
 namespace pendular::server {
 
@@ -57,17 +56,6 @@ grpc::Status not_yours(const std::string& what, const std::string& id) {
 
 grpc::Status no_job(const std::string& id) {
   return {grpc::StatusCode::NOT_FOUND, "no job " + clip(id, kMaxIdBytes) + " (see `pendular jobs`)"};
-}
-
-// VTK records are written by the daemon's own workers into its data directory; a Slurm job's
-// runner does not write them, so such a spec is refused rather than run without them.
-std::optional<grpc::Status> vtk_needs_local(const v1::ExperimentSpec& spec, const JobQueue& queue,
-                                            const std::string& prefix) {
-  if (!queue.uses_slurm() || !wants_vtk(spec)) return std::nullopt;
-  return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
-                      prefix + "outputs.vtk_interval: VTK records are kept only for jobs run by the daemon's own "
-                               "workers, and this daemon runs jobs on Slurm (pendulard --executor slurm); leave it "
-                               "0 here, or run pendular-run --vtk DIR");
 }
 
 grpc::Status queue_full(int queued, std::size_t adding, const ExperimentLimits& limits) {
@@ -140,7 +128,6 @@ grpc::Status ExperimentServiceImpl::submit_experiment(const Caller& who, const v
   if (auto e = check_key(req->idempotency_key())) return *e;
   const v1::ExperimentSpec spec = with_defaults(req->spec());
   if (auto e = validate(spec, limits_)) return spec_status(*e, "spec.");
-  if (auto e = vtk_needs_local(spec, queue_, "spec.")) return *e;
   JobRow row;
   row.id = random_id("j-");
   row.kind = kind_of(spec);
@@ -202,7 +189,6 @@ grpc::Status ExperimentServiceImpl::submit_campaign(const Caller& who, const v1:
   const v1::ExperimentSpec base = with_defaults(c.base());
   if (!base.has_triaxial())
     return {grpc::StatusCode::INVALID_ARGUMENT, "campaign.base must be a triaxial spec (peaks are fitted over sigma3)"};
-  if (auto e = vtk_needs_local(base, queue_, "campaign.base.")) return *e;
   std::vector<double> thetas(c.theta_deg().begin(), c.theta_deg().end());
   std::vector<double> suctions(c.suctions_pa().begin(), c.suctions_pa().end());
   std::vector<double> confining(c.confining_pa().begin(), c.confining_pa().end());

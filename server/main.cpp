@@ -279,6 +279,9 @@ int main(int argc, char** argv) {
     pendular::server::JobQueue job_queue(*store, workers, &table_cache, max_attempts, data_dir);
     job_queue.set_vtk_limits(static_cast<std::size_t>(limits.max_vtk_records),
                              static_cast<std::uint64_t>(limits.max_vtk_bytes));
+    slurm.data_dir = data_dir;
+    slurm.max_vtk_records = static_cast<std::size_t>(limits.max_vtk_records);
+    slurm.max_vtk_bytes = static_cast<std::uint64_t>(limits.max_vtk_bytes);
     if (executor == "slurm") job_queue.use_slurm(slurm);
     pendular::server::ExperimentServiceImpl experiment_service(*store, job_queue, limits,
                                                                {data_dir, max_watchers, tokens});

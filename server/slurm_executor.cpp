@@ -9,7 +9,9 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "job_vtk_files.h"
 #include "run_convert.h"
+#include "vtk_output.h"
 #include "subprocess.h"
 
 namespace pendular::server {
@@ -234,11 +236,17 @@ void SlurmExecutor::submit(const JobRow& job) {
     if (!google::protobuf::util::MessageToJsonString(spec, &json, o).ok())
       throw std::runtime_error("spec cannot be written as JSON");
     write_file_atomically(dir + "/spec.json", json + "\n");
+    std::string vtk_args;
+    if (wants_vtk(spec)) {
+      fs::remove_all(fs::path(dir) / "vtk");  // nothing of an earlier run may be taken for this one's
+      vtk_args = " --vtk " + sh_quote(dir + "/vtk") + " --vtk-max-records " + std::to_string(opt_.max_vtk_records) +
+                 " --vtk-max-bytes " + std::to_string(opt_.max_vtk_bytes);
+    }
     const std::string script = "#!/bin/sh\n# pendulard job " + job.id + "\nexec " + sh_quote(opt_.runner) +
                                " job --job-id " + sh_quote(job.id) + " --spec " + sh_quote(dir + "/spec.json") +
                                " --result " + sh_quote(dir + "/result.pb") + " --progress " +
                                sh_quote(dir + "/progress.pb") + " --threads " + std::to_string(opt_.cpus_per_job) +
-                               "\n";
+                               vtk_args + "\n";
     write_file_atomically(dir + "/run.sh", script);
     fs::permissions(dir + "/run.sh", fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec);
   } catch (const std::exception& e) {
@@ -341,6 +349,35 @@ void SlurmExecutor::read_progress(const std::string& id, Track& t) {
   }
 }
 
+void SlurmExecutor::take_in_vtk(const std::string& id, const v1::RunOutput& out) {
+  const fs::path src = fs::path(job_dir(id)) / "vtk";
+  const std::string dest = job_vtk_dir(opt_.data_dir, id);
+  std::vector<std::string> names;
+  for (const auto& f : out.vtk_files()) names.push_back(f.name());
+  // Taken in at an earlier look whose store write failed: the manifest is there and complete.
+  try {
+    if (read_vtk_manifest(dest, id).files_size() == out.vtk_files_size() && !fs::exists(src)) return;
+  } catch (const VtkFilesLost&) {
+  }
+  remove_vtk_files(dest);
+  fs::create_directories(dest);
+  for (const auto& f : out.vtk_files()) {
+    if (f.name().empty() || f.name().find('/') != std::string::npos || f.name() == "." || f.name() == "..")
+      throw VtkFilesLost("the result file lists a VTK file outside its directory: '" + f.name() + "'");
+    checked_vtk_file(src.string(), f);  // as the node wrote it: size and CRC-32
+    std::error_code ec;
+    fs::rename(src / f.name(), fs::path(dest) / f.name(), ec);
+    if (ec) {  // another file system: copy, then let the work directory's copy go
+      fs::copy_file(src / f.name(), fs::path(dest) / f.name(), fs::copy_options::overwrite_existing);
+      fs::remove(src / f.name(), ec);
+    }
+  }
+  for (const auto& f : out.vtk_files()) checked_vtk_file(dest, f);  // and as they landed here
+  keep_vtk_files(dest, id, names);
+  std::error_code ec;
+  fs::remove_all(src, ec);
+}
+
 void SlurmExecutor::finish(const std::string& id, Track& t, const SlurmState& s) {
   const std::string path = job_dir(id) + "/result.pb";
   std::error_code ec;
@@ -371,6 +408,17 @@ void SlurmExecutor::finish(const std::string& id, Track& t, const SlurmState& s)
       end(id, JobState::failed, out.failure());
       return;
     }
+    const std::string vtk_dest = out.vtk_files_size() > 0 ? job_vtk_dir(opt_.data_dir, id) : std::string();
+    if (!vtk_dest.empty()) {
+      try {
+        take_in_vtk(id, out);
+      } catch (const std::exception& e) {
+        spdlog::error("job {}: Slurm job {} left VTK records that cannot be taken in: {}", id, t.slurm_id, e.what());
+        remove_vtk_files(vtk_dest);
+        end(id, JobState::failed, std::string("its VTK records could not be taken in: ") + vtk_write_failure(e, opt_.data_dir));
+        return;
+      }
+    }
     std::vector<std::string> series;
     series.reserve(static_cast<std::size_t>(out.series_size()));
     for (const auto& row : out.series()) series.push_back(row.SerializeAsString());
@@ -381,6 +429,8 @@ void SlurmExecutor::finish(const std::string& id, Track& t, const SlurmState& s)
         spdlog::info("job {} succeeded on Slurm (job {}, attempt {}): {} rows ingested", id, t.slurm_id,
                      out.attempt() + 1, series.size());
         hooks_.publish_end(id, "succeeded");
+      } else if (!vtk_dest.empty()) {
+        remove_vtk_files(vtk_dest);  // the job ended otherwise meanwhile: no records kept
       }
       tracks_.erase(id);
     } catch (const StoreError& e) {

@@ -12,6 +12,8 @@
 #pragma once
 
 #include <condition_variable>
+#include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -21,6 +23,7 @@
 #include <thread>
 
 #include "pendular/v1/experiments.pb.h"
+#include "pendular/v1/runner.pb.h"
 #include "store.h"
 
 namespace pendular::server {
@@ -36,6 +39,12 @@ struct SlurmOptions {
   std::string runner;             // path of pendular-run as the nodes see it
   int poll_ms = 1000;
   int max_attempts = 3;           // Slurm restarts past this fail the job (scancel)
+  // A spec's VTK records (outputs.vtk_interval): the node writes them into the job's work
+  // directory, bounded as a local worker's; the daemon checks them and moves them into
+  // DATA_DIR/vtk/JOB with their manifest (job_vtk_files.h) when it ingests the result.
+  std::string data_dir;
+  std::size_t max_vtk_records = 1000;
+  std::uint64_t max_vtk_bytes = std::uint64_t{2048} << 20;
 };
 
 // What the executor tells the queue: live progress and the end of a job.
@@ -83,6 +92,9 @@ class SlurmExecutor {
   void submit(const JobRow& job);
   void poll();
   void finish(const std::string& id, Track& t, const SlurmState& s);
+  // Checks the VTK files a node wrote for `id` against its result file and moves them, with a
+  // manifest, into DATA_DIR/vtk/ID. Throws VtkFilesLost naming a missing or damaged file.
+  void take_in_vtk(const std::string& id, const pendular::v1::RunOutput& out);
   void read_progress(const std::string& id, Track& t);
   std::map<std::string, SlurmState> squeue_states(std::map<std::string, std::string>* by_name);
   std::optional<SlurmState> scontrol_state(const std::string& slurm_id);

@@ -8,11 +8,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <memory>
 
 #include "experiment_spec.h"
 #include "experiments/result_io.h"
 #include "experiments/runner.h"
+#include "experiments/vtk_recorder.h"
 #include "run_convert.h"
+#include "vtk_output.h"
 
 namespace v1 = pendular::v1;
 namespace ex = pendular::experiments;
@@ -68,6 +71,11 @@ CLI::App* add_job_command(CLI::App& app, JobArgs& a) {
   c->add_option("--progress", a.progress, "progress file to keep up to date (read for pendular watch)");
   c->add_option("--job-id", a.job_id, "the daemon's job id, recorded in the result file");
   c->add_option("--threads", a.threads, "OpenMP threads (default: the spec's)")->check(CLI::Range(1, 1024));
+  c->add_option("--vtk", a.vtk_dir,
+                 "write the spec's VTK records (outputs.vtk_interval) into DIR and list them, with sizes and CRC-32s, "
+                 "in the result file (what pendulard --executor slurm asks for)");
+  c->add_option("--vtk-max-records", a.vtk_max_records, "with --vtk: most records (0: no bound)");
+  c->add_option("--vtk-max-bytes", a.vtk_max_bytes, "with --vtk: most bytes (0: no bound)");
   c->add_option("--out", a.out_dir, "also write DIR/result.json and DIR/<kind>.csv (the layout of pendular results)");
   return c;
 }
@@ -110,9 +118,15 @@ int run_job_command(const JobArgs& a) {
   out.set_kind(srv::kind_of(spec));
   FileProgress progress(a.progress, a.job_id, out.kind());
   ex::RunResult r;
+  std::unique_ptr<ex::VtkRecorder> vtk;
   try {
     ex::ExperimentSpec core = srv::to_core_spec(spec);
-    r = ex::run_experiment(core, progress);
+    if (!a.vtk_dir.empty() && srv::wants_vtk(spec))
+      vtk = std::make_unique<ex::VtkRecorder>(progress,
+                                              srv::vtk_output_of(spec, a.vtk_dir, a.vtk_max_records, a.vtk_max_bytes));
+    r = ex::run_experiment(core, vtk ? static_cast<ex::Observer&>(*vtk) : progress);
+    if (vtk && !r.cancelled && r.failure.empty())
+      for (auto& f : srv::digest_files(a.vtk_dir, vtk->files())) *out.add_vtk_files() = std::move(f);
   } catch (const std::exception& e) {
     out.set_failure(e.what());
     write_result(a, out);

@@ -4,6 +4,8 @@
 // for `pendular watch`, and optionally the result directory of the common layout.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -11,6 +13,10 @@
 struct JobArgs {
   std::string spec, result, progress, job_id, out_dir;
   int threads = 0;  // 0: the spec's own
+  // --vtk DIR: the spec's VTK records (outputs.vtk_interval) go there, bounded like the daemon's.
+  std::string vtk_dir;
+  std::size_t vtk_max_records = 0;
+  std::uint64_t vtk_max_bytes = 0;
 };
 
 CLI::App* add_job_command(CLI::App& app, JobArgs& args);

@@ -232,6 +232,36 @@ TEST_F(Cluster, WatchFollowsASlurmJobFromItsProgressFile) {
   EXPECT_GE(live, 2) << "progress from the node's progress file reached the watcher";
 }
 
+// outputs.vtk_interval on Slurm: the node writes the records into the job's work directory and
+// lists them in its result file; the daemon checks them, moves them into DATA_DIR/vtk/JOB with
+// their manifest, and `pendular results --vtk` fetches them as a local worker's.
+TEST_F(Cluster, VtkRecordsOfASlurmJobAreTakenInAndFetched) {
+  Daemon d(slurm_args());
+  v1::SubmitExperimentRequest req;
+  auto* s = req.mutable_spec();
+  s->mutable_scene()->set_particles(120);
+  s->mutable_triaxial()->set_max_axial_strain(0.01);
+  s->mutable_outputs()->set_vtk_interval(0.005);
+  v1::SubmitExperimentResponse resp;
+  auto c = ctx();
+  auto st = stub(d)->SubmitExperiment(c.get(), req, &resp);
+  ASSERT_TRUE(st.ok()) << st.error_message();
+  const std::string id = resp.id();
+  ASSERT_TRUE(wait_for([&] { return job(d, id).state() == "succeeded" || job(d, id).state() == "failed"; }, 300));
+  ASSERT_EQ(job(d, id).state(), "succeeded") << job(d, id).error();
+  EXPECT_EQ(result_file(d.data_dir(), id).vtk_files_size(), 4 * 4 + 4) << "4 records of 4 files, and 4 .pvd";
+  EXPECT_FALSE(std::filesystem::exists(d.data_dir() + "/slurm/" + id + "/vtk")) << "moved, not copied";
+  EXPECT_TRUE(std::filesystem::exists(d.data_dir() + "/vtk/" + id + "/manifest.pb"));
+  const std::string out = d.data_dir() + "/fetched";
+  auto r = run({pendular_path(), "--server", d.address(), "results", id, "--vtk", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream pvd(out + "/particles.pvd");
+  std::stringstream text;
+  text << pvd.rdbuf();
+  EXPECT_EQ(count(text.str(), "<DataSet "), 4) << text.str();
+  EXPECT_TRUE(std::filesystem::exists(out + "/menisci_0003.vtu"));
+}
+
 TEST_F(Cluster, CancelReachesSlurm) {
   Daemon d(slurm_args());
   const std::string id = submit(d, 2000, 0.2);  // minutes of work: cancelled long before the end
