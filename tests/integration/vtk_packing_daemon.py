@@ -74,7 +74,7 @@ def main():
     with tempfile.TemporaryDirectory() as work:
         data = os.path.join(work, "data")
         proc = subprocess.Popen([pendulard, "--listen", "127.0.0.1:0", "--data-dir", data, "--workers", "2",
-                                 "--max-packing-mb", "0.05"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                                 "--max-packing-mb", "0.05", "--max-vtk-records", "6"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
                                 text=True)
         try:
             line = proc.stdout.readline()
@@ -157,6 +157,23 @@ def main():
             os.remove(os.path.join(data, "vtk", job, "manifest.pb"))
             p = cli(address, "results", job, "--vtk", bad)
             check(p.returncode == 1 and "manifest" in p.stderr, f"missing manifest: {p.returncode} {p.stderr!r}")
+
+            # The daemon's bound on records: a triaxial asking for more is refused at submit; an
+            # isotropic (whose count depends on its servo) fails when it reaches it, keeping nothing.
+            p = cli(address, "submit", "triaxial", "--vtk-interval", "0.001", "--max-strain", "0.01")
+            one_line_exit2(p, ["outputs.vtk_interval", "limit of 6", "--max-vtk-records"], "13 records asked")
+            p = cli(address, "submit", "isotropic", "--particles", "120", "--vtk-interval", "1")
+            check(p.returncode == 0, f"isotropic submit: {p.stderr}")
+            iso = p.stdout[p.stdout.find("j-"):][:14]
+            status = {}
+            for _ in range(1500):
+                status = json.loads(cli(address, "-o", "json", "status", iso).stdout)
+                if status["state"] in ("succeeded", "failed", "cancelled"):
+                    break
+                time.sleep(0.2)
+            check(status["state"] == "failed" and "limit of 6 records" in status["error"]
+                  and "--max-vtk-records" in status["error"], f"isotropic past the bound: {status}")
+            check(not os.path.exists(os.path.join(data, "vtk", iso)), "a failed job kept its VTK files")
 
             # Bad packings and a bad interval: one line, exit 2, naming the field and what is wrong.
             for kw, words in (({"overlap": True}, ["scene.packing", "overlap"]),
