@@ -17,6 +17,7 @@ namespace fs = std::filesystem;
 
 VtkFetched fetch_vtk(const Connection& conn, const std::string& job_id, const std::string& dir) {
   std::error_code ec;
+  const bool existed = fs::exists(dir, ec);
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) throw CliError(kUsage, "--vtk " + dir + " cannot be created" +
                                                                (ec ? ": " + ec.message() : std::string()));
@@ -24,9 +25,14 @@ VtkFetched fetch_vtk(const Connection& conn, const std::string& job_id, const st
   fs::remove_all(partial, ec);
   fs::create_directory(partial, ec);
   if (ec) throw CliError(kFailure, "cannot create " + partial.string() + ": " + ec.message());
-  auto fail = [&](int code, const std::string& why) {
+  // A failed fetch leaves DIR as it was: without the partial files, and absent if it was.
+  auto clean = [&] {
     std::error_code e2;
     fs::remove_all(partial, e2);
+    if (!existed) fs::remove(dir, e2);  // only if empty
+  };
+  auto fail = [&](int code, const std::string& why) {
+    clean();
     throw CliError(code, why);
   };
   auto stub = v1::ResultFilesService::NewStub(conn.channel);
@@ -93,8 +99,7 @@ VtkFetched fetch_vtk(const Connection& conn, const std::string& job_id, const st
   }
   const grpc::Status st = reader->Finish();
   if (!st.ok()) {
-    std::error_code e2;
-    fs::remove_all(partial, e2);
+    clean();
     check(st, conn);
   }
   if (!have_manifest || done != static_cast<int>(manifest.size()))

@@ -109,6 +109,8 @@ int run_job_command(const JobArgs& a) {
   unlimited.max_particles = std::numeric_limits<int>::max();
   unlimited.max_series_rows = std::numeric_limits<int>::max();
   unlimited.max_threads = 1024;
+  unlimited.max_packing_bytes = std::numeric_limits<std::int64_t>::max();  // the daemon checked its own
+  unlimited.max_vtk_records = std::numeric_limits<int>::max();             // --vtk-max-records bounds the run
   if (auto e = srv::validate(spec, unlimited)) {
     out.set_failure("spec." + e->message);
     write_result(a, out);

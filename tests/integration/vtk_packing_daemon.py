@@ -8,7 +8,6 @@ DIR empty; bad packings, a packing over --max-packing-mb and a bad vtk_interval 
 exit 2, naming the field.
 
 usage: vtk_packing_daemon.py PENDULARD PENDULAR"""
-import glob
 import json
 import os
 import random
@@ -148,8 +147,7 @@ def main():
             p = cli(address, "results", job, "--vtk", bad)
             check(p.returncode == 1 and "particles_0002.vtu" in p.stderr and "damaged" in p.stderr,
                   f"damaged file: exit {p.returncode}, {p.stderr!r}")
-            check(not glob.glob(os.path.join(bad, "*")) and not glob.glob(os.path.join(bad, ".*")),
-                  f"a failed fetch left {os.listdir(bad)}")
+            check(not os.path.exists(bad), f"a failed fetch left {bad}")
             os.remove(os.path.join(data, "vtk", job, "menisci_0001.vtu"))
             p = cli(address, "results", job, "--vtk", bad)
             check(p.returncode == 1 and "menisci_0001.vtu" in p.stderr and "missing" in p.stderr,

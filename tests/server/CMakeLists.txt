@@ -8,7 +8,7 @@ target_link_libraries(table_cache_tests PRIVATE pendular_services GTest::gtest_m
 target_compile_options(table_cache_tests PRIVATE ${PENDULAR_WARNINGS})
 gtest_discover_tests(table_cache_tests PROPERTIES TIMEOUT 300)
 
-add_executable(experiment_spec_tests experiment_spec_test.cpp)
+add_executable(experiment_spec_tests experiment_spec_test.cpp vtk_packing_spec_test.cpp)
 target_link_libraries(experiment_spec_tests PRIVATE pendular_services GTest::gtest_main)
 target_compile_options(experiment_spec_tests PRIVATE ${PENDULAR_WARNINGS})
 gtest_discover_tests(experiment_spec_tests)
