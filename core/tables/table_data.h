@@ -31,8 +31,10 @@ struct LogTable {
     }
   }
 };
-// (Dynamically initialised: not for use during static initialisation of other objects.)
-inline const LogTable kLogTable;
+// Defined (and dynamically initialised) once, in a unit with default flags (interpolate.cpp): an
+// inline variable's initialiser would be compiled into every unit, the AVX2 one included, and any
+// of them may be the one that runs at start-up. Not for use during static initialisation.
+extern const LogTable kLogTable;
 
 inline double log_pos(double v) noexcept {
   const std::uint64_t b = std::bit_cast<std::uint64_t>(v);

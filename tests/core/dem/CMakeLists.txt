@@ -23,4 +23,4 @@ endif()
 # external linkage compiled for a wider set than its callers).
 add_test(NAME dem_wide_units_define_no_weak_symbols
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_weak_symbols.sh $<TARGET_OBJECTS:pendular_dem_avx2>
-                 $<TARGET_OBJECTS:pendular_dem_avx512>)
+                 $<TARGET_OBJECTS:pendular_dem_avx512> $<TARGET_OBJECTS:pendular_tables_avx2>)
