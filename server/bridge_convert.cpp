@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "bridge/scaling.h"
 #include "bridge/validate.h"
 #include "format.h"
 
@@ -37,7 +38,7 @@ std::optional<bridge::InputError> resolve(const pendular::v1::BridgeConditions& 
                                   p + "gamma_n_per_m must be in (0, 10] N/m, got " + format_number(d.gamma_n_per_m())};
       const double big = std::max(d.r1_m(), d.r2_m()), small = std::min(d.r1_m(), d.r2_m());
       out.r = big / small;
-      out.ustar = d.suction_pa() * big / gamma;
+      out.ustar = bridge::ustar_of(d.suction_pa(), big, gamma);
       out.dimensional = true;
       out.r2_m = big;
       out.gamma_n_per_m = gamma;
@@ -74,10 +75,9 @@ void to_proto(const bridge::BridgeState& s, const Resolved& res, const std::stri
   out->set_physical(s.physical);
   out->set_method(method);
   if (res.dimensional) {
-    const double R2 = res.r2_m;
-    out->set_force_n(s.fstar * 2 * M_PI * res.gamma_n_per_m * R2);
-    out->set_volume_m3(s.vstar * R2 * R2 * R2);
-    out->set_distance_m(s.dstar * R2);
+    out->set_force_n(bridge::force_n(s.fstar, res.r2_m, res.gamma_n_per_m));
+    out->set_volume_m3(bridge::volume_m3(s.vstar, res.r2_m));
+    out->set_distance_m(bridge::length_m(s.dstar, res.r2_m));
   }
 }
 

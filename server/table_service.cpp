@@ -1,6 +1,7 @@
 #include "table_service.h"
 #include "format.h"
 #include "store_status.h"
+#include "tables/derived.h"
 
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -134,13 +135,8 @@ grpc::Status TableServiceImpl::QueryTable(grpc::ServerContext*, const v1::QueryT
   b->set_surface(v.sstar);
   b->set_pi_rr(v.pi_rr);
   b->set_pi_zz(v.pi_zz);
-  // Eq. (12) from the interpolated values.
-  b->set_energy(u * v.vstar + v.sstar -
-                2 * M_PI * std::cos(theta) * ((1 - std::cos(v.delta1_rad)) / (r * r) + 1 - std::cos(v.delta2_rad)));
-  // Eq. (6) at a neck (zeta' = 0): F* = zeta_n + u* zeta_n^2 / 2. Exact when the
-  // profile has an interior neck, a lower bound on the smallest radius otherwise.
-  const double f = v.fstar;
-  b->set_neck_radius(u > 0 ? (std::sqrt(1 + 2 * u * f) - 1) / u : f);
+  b->set_energy(tables::free_energy_star(r, theta, u, v));
+  b->set_neck_radius(tables::neck_radius_star(u, v.fstar));
   b->set_physical(true);
   b->set_method("table");
   b->set_stable(true);

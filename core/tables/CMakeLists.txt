@@ -18,6 +18,7 @@ add_library(pendular_tables STATIC
   bridge_table.cpp
   build.cpp
   column.cpp
+  derived.cpp
   domain.cpp
   export.cpp
   interpolate.cpp

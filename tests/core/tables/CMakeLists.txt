@@ -4,6 +4,7 @@ add_executable(tables_tests
   serialize_test.cpp
   export_test.cpp
   grading_test.cpp
+  derived_test.cpp
 )
 target_link_libraries(tables_tests PRIVATE pendular_tables GTest::gtest_main)
 target_compile_options(tables_tests PRIVATE ${PENDULAR_WARNINGS})
