@@ -4,10 +4,13 @@
 # with ratios.
 #
 #   bench/dem/peer_compare.sh [-n "1000 5000 20000"] [-s STEPS] [-r REPEATS] [-b BUILD_DIR] [-p PEER_DIR]
-#                             [-a OTHER_PENDULAR_RUN]
+#                             [-a OTHER_PENDULAR_RUN] [-l]
 #
 # -a: a second pendular-run binary (e.g. a build of an earlier revision), run with the decks' law
 # in the same rounds and reported as "pendular (-a)": a before/after comparison in one run.
+# -l: also the other contact laws in the same rounds (Hertz-Mindlin, and rolling resistance
+# mu_r = 0.1 on the paper's law and on Hertz-Mindlin), and a second table of their step cost
+# relative to the paper's linear law and to the same law without rolling.
 #
 # Needs: lmp and liggghts (Debian packages lammps, liggghts), mpirun for the 2-process peer runs,
 # and a build of pendular-run (default: <repo>/build-dem/bin/pendular-run).
@@ -23,7 +26,8 @@ repeats=3
 build="$repo/build-dem"
 peer="$repo/../shared/peer-bench"
 alt=""
-while getopts "n:s:r:b:p:a:h" opt; do
+laws=0
+while getopts "n:s:r:b:p:a:lh" opt; do
   case $opt in
     n) sizes="$OPTARG" ;;
     s) steps="$OPTARG" ;;
@@ -31,7 +35,8 @@ while getopts "n:s:r:b:p:a:h" opt; do
     b) build="$OPTARG" ;;
     p) peer="$OPTARG" ;;
     a) alt="$OPTARG" ;;
-    *) sed -n '2,16p' "$0"; exit 2 ;;
+    l) laws=1 ;;
+    *) sed -n '2,19p' "$0"; exit 2 ;;
   esac
 done
 run="$build/bin/pendular-run"
@@ -64,9 +69,18 @@ peer_rate() {
   awk -v n="$n" '/^Loop time of/ {c++; if (c == 2) printf "%.4f\n", n * $9 / $4 / 1e6}' "$dir/out.txt"
 }
 
-ours_json() {  # N THREADS LAW [BINARY] -> JSON line
-  "${4:-$run}" bench --packing "$peer/packings/dense_$1.xyzr" --steps "$steps" --threads "$2" --law "$3" 2>/dev/null
+ours_json() {  # N THREADS LAW [BINARY [MORE BENCH FLAGS...]] -> JSON line
+  local n=$1 t=$2 law=$3 bin="${4:-$run}"
+  shift 4 2>/dev/null || shift $#
+  "$bin" bench --packing "$peer/packings/dense_$n.xyzr" --steps "$steps" --threads "$t" --law "$law" "$@" 2>/dev/null
 }
+# -l variants: name -> law and flags
+declare -A variant_law=([hertz]=hertz [paper_rolling]=paper [hertz_rolling]=hertz)
+declare -A variant_flags=([hertz]="" [paper_rolling]="--rolling-friction 0.1" [hertz_rolling]="--rolling-friction 0.1")
+declare -A variant_name=([hertz]="hertz (Hertz-Mindlin, E=50 MPa, nu=0.25, local damping, dt=3e-8)"
+                         [paper_rolling]="paper + rolling (mu_r=0.1)"
+                         [hertz_rolling]="hertz + rolling (mu_r=0.1)")
+law_rows=""
 field() { sed -E "s/.*\"$1\": ([0-9.e+-]+).*/\1/"; }
 
 echo "Steps per run: $steps (+200 warm-up), repeats: $repeats, host: $(nproc) cores, $(date -u +%Y-%m-%dT%H:%MZ), load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
@@ -92,6 +106,13 @@ for n in $sizes; do
         vals[pendular-$law]+="$(echo "$j" | field particle_steps_per_s | awk '{printf "%.4f", $1 / 1e6}')"$'\n'
         eval "cpp_$law=\$(echo \"\$j\" | field contacts_per_particle)"
       done
+      if [[ $laws == 1 ]]; then
+        for v in hertz paper_rolling hertz_rolling; do
+          # shellcheck disable=SC2086
+          j="$(ours_json "$n" "$np" "${variant_law[$v]}" "$run" ${variant_flags[$v]})"
+          vals[pendular-$v]+="$(echo "$j" | field particle_steps_per_s | awk '{printf "%.4f", $1 / 1e6}')"$'\n'
+        done
+      fi
       if [[ -n "$alt" ]]; then
         j="$(ours_json "$n" "$np" peer "$alt")"
         vals[pendular-alt]+="$(echo "$j" | field particle_steps_per_s | awk '{printf "%.4f", $1 / 1e6}')"$'\n'
@@ -102,6 +123,13 @@ for n in $sizes; do
       best[$code]="$(printf '%s' "${vals[$code]}" | grep -v '^$' | stats)"
     done
     ours_best="$(echo "${best[pendular-peer]}" | cut -d' ' -f1)"
+    if [[ $laws == 1 ]]; then
+      rate() { echo "${best[pendular-$1]}" | cut -d' ' -f1; }
+      for v in hertz paper_rolling hertz_rolling; do
+        base=paper; [[ $v == hertz_rolling ]] && base=hertz
+        law_rows+="| $n | $np | ${variant_name[$v]} | $(rate "$v") | $(awk -v p="$(rate paper)" -v x="$(rate "$v")" 'BEGIN {printf "%.3f", p / x}') | $base | $(awk -v p="$(rate "$base")" -v x="$(rate "$v")" 'BEGIN {printf "%.3f", p / x}') |"$'\n'
+      done
+    fi
     for code in lammps liggghts pendular-alt pendular-peer pendular-paper; do
       [[ -z "${best[$code]:-}" ]] && continue
       read -r b m <<<"${best[$code]}"
@@ -117,5 +145,13 @@ for n in $sizes; do
     unset best vals
   done
 done
+if [[ $laws == 1 ]]; then
+  echo
+  echo "Step cost of the other laws (best particle-steps/s of the same rounds; cost = rate of the base / rate of the law):"
+  echo
+  echo "| N | threads | law | best M p-steps/s | cost vs paper (linear) | base | cost vs base |"
+  echo "|---:|---:|---|---:|---:|---|---:|"
+  printf '%s' "$law_rows"
+fi
 echo
 echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)"
