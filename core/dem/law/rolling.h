@@ -13,6 +13,7 @@
 #include "dem/law/geometry.h"
 #include "dem/law/law_params.h"
 #include "dem/law/normal_linear.h"
+#include "dem/law/slider.h"
 
 namespace pendular::dem::detail {
 namespace {
@@ -31,28 +32,8 @@ struct SdsRolling {
     const V3T<T> vr = reduced * cross(g.w1 - g.w2, g.normal);
     const T kr = p.rolling_stiffness_ratio * n.kn;
     const T gamma = p.rolling_damping_ratio * 2.0 * Lanes<T>::sqrt(kr * meff);
-    V3T<T> s = fr;
-    const T fsn = dot(s, g.normal);
-    const T factor = 1.0 + 0.5 * fsn * fsn / (dot(s, s) + 1e-300);
-    s = factor * (s - fsn * g.normal);
-    s = s + (kr * dt_s) * vr;
     const V3T<T> damping = gamma * vr;
-    V3T<T> total = s + damping;
-    const T limit = p.rolling_friction * Lanes<T>::select(fn > 0.0, fn, Lanes<T>::zero());
-    const T t2 = dot(total, total);
-    if constexpr (kScalar<T>) {
-      if (t2 > limit * limit) {
-        const T scale = limit / Lanes<T>::sqrt(t2);
-        total = scale * total;
-        s = total - damping;
-      }
-    } else {
-      const auto slide = t2 > limit * limit;
-      const T scale = limit / Lanes<T>::sqrt(t2);
-      total = select<T>(slide, scale * total, total);
-      s = select<T>(slide, total - damping, s);
-    }
-    fr = s;
+    const V3T<T> total = spring_slider(p.rolling_friction, kr, g.normal, vr, dt_s, fn, damping, fr);
     return -1.0 * (reduced * cross(g.normal, total));
   }
 };
