@@ -12,10 +12,12 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "pendular/v1/experiments.grpc.pb.h"
+#include "job_labels.h"
 #include "plot.h"
 #include "result_layout.h"
 #include "plot_wet.h"
@@ -503,7 +505,8 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
     auto seed = std::make_shared<std::uint64_t>(0);
     c->add_option("ID", *ids,
                   "Job id (j-…), campaign id (c-…) or a pendular-run --out directory; more campaign ids are merged "
-                  "with the first (other seeds, the dry reference); several swcc jobs (or directories) go on one figure")
+                  "with the first (other seeds, the dry reference); several swcc or several triaxial jobs (or "
+                  "directories) go on one figure, labelled by what sets them apart (θ, u_c, σ3, …)")
         ->required();
     c->add_option("--out", *out, "Output file, .png or .svg")->required();
     c->add_option("--figure", *figure, "Campaign figure: strength (Fig. 10), capillary (Figs. 17, 18) or failure (Fig. 19)")
@@ -520,20 +523,37 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
           if (*figure != "strength")
             throw CliError(kUsage, "plot: --figure is for campaigns; " + id + " is one run's directory");
           if (ids->size() == 1 && first->kind != "swcc") {
-            plot_job(id, first->series, *out);
+            char title[64];
+            std::snprintf(title, sizeof title, "%s, %d particles", id.c_str(), first->summary.particles());
+            plot_job(first->kind, id, first->series, *out, title);
           } else {
             std::vector<std::string> labels;
             std::vector<std::vector<v1::SeriesRow>> all;
+            std::string kind;
+            std::set<int> particles;
             for (const auto& dir : *ids) {
               auto d = read_result_dir(dir);
               if (!d) throw CliError(kUsage, "plot: mix of directories and ids (" + id + ", " + dir + ")");
-              if (d->kind != "swcc")
-                throw CliError(kUsage, "plot: several runs go on one figure only for swcc runs; " + dir + " is " +
-                                           (d->kind.empty() ? "unknown" : d->kind));
+              if (d->kind != "swcc" && d->kind != "triaxial")
+                throw CliError(kUsage, "plot: several runs go on one figure only for swcc or triaxial runs; " + dir +
+                                           " is " + (d->kind.empty() ? "unknown" : d->kind));
+              if (!kind.empty() && d->kind != kind)
+                throw CliError(kUsage, "plot: one figure takes runs of one kind; " + dir + " is " + d->kind +
+                                           ", " + ids->front() + " is " + kind);
+              kind = d->kind;
+              particles.insert(d->summary.particles());
               labels.push_back(std::filesystem::path(dir).filename().string());
               all.push_back(std::move(d->series));
             }
-            plot_swcc_jobs(labels, all, *out);
+            if (kind == "swcc") {
+              plot_swcc_jobs(labels, all, *out);
+            } else {
+              std::vector<TriaxialCurve> curves;
+              for (std::size_t i = 0; i < labels.size(); ++i) curves.push_back({labels[i], std::move(all[i])});
+              std::string title = std::to_string(ids->size()) + " runs";  // a run directory keeps no spec
+              if (particles.size() == 1) title += ", " + std::to_string(*particles.begin()) + " particles";
+              plot_triaxial_jobs(title, curves, *out);
+            }
           }
           *ctx.out << *out << "\n";
           return int{kOk};
@@ -571,28 +591,44 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
                                            *confining);
             plot_campaign_capillary(s.campaign_id(), su, s3, jobs, *out);
           }
-        } else if (ids->size() == 1) {
-          auto series = fetch_series(conn, id, nullptr);
-          plot_job(id, series, *out);
         } else {
-          // Several suction paths on one figure, labelled by their contact angle and meniscus mode.
-          std::vector<std::string> labels;
-          std::vector<std::vector<v1::SeriesRow>> all;
+          // One job, or several of one kind on one figure: suction paths labelled by θ and meniscus
+          // mode; triaxial tests by what sets them apart (θ, u_c, σ3, …), what they share in the title.
+          std::vector<v1::Job> jobs;
           for (const auto& jid : *ids) {
             v1::GetJobRequest req;
             req.set_id(jid);
             v1::Job j;
             auto cc = conn.context();
             check(stub(conn)->GetJob(cc.get(), req, &j), conn);
-            if (j.kind() != "swcc")
-              throw CliError(kUsage, "plot: several jobs go on one figure only for swcc jobs; " + jid + " is " + j.kind());
-            char label[128];
-            std::snprintf(label, sizeof label, "θ = %g°, %s", j.spec().fluid().theta_deg(),
-                          j.spec().fluid().menisci().c_str());
-            labels.emplace_back(label);
-            all.push_back(fetch_series(conn, jid, nullptr));
+            if (ids->size() > 1 && j.kind() != "swcc" && j.kind() != "triaxial")
+              throw CliError(kUsage, "plot: several jobs go on one figure only for swcc or triaxial jobs; " + jid +
+                                         " is " + j.kind());
+            if (!jobs.empty() && j.kind() != jobs.front().kind())
+              throw CliError(kUsage, "plot: one figure takes jobs of one kind; " + jid + " is " + j.kind() + ", " +
+                                         jobs.front().id() + " is " + jobs.front().kind());
+            jobs.push_back(std::move(j));
           }
-          plot_swcc_jobs(labels, all, *out);
+          const FigureLabels names = figure_labels(jobs);
+          if (jobs.size() == 1) {
+            plot_job(jobs[0].kind(), id, fetch_series(conn, id, nullptr), *out, names.common);
+          } else if (jobs.front().kind() == "swcc") {
+            std::vector<std::string> labels;
+            std::vector<std::vector<v1::SeriesRow>> all;
+            for (const auto& j : jobs) {
+              char label[128];
+              std::snprintf(label, sizeof label, "θ = %g°, %s", j.spec().fluid().theta_deg(),
+                            j.spec().fluid().menisci().c_str());
+              labels.emplace_back(label);
+              all.push_back(fetch_series(conn, j.id(), nullptr));
+            }
+            plot_swcc_jobs(labels, all, *out);
+          } else {
+            std::vector<TriaxialCurve> curves;
+            for (std::size_t i = 0; i < jobs.size(); ++i)
+              curves.push_back({names.curves[i], fetch_series(conn, jobs[i].id(), nullptr)});
+            plot_triaxial_jobs(names.common, curves, *out);
+          }
         }
         *ctx.out << *out << "\n";
         return int{kOk};

@@ -50,27 +50,45 @@ void plot_swcc(const std::string& job_id, const std::vector<pendular::v1::Series
 
 }  // namespace
 
-void plot_job(const std::string& job_id, const std::vector<pendular::v1::SeriesRow>& series, const std::string& out) {
+void plot_job(const std::string& kind, const std::string& job_id, const std::vector<pendular::v1::SeriesRow>& series,
+              const std::string& out, const std::string& title) {
   const std::string head = gnuplot::header(out);  // checks the extension first
   if (series.empty()) throw CliError(kFailure, "job " + job_id + " recorded no time series to plot");
-  if (std::any_of(series.begin(), series.end(), [](const auto& r) { return r.suction_pa() > 0; }))
-    return plot_swcc(job_id, series, head);
+  if (kind == "swcc") return plot_swcc(job_id, series, head);
+  plot_triaxial_jobs(title.empty() ? "job " + job_id : title, {{job_id, series}}, out);
+}
+
+void plot_triaxial_jobs(const std::string& title, const std::vector<TriaxialCurve>& curves, const std::string& out) {
+  const std::string head = gnuplot::header(out, 1400, 600);
   TempDir tmp;
   const std::string data = tmp.path + "/series.dat";
   {
     std::ofstream d(data);
-    d << "# axial_strain volumetric_strain q_kpa p_kpa\n";
-    for (const auto& r : series)
-      d << r.axial_strain() * 100 << " " << r.volumetric_strain() * 100 << " " << r.q_pa() / 1e3 << " "
-        << r.p_pa() / 1e3 << "\n";
+    for (const auto& c : curves) {
+      if (c.series.empty()) throw CliError(kFailure, c.label + " recorded no time series to plot");
+      d << "# " << c.label << ": axial_strain_percent volumetric_strain_percent q_kpa p_kpa\n";
+      for (const auto& r : c.series)
+        d << r.axial_strain() * 100 << " " << r.volumetric_strain() * 100 << " " << r.q_pa() / 1e3 << " "
+          << r.p_pa() / 1e3 << "\n";
+      d << "\n\n";
+    }
   }
+  const bool legend = curves.size() > 1;
   std::string s = head;
-  s += "set multiplot layout 1,2 title " + quote("Triaxial compression, job " + job_id) + "\n";
-  s += "set grid\nset key off\n";
-  s += "set xlabel 'axial strain {/Symbol e}_a (%)'\nset ylabel 'deviator q (kPa)'\n";
-  s += "plot " + quote(data) + " using 1:3 with lines lw 2\n";
-  s += "set ylabel 'volumetric strain {/Symbol e}_v (%, contraction > 0)'\n";
-  s += "plot " + quote(data) + " using 1:2 with lines lw 2\n";
+  s += "set multiplot layout 1,2 title " + quote("Triaxial compression: " + title) + "\n";
+  // The legend goes below the panels, never over the curves.
+  s += "set grid\n" + std::string(legend ? "set key below\n" : "set key off\n");
+  auto panel = [&](const std::string& cols) {
+    std::string p = "plot ";
+    for (std::size_t i = 0; i < curves.size(); ++i) {
+      if (i) p += ", ";
+      p += quote(data) + " index " + std::to_string(i) + " using " + cols + " with lines lw 2 lc " +
+           std::to_string(i + 1) + " title " + quote(curves[i].label);
+    }
+    return p + "\n";
+  };
+  s += "set xlabel 'axial strain {/Symbol e}_a (%)'\nset ylabel 'deviator q (kPa)'\n" + panel("1:3");
+  s += "set ylabel 'volumetric strain {/Symbol e}_v (%, contraction > 0)'\n" + panel("1:2");
   s += "unset multiplot\n";
   gnuplot::run(s, tmp.path);
 }

@@ -417,6 +417,39 @@ TEST(Jobs, SwccJobRecordsOneRowPerSuctionAndPlots) {
   EXPECT_NE(mixed.err.find("swcc"), std::string::npos) << mixed.err;
 }
 
+// The paper's Figs. 13-14: triaxial tests that differ in theta on one figure, the legend naming
+// each by theta and the title what they share (suction, sigma3, particles).
+TEST(Jobs, TriaxialJobsOverlayOnOneFigureLabelledByWhatSetsThemApart) {
+  Daemon d;
+  std::vector<std::string> ids;
+  for (double theta : {0.0, 40.0}) {
+    auto spec = small_triaxial(100, 0.005);
+    spec.mutable_fluid()->set_menisci("contacts_then_stretched");
+    spec.mutable_fluid()->set_theta_deg(theta);
+    spec.mutable_fluid()->set_suction_pa(20e3);
+    ids.push_back(submit(d, spec));
+  }
+  for (const auto& id : ids) ASSERT_EQ(watch(d, id), "succeeded") << job(d, id).error();
+  const std::string svg_path = d.data_dir() + "/theta.svg";
+  auto p = run({pendular_path(), "--server", d.address(), "plot", ids[0], ids[1], "--out", svg_path});
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  std::ifstream in(svg_path);
+  const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // One legend entry per job, by its contact angle; both panels draw both curves.
+  EXPECT_NE(svg.find("θ = 0°"), std::string::npos) << svg.substr(0, 4000);
+  EXPECT_NE(svg.find("θ = 40°"), std::string::npos);
+  EXPECT_NE(svg.find("100 particles"), std::string::npos) << "the title says what the jobs share";
+  EXPECT_NE(svg.find("20 kPa"), std::string::npos);
+  EXPECT_EQ(svg.find(ids[0]), std::string::npos) << "no hashes where a label says more";
+  // One triaxial job alone is titled by what it was, not by its id.
+  const std::string one = d.data_dir() + "/one.svg";
+  auto p1 = run({pendular_path(), "--server", d.address(), "plot", ids[1], "--out", one});
+  ASSERT_EQ(p1.exit_code, 0) << p1.err;
+  std::ifstream in1(one);
+  const std::string svg1((std::istreambuf_iterator<char>(in1)), std::istreambuf_iterator<char>());
+  EXPECT_NE(svg1.find("θ = 40°"), std::string::npos);
+}
+
 TEST(Jobs, JsonSpecFileThroughProtobufMapping) {
   Daemon d;
   const std::string path = d.data_dir() + "/spec.json";
