@@ -6,6 +6,7 @@
 #include "commands_bridge.h"
 #include "commands_info.h"
 #include "commands_jobs.h"
+#include "commands_reproduce.h"
 #include "commands_store.h"
 #include "commands_table.h"
 #include "context.h"
@@ -40,6 +41,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   add_bridge_commands(app, ctx, action);
   add_table_commands(app, ctx, action);
   add_job_commands(app, ctx, action);
+  add_reproduce_command(app, ctx, action);
   add_store_commands(app, ctx, action);
 
   // CLI11 parses argv-style arrays; it wants them reversed.

@@ -72,3 +72,8 @@ add_executable(layout_tests layout_test.cpp)
 target_link_libraries(layout_tests PRIVATE pendular_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_options(layout_tests PRIVATE ${PENDULAR_WARNINGS})
 gtest_discover_tests(layout_tests PROPERTIES TIMEOUT 300)
+
+add_executable(reproduce_tests reproduce_test.cpp)
+target_link_libraries(reproduce_tests PRIVATE pendular_test_support pendular_proto nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_options(reproduce_tests PRIVATE ${PENDULAR_WARNINGS})
+gtest_discover_tests(reproduce_tests PROPERTIES TIMEOUT 900)

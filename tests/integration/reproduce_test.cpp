@@ -1,0 +1,75 @@
+// `pendular reproduce` through a real daemon: a tiny study (60 particles, 1 % strain: seconds per
+// job, no physics asserted) writes its report with every asked item, and a rerun reuses its jobs.
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "pendular/v1/experiments.grpc.pb.h"
+#include "process.h"
+
+namespace {
+
+using pendular::testing::Daemon;
+using pendular::testing::pendular_path;
+using pendular::testing::run;
+namespace v1 = pendular::v1;
+
+int jobs_in_store(const Daemon& d) {
+  auto stub = v1::ExperimentService::NewStub(grpc::CreateChannel(d.address(), grpc::InsecureChannelCredentials()));
+  v1::ListJobsRequest req;
+  req.set_page_size(1000);
+  v1::ListJobsResponse resp;
+  grpc::ClientContext c;
+  EXPECT_TRUE(stub->ListJobs(&c, req, &resp).ok());
+  return resp.jobs_size();
+}
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(Reproduce, WritesTheReportAndARerunReusesItsJobs) {
+  Daemon d;
+  const std::string dir = d.data_dir() + "/study";
+  const std::vector<std::string> cmd = {pendular_path(), "--server", d.address(), "reproduce", "--out", dir,
+                                        "--particles", "60", "--max-strain", "0.01", "--only", "phi,table2,fig13"};
+  auto first = run(cmd);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const int jobs = jobs_in_store(d);
+  EXPECT_EQ(jobs, 2 + 4 * 9 * 2) << "dry pair at sigma3 = 10, 20 kPa; theta x suctions x sigma3";
+  const auto report = nlohmann::json::parse(read(dir + "/report.json"));
+  EXPECT_EQ(report["particles"], 60);
+  ASSERT_TRUE(report["phi_dry_deg"].is_number()) << report.dump();
+  ASSERT_TRUE(report["wall_s"].is_number());
+  for (const char* suction : {"20000", "300000"})
+    for (const char* theta : {"0", "20", "40", "60"}) {
+      ASSERT_TRUE(report["table2"][suction][theta].is_number()) << suction << " " << theta;
+      EXPECT_GT(report["table2"][suction][theta].get<double>(), 0.0);
+    }
+  // Sr falls with theta at each suction (more wetting, more liquid), as in the paper's Table 2.
+  EXPECT_GT(report["table2"]["20000"]["0"].get<double>(), report["table2"]["20000"]["60"].get<double>());
+  const std::string md = read(dir + "/report.md");
+  for (const char* part : {"Dry friction angle", "30.1", "Table 2", "3.76", "Figures"})
+    EXPECT_NE(md.find(part), std::string::npos) << part;
+  for (const char* ext : {".png", ".svg"})
+    EXPECT_GT(std::filesystem::file_size(dir + "/fig13_theta_20kPa" + ext), 1000u) << ext;
+
+  // Resumable: the same command makes no new job and reports the same numbers.
+  auto again = run(cmd);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(jobs_in_store(d), jobs);
+  const auto report2 = nlohmann::json::parse(read(dir + "/report.json"));
+  EXPECT_EQ(report2["table2"], report["table2"]);
+  EXPECT_EQ(report2["phi_dry_deg"], report["phi_dry_deg"]);
+
+  auto bad = run({pendular_path(), "--server", d.address(), "reproduce", "--out", dir, "--only", "fig99"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("fig99"), std::string::npos) << bad.err;
+}
+
+}  // namespace
