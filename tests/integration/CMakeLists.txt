@@ -79,3 +79,8 @@ add_test(NAME vtk_packing_daemon
          COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/vtk_packing_daemon.py $<TARGET_FILE:pendulard>
                  $<TARGET_FILE:pendular>)
 set_tests_properties(vtk_packing_daemon PROPERTIES TIMEOUT 600)
+
+add_executable(reproduce_tests reproduce_test.cpp)
+target_link_libraries(reproduce_tests PRIVATE pendular_test_support pendular_proto nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_options(reproduce_tests PRIVATE ${PENDULAR_WARNINGS})
+gtest_discover_tests(reproduce_tests PROPERTIES TIMEOUT 900)
