@@ -54,9 +54,10 @@ std::optional<SpecError> check_vtk_output(const v1::ExperimentSpec& s, const Exp
     if (records > limits.max_vtk_records)
       return SpecError{true, kField, "<= " + std::to_string(limits.max_vtk_records) + " records",
                        std::to_string(records) + " records",
-                       "triaxial.max_axial_strain / outputs.vtk_interval asks for " + std::to_string(records) +
-                           " VTK records, over this daemon's limit of " + std::to_string(limits.max_vtk_records) +
-                           " per job (pendulard --max-vtk-records)"};
+                       std::string(kField) + " " + format_number(v) + " asks for " + std::to_string(records) +
+                           " VTK records up to triaxial.max_axial_strain " +
+                           format_number(s.triaxial().max_axial_strain()) + ", over this daemon's limit of " +
+                           std::to_string(limits.max_vtk_records) + " per job (pendulard --max-vtk-records)"};
   }
   return std::nullopt;
 }

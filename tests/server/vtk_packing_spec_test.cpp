@@ -117,6 +117,7 @@ TEST(VtkInterval, ItsRangeDependsOnTheProtocol) {
   ASSERT_TRUE(many.has_value());
   EXPECT_TRUE(many->resource);
   EXPECT_NE(many->message.find("--max-vtk-records"), std::string::npos) << many->message;
+  EXPECT_EQ(many->message.rfind("outputs.vtk_interval 0.0001 asks for", 0), 0u) << "starts with its field";
   iso.mutable_outputs()->set_vtk_interval(2.5);
   const auto frac = srv::validate(iso, {});
   ASSERT_TRUE(frac.has_value());
