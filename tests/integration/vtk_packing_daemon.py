@@ -69,6 +69,42 @@ def one_line_exit2(p, words, what):
           f"{what}: exit {p.returncode}, {p.stderr!r} (expected exit 2, one line with {words})")
 
 
+def disk_full(work):
+    """A data directory on a 4 MiB tmpfs that VTK records fill: the job fails saying the disk is full
+    and naming the data directory, its partial files are removed, the daemon serves on."""
+    data = os.path.join(work, "small")
+    os.makedirs(data)
+    m = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=4m", "tmpfs", data], capture_output=True, text=True)
+    if m.returncode != 0:
+        print(f"SKIP disk full: cannot mount a tmpfs ({m.stderr.strip()}); needs root")
+        return
+    try:
+        proc = subprocess.Popen([pendulard, "--listen", "127.0.0.1:0", "--data-dir", data, "--workers", "1",
+                                 "--max-vtk-records", "100000"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                                text=True)
+        try:
+            address = proc.stdout.readline().split()[-1]
+            p = cli(address, "submit", "isotropic", "--particles", "300", "--vtk-interval", "1")
+            check(p.returncode == 0, f"disk full submit: {p.stderr}")
+            job = p.stdout[p.stdout.find("j-"):][:14]
+            status = {}
+            for _ in range(3000):
+                status = json.loads(cli(address, "-o", "json", "status", job).stdout)
+                if status["state"] in ("succeeded", "failed", "cancelled"):
+                    break
+                time.sleep(0.2)
+            check(status["state"] == "failed" and status["error"].startswith("disk full: " + data)
+                  and "VTK records" in status["error"], f"disk full: {status}")
+            check(not os.path.exists(os.path.join(data, "vtk", job)), "a job that filled the disk kept its files")
+            check(cli(address, "info").returncode == 0 and proc.poll() is None, "the daemon did not serve on")
+            print(f"disk full: {status['error'][:160]}")
+        finally:
+            proc.terminate()
+            proc.wait(30)
+    finally:
+        subprocess.run(["umount", data], capture_output=True)
+
+
 def main():
     with tempfile.TemporaryDirectory() as work:
         data = os.path.join(work, "data")
@@ -198,6 +234,7 @@ def main():
         finally:
             proc.terminate()
             proc.wait(30)
+        disk_full(work)
     print(f"{len(failures)} failed" if failures else "vtk and packing through the daemon: all checks passed")
     return 1 if failures else 0
 
