@@ -28,29 +28,6 @@ using Q = boost::multiprecision::cpp_bin_float_50;
 
 namespace {
 
-// The exact catenoid as a BridgeState (the outputs the contract covers), rounded to double.
-BridgeState exact_state(const BridgeState& like) {
-  const Q pi = boost::math::constants::pi<Q>();
-  const CatenoidBridge<Q> c = catenoid<Q>(Q(like.r), Q(like.theta_rad), Q(like.delta1_rad), pi);
-  BridgeState s = like;
-  s.delta2_rad = static_cast<double>(c.delta2_rad);
-  s.zf = static_cast<double>(c.zf);
-  s.dstar = static_cast<double>(c.dstar);
-  s.vstar = static_cast<double>(c.vstar);
-  s.fstar = static_cast<double>(c.fstar);
-  s.sstar = static_cast<double>(c.sstar);
-  s.pi_rr = static_cast<double>(c.pi_rr);
-  s.pi_zz = static_cast<double>(c.pi_zz);
-  s.estar = static_cast<double>(c.estar);
-  s.neck_radius = static_cast<double>(c.neck_radius);
-  const Q d1 = Q(like.delta1_rad), d2 = c.delta2_rad, r = Q(like.r);
-  s.contact_radius1 = static_cast<double>(sin(d1) / r);
-  s.contact_radius2 = static_cast<double>(sin(d2));
-  s.cap_area1 = static_cast<double>(4 * pi * sin(d1 / 2) * sin(d1 / 2) / (r * r));
-  s.cap_area2 = static_cast<double>(4 * pi * sin(d2 / 2) * sin(d2 / 2));
-  return s;
-}
-
 struct Worst {
   double scaled = 0;  // |error| / scale
   double ratio = 0;   // |error| / bound
@@ -127,7 +104,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (zero) {
-      const BridgeState e = exact_state(s);
+      const BridgeState e = catenoid_state<Q>(s.r, s.theta_rad, s.delta1_rad, boost::math::constants::pi<Q>());
       record(0, dom, s, e, 1.0, fast, nullptr);
       record(1, dom, a, e, 1.0, arc, nullptr);
     } else {

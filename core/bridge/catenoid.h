@@ -15,6 +15,8 @@
 
 #include <cmath>
 
+#include "bridge/state.h"
+
 namespace pendular::bridge {
 
 template <class Real>
@@ -54,6 +56,38 @@ CatenoidBridge<Real> catenoid(Real r, Real theta_rad, Real delta1_rad, Real pi) 
   out.vstar = profile_volume - pi / (3 * r * r * r) * h1 * h1 * (3 - h1) - pi / 3 * h2 * h2 * (3 - h2);
   out.estar = out.sstar - 2 * pi * ca * (h1 / (r * r) + h2);
   return out;
+}
+
+
+// The catenoid as a BridgeState with every output the accuracy contract covers, evaluated in Real
+// and rounded to double once: the u* = 0 reference of the contract's tests and of contract_bench.
+template <class Real>
+BridgeState catenoid_state(double r, double theta_rad, double delta1_rad, Real pi) {
+  using std::sin;
+  const Real qr(r), d1(delta1_rad);
+  const CatenoidBridge<Real> c = catenoid<Real>(qr, Real(theta_rad), d1, pi);
+  BridgeState s;
+  s.status = Status::ok;
+  s.r = r;
+  s.theta_rad = theta_rad;
+  s.ustar = 0;
+  s.delta1_rad = delta1_rad;
+  s.delta2_rad = static_cast<double>(c.delta2_rad);
+  s.zf = static_cast<double>(c.zf);
+  s.dstar = static_cast<double>(c.dstar);
+  s.vstar = static_cast<double>(c.vstar);
+  s.fstar = static_cast<double>(c.fstar);
+  s.sstar = static_cast<double>(c.sstar);
+  s.pi_rr = static_cast<double>(c.pi_rr);
+  s.pi_zz = static_cast<double>(c.pi_zz);
+  s.estar = static_cast<double>(c.estar);
+  s.neck_radius = static_cast<double>(c.neck_radius);
+  s.contact_radius1 = static_cast<double>(sin(d1) / qr);
+  s.contact_radius2 = static_cast<double>(sin(c.delta2_rad));
+  s.cap_area1 = static_cast<double>(4 * pi * sin(d1 / 2) * sin(d1 / 2) / (qr * qr));
+  s.cap_area2 = static_cast<double>(4 * pi * sin(c.delta2_rad / 2) * sin(c.delta2_rad / 2));
+  s.physical = s.vstar > 0 && s.dstar >= 0;
+  return s;
 }
 
 }  // namespace pendular::bridge
