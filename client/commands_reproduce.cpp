@@ -277,8 +277,8 @@ void plot_fig12(const std::map<double, double>& stretched, const std::map<double
   std::string s = head;
   s += "set title " + gnuplot::quote("Apparent cohesion at θ = 0°: menisci at contacts and stretched, or at contacts only") + "\n";
   s += "set grid\nset key below\nset logscale x\nset xlabel 'suction u_c (kPa)'\nset ylabel 'apparent cohesion c (kPa)'\n";
-  s += "plot " + gnuplot::quote(data) + " index 0 using 1:2 with linespoints lw 2 pt 7 title 'cont. + dist. (contacts_then_stretched)', " +
-       gnuplot::quote(data) + " index 1 using 1:2 with linespoints lw 2 pt 5 title 'cont. only (contacts_only)'\n";
+  s += "plot " + gnuplot::quote(data) + " index 0 using 1:2 with linespoints lw 2 pt 7 title 'cont. + dist. (stretched menisci kept)', " +
+       gnuplot::quote(data) + " index 1 using 1:2 with linespoints lw 2 pt 5 title 'cont. only (menisci lost when contacts open)'\n";
   gnuplot::run(s, tmp.path);
 }
 
