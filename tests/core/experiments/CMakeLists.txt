@@ -25,5 +25,5 @@ if(TARGET pendular-run)
   find_program(DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
   add_test(NAME packing_cli COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/packing_cli.py
                                     $<TARGET_FILE:pendular-run> ${PROJECT_SOURCE_DIR}/../shared)
-  set_tests_properties(packing_cli PROPERTIES TIMEOUT 900)
+  set_tests_properties(packing_cli PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()

@@ -11,6 +11,11 @@ import tempfile
 
 run, shared = sys.argv[1:3]
 packings = os.path.join(shared, "peer-bench", "packings")
+if not os.path.isdir(packings):
+    # The peer-bench packings live beside the checkout, not in it; a machine without them skips
+    # (ctest SKIP_RETURN_CODE 77) rather than fails or passes.
+    print(f"skipped: no peer-bench packings at {packings}")
+    sys.exit(77)
 failures = []
 
 
