@@ -27,6 +27,8 @@ add_library(pendular_dem STATIC
   periodic_cell.cpp
   pair_list.cpp
   scene.cpp
+  scene_state.cpp
+  scene_io.cpp
   force_kernel.cpp
   halo.cpp
   kernel_table.cpp

@@ -336,6 +336,37 @@ void PairList::rebuild(Particles& p, const PeriodicCell& cell, const NeighborSet
   ++rebuild_count;
 }
 
+PairListState PairList::state_copy() const {
+  PairListState st;
+  st.pairs = pairs;
+  st.state = state;
+  st.rolling = rolling;
+  st.meniscus = meniscus;
+  st.bridge = bridge;
+  st.ref_x = ref_x;
+  st.ref_y = ref_y;
+  st.ref_z = ref_z;
+  st.rebuild_count = rebuild_count;
+  st.h_ref_inv = h_ref_inv_;
+  st.max_cutoff_m = max_cutoff_m_;
+  return st;
+}
+
+void PairList::restore(PairListState st, const Particles& p, const NeighborSettings& s) {
+  pairs = std::move(st.pairs);
+  state = std::move(st.state);
+  rolling = std::move(st.rolling);
+  meniscus = std::move(st.meniscus);
+  bridge = std::move(st.bridge);
+  ref_x = std::move(st.ref_x);
+  ref_y = std::move(st.ref_y);
+  ref_z = std::move(st.ref_z);
+  rebuild_count = st.rebuild_count;
+  h_ref_inv_ = st.h_ref_inv;
+  max_cutoff_m_ = st.max_cutoff_m;
+  index_pairs(*this, p, s);
+}
+
 bool PairList::needs_rebuild(double max_fluct_disp2_m2, const PeriodicCell& cell, const NeighborSettings& s) const {
   const double e = (deformation_since_build(cell) - Eigen::Matrix3d::Identity()).norm();
   return 2.0 * std::sqrt(max_fluct_disp2_m2) + e * max_cutoff_m_ >= s.skin_m;

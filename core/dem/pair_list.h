@@ -47,6 +47,21 @@ struct NeighborSettings {
   bool rolling = false;
 };
 
+// Everything a PairList holds that is not derived from its pairs (PairList::state, restore): the
+// pairs and their carried state, and the reference of the displacement test. The CSR view, the
+// hot-loop copies and the reduced masses are rebuilt from these, exactly as a build makes them.
+struct PairListState {
+  std::vector<Pair> pairs;
+  std::vector<PairState> state;
+  std::vector<RollingState> rolling;
+  std::vector<capillary::Meniscus> meniscus;
+  std::vector<BridgeCache> bridge;
+  std::vector<double> ref_x, ref_y, ref_z;
+  std::int64_t rebuild_count = 0;
+  Eigen::Matrix3d h_ref_inv = Eigen::Matrix3d::Identity();
+  double max_cutoff_m = 0.0;
+};
+
 class PairList {
  public:
   std::vector<Pair> pairs;
@@ -87,6 +102,12 @@ class PairList {
 
   std::vector<double> ref_x, ref_y, ref_z;  // positions at the last build (after wrap and sort)
   std::int64_t rebuild_count = 0;
+
+  // A copy of what the list holds (scene serialization, dem/scene_state.h).
+  PairListState state_copy() const;
+  // Takes a state back, with the derived views made for `p` and `s` as a build makes them. The
+  // state must be consistent (check_pair_list_state); no rebuild happens.
+  void restore(PairListState st, const Particles& p, const NeighborSettings& s);
 
  private:
   Eigen::Matrix3d h_ref_inv_ = Eigen::Matrix3d::Identity();

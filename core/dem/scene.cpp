@@ -1,4 +1,5 @@
 #include "dem/scene.h"
+#include "dem/scene_state.h"
 
 #include <algorithm>
 #include <cmath>
@@ -35,6 +36,46 @@ Scene::Scene(Particles particles, PeriodicCell cell, SceneSettings settings)
   dt_ = settings_.timestep_s > 0.0 ? settings_.timestep_s : settings_.timestep_safety * critical_timestep_s();
   apply_capillary(settings_.capillary);  // before the first rebuild: it may widen the list
   rebuild_neighbors();
+}
+
+Scene::Scene(SceneState st) : settings_(st.settings) {
+  if (const std::string why = check_scene_state(st); !why.empty())
+    throw std::invalid_argument("scene state: " + why);
+  particles_ = std::move(st.particles);
+  cell_ = PeriodicCell(st.cell_h);
+  cell_.set_velocity_gradient(st.velocity_gradient);
+  settings_.threads = std::max(1, settings_.threads);
+  simd_ = resolve(settings_.simd);
+  if (!cpu_supports(simd_))
+    throw std::invalid_argument(std::string("scene simd: this CPU has no ") + to_string(simd_) +
+                                " lanes (use automatic, or one of the sets it has)");
+  kernels_ = &detail::kernel_table(simd_);
+  dt_ = st.timestep_s;
+  time_ = st.time_s;
+  steps_ = st.steps;
+  measure_ = st.measure;
+  // The state's neighbour settings are the ones its list was built with: kept as they are (a wet
+  // law's range is already in them; apply_capillary only raises it to the same value).
+  const NeighborSettings neighbor = settings_.neighbor;
+  apply_capillary(settings_.capillary);
+  if (settings_.neighbor.range_factor != neighbor.range_factor)
+    throw std::invalid_argument("scene state: its neighbour range does not match its capillary table's");
+  settings_.neighbor = neighbor;
+  pairs_.restore(std::move(st.pairs), particles_, settings_.neighbor);
+}
+
+SceneState Scene::state() const {
+  SceneState st;
+  st.particles = particles_;
+  st.cell_h = cell_.h();
+  st.velocity_gradient = cell_.velocity_gradient();
+  st.settings = settings_;
+  st.timestep_s = dt_;
+  st.time_s = time_;
+  st.steps = steps_;
+  st.pairs = pairs_.state_copy();
+  st.measure = measure_;
+  return st;
 }
 
 void Scene::apply_capillary(std::optional<capillary::CapillaryParams> params) {

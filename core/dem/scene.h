@@ -57,6 +57,8 @@ struct SceneSettings {
   std::optional<capillary::CapillaryParams> capillary;
 };
 
+struct SceneState;  // dem/scene_state.h
+
 // Quantities gathered during a measuring step (configuration at the start of that step).
 struct StepMeasure {
   StressAccumulator stress;                // per force type, N m
@@ -71,6 +73,14 @@ struct StepMeasure {
 class Scene {
  public:
   Scene(Particles particles, PeriodicCell cell, SceneSettings settings);
+  // A scene that continues from a state another scene had (Scene::state(), or one deserialized by
+  // dem/scene_io.h): the same steps follow, bit for bit, whatever state.settings.threads and simd
+  // say. No list rebuild happens here. A wet state needs its table in state.settings.capillary.
+  // Throws std::invalid_argument naming what is wrong (check_scene_state, the capillary block as at
+  // construction, lanes the CPU lacks).
+  explicit Scene(SceneState state);
+  // The whole state the continuation depends on, copied (dem/scene_state.h).
+  SceneState state() const;
 
   // One step; with measure = true, fills last_measure() for the configuration the forces saw.
   // Wet scenes: a pair whose (r, u*) the bridge table does not cover throws std::runtime_error

@@ -5,6 +5,7 @@ add_executable(dem_tests
   stress_test.cpp
   psd_io_test.cpp
   scene_test.cpp
+  scene_state_test.cpp
 )
 target_link_libraries(dem_tests PRIVATE pendular_dem GTest::gtest_main)
 target_compile_options(dem_tests PRIVATE ${PENDULAR_WARNINGS})
@@ -14,7 +15,7 @@ target_compile_definitions(dem_tests PRIVATE PENDULAR_SHARED_DIR="${PROJECT_SOUR
 gtest_discover_tests(dem_tests PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 # The wet kernel's lookup caches (needs core/wet's law and core/tables).
 if(TARGET pendular_capillary)
-  add_executable(dem_wet_tests wet_kernel_test.cpp)
+  add_executable(dem_wet_tests wet_kernel_test.cpp scene_state_wet_test.cpp)
   target_link_libraries(dem_wet_tests PRIVATE pendular_dem pendular_capillary GTest::gtest_main)
   target_compile_options(dem_wet_tests PRIVATE ${PENDULAR_WARNINGS})
   gtest_discover_tests(dem_wet_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
