@@ -93,7 +93,7 @@ struct SpecFlags {
   std::optional<std::uint64_t> seed;
   std::optional<std::string> pressure, confining, suction;
   std::optional<double> max_strain, inertial_number, theta, friction, compaction_friction, record_interval;
-  std::optional<std::string> menisci, wetting;
+  std::optional<std::string> menisci, wetting, preparation;
   std::string key;
   int priority = 0;
 
@@ -103,7 +103,14 @@ struct SpecFlags {
     c->add_option("--seed", seed, "RNG seed of the sample (default 1)");
     c->add_option("--threads", threads, "OpenMP threads for this job (default 1)");
     c->add_option("--friction", friction, "Contact friction angle φ in degrees (default 30)");
-    c->add_option("--compaction-friction", compaction_friction, "Contact friction during compaction, degrees (default 30)");
+    CLI::Option* prep =
+        c->add_option("--preparation", preparation,
+                      "The sample: paper (default: calibrated to the paper's dry friction angle, 30.1°), dense or "
+                      "loose (docs/calibration.md)")
+            ->check(CLI::IsMember({"paper", "dense", "loose"}));
+    c->add_option("--compaction-friction", compaction_friction,
+                  "Instead of --preparation: contact friction during compaction, degrees (preset custom)")
+        ->excludes(prep);
     c->add_option("--theta", theta, "Contact angle θ in degrees");
     c->add_option("--menisci", menisci, "dry (default), contacts_only, contacts_then_stretched or all_admissible");
     if (triaxial) {
@@ -135,7 +142,15 @@ struct SpecFlags {
     if (seed) s.mutable_scene()->set_seed(*seed);
     if (threads) s.set_threads(*threads);
     if (friction) s.mutable_scene()->mutable_material()->set_friction_deg(*friction);
-    if (compaction_friction) s.mutable_preparation()->set_compaction_friction_deg(*compaction_friction);
+    // Flags override the file: a preset drops the file's friction, a friction makes it custom.
+    if (preparation) {
+      s.mutable_preparation()->set_preset(*preparation);
+      s.mutable_preparation()->clear_compaction_friction_deg();
+    }
+    if (compaction_friction) {
+      s.mutable_preparation()->set_preset("custom");
+      s.mutable_preparation()->set_compaction_friction_deg(*compaction_friction);
+    }
     if (theta) s.mutable_fluid()->set_theta_deg(*theta);
     if (menisci) s.mutable_fluid()->set_menisci(*menisci);
     if (suction) s.mutable_fluid()->set_suction_pa(units::parse_pressure_pa(*suction, "--suction"));

@@ -121,7 +121,14 @@ v1::ExperimentSpec with_defaults(v1::ExperimentSpec s) {
   if (f->menisci().empty()) f->set_menisci("dry");
   if (f->gamma_n_per_m() == 0) f->set_gamma_n_per_m(0.073);
   auto* p = s.mutable_preparation();
-  if (!p->has_compaction_friction_deg()) p->set_compaction_friction_deg(30);
+  // The preset, and the compaction friction it fixes (core's one mapping, experiments/preparation.h):
+  // a friction given alone is preset custom; an unknown name is left for validate() to refuse.
+  if (p->preset().empty())
+    p->set_preset(experiments::to_string(p->has_compaction_friction_deg() ? experiments::Preparation::custom
+                                                                          : experiments::kDefaultPreparation));
+  if (const auto preset = experiments::parse_preparation(p->preset()); preset && !p->has_compaction_friction_deg())
+    if (const auto friction = experiments::preset_compaction_friction_deg(*preset))
+      p->set_compaction_friction_deg(*friction);
   if (p->stress_tolerance() == 0) p->set_stress_tolerance(0.01);
   if (p->unbalanced_threshold() == 0) p->set_unbalanced_threshold(0.01);
   switch (s.protocol_case()) {
@@ -166,6 +173,7 @@ std::optional<SpecError> validate(const v1::ExperimentSpec& s, const ExperimentL
   if (auto e = experiments::check_contact_law_name(s.scene().material().contact_law())) return from_core(*e, s);
   if (s.has_triaxial())
     if (auto e = experiments::check_wetting_name(s.triaxial().wetting())) return from_core(*e, s);
+  if (auto e = experiments::check_preparation_name(s.preparation().preset())) return from_core(*e, s);
   // preparation.pressure_pa has no meaning of its own: the protocol's pressure is the target.
   const double target = s.has_triaxial() ? s.triaxial().confining_pa()
                         : s.has_swcc()   ? s.swcc().pressure_pa()
@@ -209,7 +217,11 @@ experiments::IsotropicSpec to_isotropic(const v1::ExperimentSpec& s) {
   out.material.rolling_friction = m.rolling_friction();
   out.material.rolling_stiffness_ratio = m.rolling_stiffness_ratio();
   out.material.rolling_damping_ratio = m.rolling_damping_ratio();
-  out.compaction_friction_deg = s.preparation().compaction_friction_deg();
+  // An unknown name is refused by validate() first.
+  out.preset =
+      experiments::parse_preparation(s.preparation().preset()).value_or(experiments::kDefaultPreparation);
+  if (s.preparation().has_compaction_friction_deg())
+    out.compaction_friction_deg = s.preparation().compaction_friction_deg();
   out.stress_tolerance = s.preparation().stress_tolerance();
   out.unbalanced_threshold = s.preparation().unbalanced_threshold();
   const auto& f = s.fluid();

@@ -2,18 +2,21 @@
 # The paper's Table 2: the degree of saturation at the start of the triaxial loading (sigma3 =
 # 20 kPa, menisci at contacts only) for theta = 0, 20, 40, 60 deg at 20 kPa and 300 kPa suction,
 # ours beside the paper's. Each case runs `pendular-run triaxial` to the smallest axial strain
-# (0.1 %): preparation (isotropic compaction at 20 kPa and the loading friction; menisci formed
+# (0.1 %): preparation (isotropic compaction at 20 kPa, the sample preset -p, default paper, or a
+# compaction friction -f; docs/calibration.md; menisci formed
 # before loading, or during the compaction with -w during_compaction) and the first records,
 # whose JSON "saturation" is S_r at the start of loading.
 #
-# Usage: bench/wet/table2.sh [-b BUILD_DIR] [-n PARTICLES] [-f COMPACTION_FRICTION_DEG] [-s SEED] [-j JOBS]
-#                            [-w before_loading|during_compaction]
+# Usage: bench/wet/table2.sh [-b BUILD_DIR] [-n PARTICLES] [-p paper|dense|loose | -f COMPACTION_FRICTION_DEG]
+#                            [-s SEED] [-j JOBS] [-w before_loading|during_compaction]
 set -euo pipefail
-build=build; n=2000; cf=0; seed=1; jobs=1; wetting=before_loading
-while getopts "b:n:f:s:j:w:" o; do
-  case $o in b) build=$OPTARG ;; n) n=$OPTARG ;; f) cf=$OPTARG ;; s) seed=$OPTARG ;; j) jobs=$OPTARG ;;
+build=build; n=2000; prep=(--preparation paper); what="preparation paper"; seed=1; jobs=1; wetting=before_loading
+while getopts "b:n:p:f:s:j:w:" o; do
+  case $o in b) build=$OPTARG ;; n) n=$OPTARG ;; s) seed=$OPTARG ;; j) jobs=$OPTARG ;;
+    p) prep=(--preparation "$OPTARG"); what="preparation $OPTARG" ;;
+    f) prep=(--compaction-friction "$OPTARG"); what="compaction friction $OPTARG deg" ;;
     w) wetting=$OPTARG ;;
-    *) echo "usage: $0 [-b BUILD_DIR] [-n PARTICLES] [-f COMPACTION_FRICTION_DEG] [-s SEED] [-j JOBS] [-w WETTING]" >&2
+    *) echo "usage: $0 [-b BUILD_DIR] [-n PARTICLES] [-p PRESET | -f COMPACTION_FRICTION_DEG] [-s SEED] [-j JOBS] [-w WETTING]" >&2
        exit 2 ;; esac
 done
 run=$build/bin/pendular-run
@@ -22,11 +25,11 @@ out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
 # theta suction paper_Sr_percent (Duriez & Wan, Table 2)
 cases=("0 20kPa 3.76" "20 20kPa 3.03" "40 20kPa 1.59" "60 20kPa 0.44"
        "0 300kPa 0.046" "20 300kPa 0.040" "40 300kPa 0.025" "60 300kPa 0.009")
-echo "table2: $n particles, seed $seed, compaction friction $cf deg, sigma3 20 kPa, menisci contacts_only, wetting $wetting" >&2
+echo "table2: $n particles, seed $seed, $what, sigma3 20 kPa, menisci contacts_only, wetting $wetting" >&2
 i=0
 for c in "${cases[@]}"; do
   read -r th su _ <<< "$c"; i=$((i + 1))
-  ( "$run" triaxial --particles "$n" --seed "$seed" --confining 20kPa --max-strain 0.001 --compaction-friction "$cf" \
+  ( "$run" triaxial --particles "$n" --seed "$seed" --confining 20kPa --max-strain 0.001 "${prep[@]}" \
       --suction "$su" --theta "$th" --menisci contacts_only --wetting "$wetting" > "$out/$i.json" 2> "$out/$i.err" ||
       echo FAILED > "$out/$i.json" ) &
   while (( $(jobs -rp | wc -l) >= jobs )); do wait -n; done

@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -27,6 +28,7 @@
 #include "experiments/result_io.h"
 #include "experiments/runner.h"
 #include "experiments/isotropic.h"
+#include "experiments/preparation.h"
 #include "experiments/swcc.h"
 #include "experiments/triaxial.h"
 #include "experiments/units.h"
@@ -61,7 +63,9 @@ struct Common {
   std::size_t particles = 2000;
   std::uint64_t seed = 1;
   int threads = 1;
-  double compaction_friction_deg = 30.0;
+  // The sample preset (experiments/preparation.h), or a custom compaction friction instead.
+  std::string preparation = ex::to_string(ex::kDefaultPreparation);
+  std::optional<double> compaction_friction_deg;
   double friction_deg = 30.0;
   // Wet (capillary bridges): enabled by --suction.
   std::string suction;
@@ -113,12 +117,25 @@ void add_packing(CLI::App* c, Common& o, CLI::Option* particles, CLI::Option* se
       ->needs(p);
 }
 
+// --preparation paper|dense|loose, or --compaction-friction instead (a custom preparation).
+void add_preparation(CLI::App* c, Common& o) {
+  CLI::Option* p = c->add_option("--preparation", o.preparation,
+                                 "the sample: paper (calibrated so that the dry sample reaches the paper's friction "
+                                 "angle, 30.1 deg), dense (frictionless compaction) or loose (compaction at 30 deg); "
+                                 "docs/calibration.md")
+                       ->check(CLI::IsMember({"paper", "dense", "loose"}))
+                       ->capture_default_str();
+  c->add_option("--compaction-friction", o.compaction_friction_deg,
+                "instead of --preparation: the contact friction angle during compaction, deg")
+      ->excludes(p);
+}
+
 void add_common(CLI::App* c, Common& o) {
   CLI::Option* particles = c->add_option("--particles", o.particles, "number of spheres");
   CLI::Option* seed = c->add_option("--seed", o.seed, "RNG seed of the loose cloud (same seed, same sample)");
   add_packing(c, o, particles, seed);
   c->add_option("--threads", o.threads, "OpenMP threads");
-  c->add_option("--compaction-friction", o.compaction_friction_deg, "contact friction angle during compaction, deg");
+  add_preparation(c, o);
   c->add_option("--friction", o.friction_deg, "contact friction angle during loading, deg");
   add_law(c, o);
   c->add_option("--suction", o.suction, "matric suction with unit, e.g. 20kPa: enables capillary bridges");
@@ -182,6 +199,7 @@ std::string flag_of(const std::string& field, const char* pressure_flag) {
       {"material.rolling_friction", "--rolling-friction"},
       {"material.rolling_stiffness_ratio", "--rolling-stiffness-ratio"},
       {"material.rolling_damping_ratio", "--rolling-damping-ratio"},
+      {"preparation.preset", "--preparation"},
       {"preparation.compaction_friction_deg", "--compaction-friction"},
       {"fluid.suction_pa", "--suction"},
       {"fluid.contact_angle_deg", "--theta"},
@@ -255,7 +273,11 @@ ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
   s.material.rolling_stiffness_ratio = o.rolling_stiffness_ratio;
   s.material.rolling_damping_ratio = o.rolling_damping_ratio;
   s.material.timestep_safety = o.timestep_safety;
-  s.compaction_friction_deg = o.compaction_friction_deg;
+  s.preset = ex::parse_preparation(o.preparation).value_or(ex::kDefaultPreparation);  // checked by CLI11
+  if (o.compaction_friction_deg) {
+    s.preset = ex::Preparation::custom;
+    s.compaction_friction_deg = o.compaction_friction_deg;
+  }
   s.pressure_pa = pressure_pa;
   s.threads = o.threads;
   if (!o.suction.empty()) {
@@ -426,8 +448,7 @@ int main(int argc, char** argv) {
   CLI::Option* swcc_seed = swcc->add_option("--seed", swcc_o.seed, "RNG seed of the loose cloud (same seed, same sample)");
   add_packing(swcc, swcc_o, swcc_particles, swcc_seed);
   swcc->add_option("--threads", swcc_o.threads, "OpenMP threads");
-  swcc->add_option("--compaction-friction", swcc_o.compaction_friction_deg,
-                   "contact friction angle during compaction, deg");
+  add_preparation(swcc, swcc_o);
   swcc->add_option("--friction", swcc_o.friction_deg, "contact friction angle along the suction path, deg");
   add_law(swcc, swcc_o);
   swcc->add_option("--pressure", swcc_pressure, "constant mean total stress with unit, e.g. 10kPa (100 Pa to 10 MPa)");

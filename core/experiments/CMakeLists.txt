@@ -1,6 +1,7 @@
 # Loading protocols over the DEM engine: the functions a daemon worker or pendular-run calls.
 add_library(pendular_experiments STATIC
   material.cpp
+  preparation.cpp
   stress_servo.cpp
   isotropic.cpp
   triaxial.cpp

@@ -16,6 +16,15 @@
 
 namespace pendular::experiments {
 
+double effective_compaction_friction_deg(const IsotropicSpec& spec) noexcept {
+  if (const auto preset = preset_compaction_friction_deg(spec.preset)) return *preset;
+  return spec.compaction_friction_deg.value_or(0.0);
+}
+
+double preparation_friction_deg(const IsotropicSpec& spec) noexcept {
+  return spec.sample.as_prepared ? spec.material.friction_deg : effective_compaction_friction_deg(spec);
+}
+
 void validate(const IsotropicSpec& spec) {
   if (auto e = check(spec)) throw_field_error(*e);
 }
@@ -92,7 +101,7 @@ IsotropicResult run_isotropic(const IsotropicSpec& spec, Observer& observer) {
   const auto t0 = std::chrono::steady_clock::now();
   dem::Packing pk = starting_packing(spec.sample, spec.material);
   IsotropicResult res;
-  dem::SceneSettings set = paper_scene_settings(spec.material, spec.sample, spec.compaction_friction_deg, spec.threads);
+  dem::SceneSettings set = paper_scene_settings(spec.material, spec.sample, preparation_friction_deg(spec), spec.threads);
   if (spec.fluid.enabled) {
     const auto [lo, hi] = std::minmax_element(pk.particles.radius.begin(), pk.particles.radius.end());
     res.bridge_table = build_fluid_table(spec.fluid, *lo, *hi, spec.threads);

@@ -1,14 +1,17 @@
 // Sample preparation: a random loose cloud, then isotropic compaction by a stress servo to a
 // target mean stress. Friction during compaction is separate from the loading friction: low
-// friction gives dense samples, the loading value gives looser ones.
+// friction gives dense samples, the loading value gives looser ones. Named presets fix it
+// (experiments/preparation.h); the default is the paper's calibrated sample.
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "dem/scene.h"
 #include "experiments/material.h"
 #include "experiments/observer.h"
+#include "experiments/preparation.h"
 
 namespace pendular::experiments {
 
@@ -17,7 +20,10 @@ struct IsotropicSpec {
   MaterialSpec material;
   FluidSpec fluid;                     // wet compaction if enabled (table built from the cloud's radii)
   double pressure_pa = 10e3;           // target mean total stress
-  double compaction_friction_deg = 30.0;
+  // The preset that fixes the compaction friction (experiments/preparation.h). custom: the
+  // friction is compaction_friction_deg, which a named preset leaves unset (or sets to its own value).
+  Preparation preset = kDefaultPreparation;
+  std::optional<double> compaction_friction_deg;  // deg, custom only
   double stress_tolerance = 0.01;      // |p - target| / target, and each axis within 2x this
   double unbalanced_threshold = 0.01;  // unbalanced-force ratio to accept equilibrium
   // Compaction strain-rate cap from an inertial number I = rate d50 sqrt(rho / p).
@@ -75,6 +81,14 @@ struct IsotropicResult {
   // Wet runs: the scene's bridge table (the scene points into it: keep it while the scene lives).
   std::shared_ptr<const tables::BridgeTable> bridge_table;
 };
+
+// The contact friction of the compaction, deg: the preset's, or the custom value (0 if a custom
+// spec lacks it, which check() refuses).
+double effective_compaction_friction_deg(const IsotropicSpec& spec) noexcept;
+// The contact friction the prepared scene is built with, deg: the compaction friction, or for a
+// packing taken as prepared (no compaction, so no preset applies) the loading friction, so that it
+// is loaded as it is, without a re-balance.
+double preparation_friction_deg(const IsotropicSpec& spec) noexcept;
 
 // Throws std::invalid_argument (field and range in the message) on a bad spec.
 void validate(const IsotropicSpec& spec);

@@ -198,7 +198,7 @@ TriaxialResult run_triaxial(const TriaxialSpec& spec, Observer& observer) {
     return !h.cancelled;
   };
   const double loading_friction = spec.preparation.material.friction_deg;
-  if (loading_friction != prep.compaction_friction_deg) {
+  if (loading_friction != preparation_friction_deg(prep)) {
     // New friction, same stress: let the servo re-balance before loading.
     scene.settings().params.friction_coefficient = std::tan(loading_friction * std::numbers::pi / 180.0);
     if (!rebalance("stabilisation")) {

@@ -201,7 +201,7 @@ Err check_cell(const SampleSpec& s, double strain) {
 // one axis for a 120-sphere sample saved at convergence).
 Err check_as_prepared(const IsotropicSpec& s) {
   dem::Packing pk = starting_packing(s.sample, s.material);
-  dem::Scene scene(std::move(pk.particles), pk.cell, paper_scene_settings(s.material, s.sample, s.compaction_friction_deg, 1));
+  dem::Scene scene(std::move(pk.particles), pk.cell, paper_scene_settings(s.material, s.sample, preparation_friction_deg(s), 1));
   scene.step(true);
   const Eigen::Matrix3d st = dem::total_stress_pa(scene);
   const double p = dem::mean_stress_pa(st), target = s.pressure_pa, tol = s.stress_tolerance;
@@ -213,6 +213,24 @@ Err check_as_prepared(const IsotropicSpec& s) {
                   num(500 * tol) + " %)",
               "p = " + num(p) + " Pa (" + num(st(0, 0)) + ", " + num(st(1, 1)) + ", " + num(st(2, 2)) + " Pa on x, y, z)",
               "measured at rest with the material's contact law; compact it instead (without as_prepared)");
+}
+
+// The preset and the compaction friction: custom needs one in [0, 89] deg; a named preset takes
+// none, or its own value (a spec as the daemon ran it states both).
+Err check_preparation(const IsotropicSpec& s) {
+  const std::optional<double> preset = preset_compaction_friction_deg(s.preset);
+  if (!preset) {
+    if (!s.compaction_friction_deg)
+      return make("preparation.compaction_friction_deg", "[0, 89] deg", "none",
+                  "preset custom takes its compaction friction from here; or name a preset: paper, dense, loose");
+    return in("preparation.compaction_friction_deg", *s.compaction_friction_deg, 0, 89, "deg");
+  }
+  if (s.compaction_friction_deg && !(*s.compaction_friction_deg == *preset))
+    return make("preparation.compaction_friction_deg", "unset or " + num(*preset) + " deg",
+                given(*s.compaction_friction_deg) + " deg",
+                std::string("preparation.preset ") + to_string(s.preset) +
+                    " fixes it; to choose the compaction friction, set the preset to custom");
+  return std::nullopt;
 }
 
 Err check_preparation_fields(const IsotropicSpec& s) {
@@ -227,7 +245,7 @@ Err check_preparation_fields(const IsotropicSpec& s) {
     return make("sample.as_prepared", "false with a wet preparation", "true",
                 "a packing taken as prepared is dry; wet it before loading (triaxial wetting before_loading)");
   if (auto e = in("preparation.pressure_pa", s.pressure_pa, 100, 1e7, "Pa")) return e;
-  if (auto e = in("preparation.compaction_friction_deg", s.compaction_friction_deg, 0, 89, "deg")) return e;
+  if (auto e = check_preparation(s)) return e;
   if (auto e = in("preparation.stress_tolerance", s.stress_tolerance, 1e-4, 0.2)) return e;
   if (auto e = in("preparation.unbalanced_threshold", s.unbalanced_threshold, 1e-5, 0.5)) return e;
   if (auto e = in("preparation.max_inertial_number", s.max_inertial_number, 0, 0.1, "", true)) return e;
@@ -455,6 +473,11 @@ std::optional<FieldError> check_contact_law_name(std::string_view name) {
               quoted_name(name));
 }
 
+std::optional<FieldError> check_preparation_name(std::string_view name) {
+  if (parse_preparation(name)) return std::nullopt;
+  return make("preparation.preset", "{paper, dense, loose, custom}", quoted_name(name));
+}
+
 std::optional<FieldError> check_wetting_name(std::string_view name) {
   if (parse_wetting(name)) return std::nullopt;
   return make("triaxial.wetting", "{before_loading, during_compaction}",
@@ -481,7 +504,7 @@ DryRun construct(const IsotropicSpec& s, const FluidSpec* wet, const std::vector
     throw std::invalid_argument("fluid.enabled: this build has no core/wet (PENDULAR_CORE_PARTS)");
 #endif
   }
-  const dem::SceneSettings set = paper_scene_settings(s.material, s.sample, s.compaction_friction_deg, s.threads);
+  const dem::SceneSettings set = paper_scene_settings(s.material, s.sample, preparation_friction_deg(s), s.threads);
   const dem::Scene scene(std::move(pk.particles), pk.cell, set);  // dry: the table is not built here
   out.timestep_s = scene.timestep_s();
   out.pairs = scene.pair_list().pairs.size();

@@ -7,7 +7,7 @@
 //   sample.{particles, psd_curve, psd_curve[i].diameter_m, psd_curve[i].mass_fraction_passing,
 //           cloud_solid_fraction}
 //   material.{young_pa, stiffness_ratio, friction_deg, density_kg_m3, local_damping, timestep_safety}
-//   preparation.{pressure_pa, compaction_friction_deg, stress_tolerance, unbalanced_threshold,
+//   preparation.{pressure_pa, preset, compaction_friction_deg, stress_tolerance, unbalanced_threshold,
 //                max_inertial_number, max_steps, check_interval}
 //   fluid.{suction_pa, contact_angle_deg, surface_tension_n_per_m, menisci, table_accuracy},
 //   preparation.fluid (a triaxial's preparation fluid, as a whole)
@@ -65,6 +65,8 @@ std::optional<FieldError> check_meniscus_mode_name(std::string_view name);
 // The protocols' contact laws: linear (the paper's) and hertz_mindlin (peer_linear is the benchmark's).
 std::optional<FieldError> check_contact_law_name(std::string_view name);
 std::optional<FieldError> check_wetting_name(std::string_view name);
+// A preparation preset name ("preparation.preset": paper, dense, loose, custom).
+std::optional<FieldError> check_preparation_name(std::string_view name);
 
 // Throws std::invalid_argument(e.message): what the run_* functions do on a bad spec.
 [[noreturn]] void throw_field_error(const FieldError& e);

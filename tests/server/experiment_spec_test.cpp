@@ -42,6 +42,50 @@ TEST(ExperimentSpec, DefaultsFollowTheIssueAndTable1) {
   EXPECT_FALSE(validate(s, ExperimentLimits{}).has_value());
 }
 
+// The sample presets: the default is the paper's calibrated one; each preset's friction is core's
+// (experiments/preparation.h), stated in the spec as run, and that spec validates again as it is.
+TEST(ExperimentSpec, PreparationPresetsResolveToCoresCompactionFriction) {
+  namespace ex = pendular::experiments;
+  const std::pair<const char*, ex::Preparation> presets[] = {
+      {"", ex::Preparation::paper}, {"paper", ex::Preparation::paper},
+      {"dense", ex::Preparation::dense}, {"loose", ex::Preparation::loose}};
+  for (const auto& [name, preset] : presets) {
+    auto in = triaxial();
+    if (*name) in.mutable_preparation()->set_preset(name);
+    const auto s = with_defaults(in);
+    EXPECT_EQ(s.preparation().preset(), ex::to_string(preset)) << name;
+    ASSERT_TRUE(s.preparation().has_compaction_friction_deg()) << name;
+    EXPECT_EQ(s.preparation().compaction_friction_deg(), *ex::preset_compaction_friction_deg(preset)) << name;
+    EXPECT_FALSE(validate(s, ExperimentLimits{}).has_value()) << name;
+    EXPECT_FALSE(validate(with_defaults(s), ExperimentLimits{}).has_value()) << name;
+    const auto core = pendular::server::to_triaxial(s).preparation;
+    EXPECT_EQ(core.preset, preset) << name;
+    EXPECT_EQ(ex::effective_compaction_friction_deg(core), *ex::preset_compaction_friction_deg(preset)) << name;
+  }
+  EXPECT_EQ(ex::preset_compaction_friction_deg(ex::Preparation::dense), 0.0);
+  EXPECT_EQ(ex::preset_compaction_friction_deg(ex::Preparation::loose), 30.0);
+  EXPECT_LT(*ex::preset_compaction_friction_deg(ex::Preparation::paper), 30.0);
+  // A preset given with another friction contradicts it; custom without one has none.
+  auto both = triaxial();
+  both.mutable_preparation()->set_preset("paper");
+  both.mutable_preparation()->set_compaction_friction_deg(7);
+  auto e = validate(with_defaults(both), ExperimentLimits{});
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->field, "preparation.compaction_friction_deg");
+  EXPECT_NE(e->message.find("paper"), std::string::npos) << e->message;
+  auto custom = triaxial();
+  custom.mutable_preparation()->set_preset("custom");
+  e = validate(with_defaults(custom), ExperimentLimits{});
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->field, "preparation.compaction_friction_deg");
+  auto unknown = triaxial();
+  unknown.mutable_preparation()->set_preset("fluffy");
+  e = validate(with_defaults(unknown), ExperimentLimits{});
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->field, "preparation.preset");
+  EXPECT_NE(e->message.find("dense"), std::string::npos) << e->message;
+}
+
 TEST(ExperimentSpec, WettingBeforeLoadingGivesADryPreparation) {
   auto in = triaxial();
   in.mutable_fluid()->set_menisci("contacts_then_stretched");
@@ -72,9 +116,11 @@ TEST(ExperimentSpec, ExplicitZeroFrictionAndDampingAreKept) {
   in.mutable_scene()->mutable_material()->set_local_damping(0);
   auto s = with_defaults(in);
   EXPECT_EQ(s.preparation().compaction_friction_deg(), 0);
+  EXPECT_EQ(s.preparation().preset(), "custom") << "a friction given alone is a custom preparation";
   EXPECT_EQ(s.scene().material().friction_deg(), 0);
   EXPECT_EQ(s.scene().material().local_damping(), 0);
-  EXPECT_EQ(pendular::server::to_triaxial(s).preparation.compaction_friction_deg, 0);
+  EXPECT_EQ(pendular::server::to_triaxial(s).preparation.compaction_friction_deg.value_or(-1), 0);
+  EXPECT_EQ(pendular::server::to_triaxial(s).preparation.preset, pendular::experiments::Preparation::custom);
 }
 
 TEST(ExperimentSpec, ValidationNamesTheFieldAndItsRange) {
@@ -319,7 +365,7 @@ TEST(ExperimentSpec, EveryInvalidFieldIsNamed) {
 // (experiments::dry_run: loose cloud, scene, neighbour list, table spec), and a few small dry ones
 // run for real.
 TEST(ExperimentSpec, ASpecThatPassesValidationRuns) {
-  std::mt19937_64 rng(13);
+  std::mt19937_64 rng(13), preset_rng(17);
   auto u = [&](double lo, double hi) { return lo + (hi - lo) * static_cast<double>(rng() >> 11) / 9007199254740992.0; };
   auto logu = [&](double lo, double hi) { return std::exp(u(std::log(lo), std::log(hi))); };
   ExperimentLimits limits;
@@ -348,6 +394,10 @@ TEST(ExperimentSpec, ASpecThatPassesValidationRuns) {
     if (rng() % 2) m->set_local_damping(u(0, 1.1));
     auto* p = s.mutable_preparation();
     if (rng() % 2) p->set_compaction_friction_deg(u(0, 95));
+    if (preset_rng() % 3 == 0) {  // its own stream: the other draws stay as they were
+      static const char* presets[] = {"paper", "dense", "loose", "custom"};
+      p->set_preset(presets[preset_rng() % 4]);
+    }
     if (rng() % 2) p->set_stress_tolerance(logu(1e-5, 0.5));
     if (rng() % 2) p->set_unbalanced_threshold(logu(1e-6, 1));
     const bool wet = rng() % 2;

@@ -55,6 +55,7 @@ IsotropicSpec small_isotropic() {
   s.sample.seed = 4;
   s.sample.particles_per_chunk = 128;  // 3 chunks
   s.pressure_pa = 20e3;
+  s.preset = Preparation::custom;
   s.compaction_friction_deg = 2;
   return s;
 }

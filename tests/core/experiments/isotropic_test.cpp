@@ -39,7 +39,9 @@ TEST(IsotropicCompaction, LowerCompactionFrictionGivesDenserSample) {
   NullObserver obs;
   IsotropicSpec a = small_spec(), b = small_spec();
   a.sample.particles = b.sample.particles = 300;
+  a.preset = Preparation::custom;
   a.compaction_friction_deg = 30.0;
+  b.preset = Preparation::custom;
   b.compaction_friction_deg = 0.0;
   const IsotropicResult ra = run_isotropic(a, obs), rb = run_isotropic(b, obs);
   ASSERT_TRUE(ra.converged && rb.converged);

@@ -122,7 +122,7 @@ TEST(WetExperiments, WettingBeforeLoadingSharesTheDrySample) {
   TriaxialSpec dry;
   dry.preparation.sample.particles = 300;
   dry.preparation.sample.seed = 7;
-  dry.preparation.compaction_friction_deg = 0;
+  dry.preparation.preset = Preparation::dense;
   dry.confining_pa = 10e3;
   dry.max_axial_strain = 0.005;
   TriaxialSpec wet = dry;
