@@ -47,7 +47,7 @@ struct NeighborSettings {
   bool rolling = false;
 };
 
-// Everything a PairList holds that is not derived from its pairs (PairList::state, restore): the
+// Everything a PairList holds that is not derived from its pairs (PairList::state_copy, restore): the
 // pairs and their carried state, and the reference of the displacement test. The CSR view, the
 // hot-loop copies and the reduced masses are rebuilt from these, exactly as a build makes them.
 struct PairListState {
@@ -106,7 +106,7 @@ class PairList {
   // A copy of what the list holds (scene serialization, dem/scene_state.h).
   PairListState state_copy() const;
   // Takes a state back, with the derived views made for `p` and `s` as a build makes them. The
-  // state must be consistent (check_pair_list_state); no rebuild happens.
+  // state must be consistent (check_scene_state, dem/scene_state.h); no rebuild happens.
   void restore(PairListState st, const Particles& p, const NeighborSettings& s);
 
  private:
