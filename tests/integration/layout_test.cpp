@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "process.h"
 
@@ -82,6 +83,58 @@ TEST(Layout, PendularRunAndTheDaemonWriteTheSameColumnsAndFields) {
   EXPECT_GT(std::filesystem::file_size(dir + "/run.png"), 1000u);
   auto not_a_run = run({pendular_path(), "plot", dir, "--out", dir + "/x.png"});
   EXPECT_EQ(not_a_run.exit_code, 2) << "a directory without result.json: " << not_a_run.err;
+  std::filesystem::remove_all(dir);
+}
+
+// A named preparation means the same sample in pendular-run and through the daemon (one mapping,
+// core's), and it is the compaction friction it names: --preparation dense is --compaction-friction 0.
+TEST(Layout, APreparationPresetIsTheSameSampleInBothProgramsAndItsFriction) {
+  char tmpl[] = "/tmp/pendular-layout-XXXXXX";
+  ASSERT_TRUE(::mkdtemp(tmpl));
+  const std::string dir = tmpl;
+  const std::vector<std::string> base = {pendular_run_path(), "triaxial", "--particles", "200", "--max-strain", "0.01",
+                                         "--seed", "3"};
+  auto with = [&](std::vector<std::string> extra, const std::string& out) {
+    std::vector<std::string> a = base;
+    a.insert(a.end(), extra.begin(), extra.end());
+    a.insert(a.end(), {"--out", dir + "/" + out});
+    return run(a);
+  };
+  auto dense = with({"--preparation", "dense"}, "dense");
+  ASSERT_EQ(dense.exit_code, 0) << dense.err;
+  auto zero = with({"--compaction-friction", "0"}, "zero");
+  ASSERT_EQ(zero.exit_code, 0) << zero.err;
+  const std::string dense_csv = slurp(dir + "/dense/triaxial.csv");
+  EXPECT_EQ(slurp(dir + "/zero/triaxial.csv"), dense_csv);
+  auto loose = with({"--preparation", "loose"}, "loose");
+  ASSERT_EQ(loose.exit_code, 0) << loose.err;
+  EXPECT_NE(slurp(dir + "/loose/triaxial.csv"), dense_csv) << "another preset is another sample";
+
+  Daemon d;
+  auto sub = run({pendular_path(), "--server", d.address(), "submit", "triaxial", "--particles", "200", "--seed", "3",
+                  "--max-strain", "0.01", "--preparation", "dense"});
+  ASSERT_EQ(sub.exit_code, 0) << sub.err;
+  const std::string id = sub.out.substr(sub.out.find("j-"), 14);
+  for (int i = 0; i < 600; ++i) {
+    auto st = run({pendular_path(), "--server", d.address(), "-o", "json", "status", id});
+    if (st.out.find("\"succeeded\"") != std::string::npos) break;
+    ASSERT_EQ(st.out.find("\"failed\""), std::string::npos) << st.out;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  auto csv = run({pendular_path(), "--server", d.address(), "-o", "csv", "results", id});
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  EXPECT_EQ(csv.out, dense_csv);
+
+  // Bad input: exit 2 and one line naming the flag.
+  auto unknown = with({"--preparation", "fluffy"}, "x");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("--preparation"), std::string::npos) << unknown.err;
+  auto both = with({"--preparation", "dense", "--compaction-friction", "3"}, "x");
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_NE(both.err.find("--compaction-friction"), std::string::npos) << both.err;
+  auto cli_both = run({pendular_path(), "--server", d.address(), "submit", "triaxial", "--preparation", "paper",
+                       "--compaction-friction", "3"});
+  EXPECT_EQ(cli_both.exit_code, 2) << cli_both.err;
   std::filesystem::remove_all(dir);
 }
 
