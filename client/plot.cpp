@@ -87,9 +87,13 @@ void plot_campaign(const pendular::v1::CampaignSummary& summary, const std::stri
     std::ofstream d(data);
     for (const auto& [suction, rows] : by_suction) {
       d << "# suction " << suction << " Pa\n";
+      // What was not estimated is NaN (gnuplot skips the point), never a 0 on the figure.
+      auto val = [](bool has, double v) { return has ? std::to_string(v) : std::string("NaN"); };
       for (const auto* r : rows)
-        d << r->theta_deg() << " " << r->cohesion_pa() / 1e3 << " " << r->friction_deg() << " "
-          << r->cohesion_at_dry_phi_pa() / 1e3 << " " << r->cohesion_at_dry_phi_stderr_pa() / 1e3 << "\n";
+        d << r->theta_deg() << " " << val(r->has_cohesion_pa(), r->cohesion_pa() / 1e3) << " "
+          << val(r->has_friction_deg(), r->friction_deg()) << " "
+          << val(r->has_cohesion_at_dry_phi_pa(), r->cohesion_at_dry_phi_pa() / 1e3) << " "
+          << val(r->has_cohesion_at_dry_phi_stderr_pa(), r->cohesion_at_dry_phi_stderr_pa() / 1e3) << "\n";
       d << "\n\n";
     }
   }

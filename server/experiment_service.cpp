@@ -7,6 +7,7 @@
 #include <random>
 #include <unordered_set>
 
+#include "experiments/mohr_coulomb.h"
 #include "store_status.h"
 
 namespace pendular::server {
@@ -360,56 +361,6 @@ grpc::Status ExperimentServiceImpl::get_results(const Caller& who, const v1::Get
   return grpc::Status::OK;
 }
 
-MohrCoulomb fit_mohr_coulomb(const std::vector<std::pair<double, double>>& pts) {
-  MohrCoulomb out;
-  const double n = static_cast<double>(pts.size());
-  if (pts.size() < 2) return out;
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (auto [x, y] : pts) {
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-  }
-  const double den = n * sxx - sx * sx;
-  if (std::abs(den) <= 1e-12 * n * sxx) return out;  // all at one sigma3
-  const double kp = (n * sxy - sx * sy) / den;
-  const double b = (sy - kp * sx) / n;
-  if (kp <= 1) return out;  // no friction: the fit says nothing physical
-  out.ok = true;
-  out.friction_deg = std::asin((kp - 1) / (kp + 1)) * 180.0 / M_PI;
-  out.cohesion_pa = b / (2 * std::sqrt(kp));
-  double ss = 0;
-  for (auto [x, y] : pts) ss += (y - kp * x - b) * (y - kp * x - b);
-  out.residual_pa = std::sqrt(ss / n);
-  if (pts.size() > 2) {
-    // se(Kp) = sqrt(ss / (n - 2) / Sxx), and d(phi)/d(Kp) = 2 / ((Kp + 1)^2 cos(phi)).
-    const double sxx_c = sxx - sx * sx / n;
-    const double se_kp = std::sqrt(ss / (n - 2) / sxx_c);
-    const double dphi = 2.0 / ((kp + 1) * (kp + 1) * std::cos(out.friction_deg * M_PI / 180.0));
-    out.friction_stderr_deg = se_kp * dphi * 180.0 / M_PI;
-  }
-  return out;
-}
-
-CohesionAtFriction cohesion_at_friction(const std::vector<std::pair<double, double>>& pts, double friction_deg) {
-  CohesionAtFriction out;
-  if (pts.empty() || !(friction_deg > 0 && friction_deg < 90)) return out;
-  const double sn = std::sin(friction_deg * M_PI / 180.0);
-  const double kp = (1 + sn) / (1 - sn);
-  double sum = 0, sum2 = 0;
-  for (auto [s3, s1] : pts) {
-    const double c = (s1 - kp * s3) / (2 * std::sqrt(kp));
-    sum += c;
-    sum2 += c * c;
-  }
-  const double n = static_cast<double>(pts.size());
-  out.ok = true;
-  out.mean_pa = sum / n;
-  if (pts.size() > 1) out.stderr_pa = std::sqrt(std::max(0.0, (sum2 - n * out.mean_pa * out.mean_pa) / (n - 1)) / n);
-  return out;
-}
-
 grpc::Status ExperimentServiceImpl::GetCampaignSummary(grpc::ServerContext* ctx,
                                                        const v1::GetCampaignSummaryRequest* req,
                                                        v1::CampaignSummary* resp) {
@@ -446,15 +397,18 @@ grpc::Status ExperimentServiceImpl::campaign_summary(const Caller& who, const v1
   }
   resp->set_campaign_id(req->campaign_id());
   resp->set_jobs_total(static_cast<int>(jobs.size()));
+  // One row per (theta, suction) of the wet jobs; the dry jobs (suction 0) make one row of their own,
+  // whatever theta they carry (theta means nothing without liquid).
   struct Group {
-    std::vector<std::pair<double, double>> peaks;
+    std::vector<experiments::Peak> peaks;
     double saturation = 0;
-    int n = 0;
+    int n = 0, total = 0;
   };
   std::map<std::pair<double, double>, Group> groups;
   int ok = 0;
   for (const auto& j : jobs) {
-    auto& g = groups[{j.theta_deg, j.suction_pa}];
+    auto& g = groups[{j.suction_pa > 0 ? j.theta_deg : 0.0, j.suction_pa}];
+    ++g.total;
     if (j.state != JobState::succeeded) continue;
     auto bytes = store_.job_summary(j.id);  // checksum verified: a damaged one is DATA_LOSS, not left out
     v1::ResultSummary s;
@@ -474,40 +428,39 @@ grpc::Status ExperimentServiceImpl::campaign_summary(const Caller& who, const v1
     pt->set_p_cont_at_peak_pa(s.p_cont_at_peak_pa());
     pt->set_q_cont_at_peak_pa(s.q_cont_at_peak_pa());
     // Peak q = sigma1 - sigma3 at constant lateral sigma3.
-    g.peaks.emplace_back(j.confining_pa, j.confining_pa + s.peak_q_pa());
+    g.peaks.push_back({j.confining_pa, j.confining_pa + s.peak_q_pa()});
     g.saturation += s.saturation();
     ++g.n;
   }
   resp->set_jobs_succeeded(ok);
-  // The dry reference: every suction-0 peak (theta means nothing without liquid).
-  std::vector<std::pair<double, double>> dry_peaks;
+  std::vector<experiments::Peak> dry_peaks;
   for (const auto& [key, g] : groups)
     if (key.second == 0) dry_peaks.insert(dry_peaks.end(), g.peaks.begin(), g.peaks.end());
-  const MohrCoulomb dry = fit_mohr_coulomb(dry_peaks);
-  if (dry.ok) {
-    resp->set_dry_friction_deg(dry.friction_deg);
-    resp->set_dry_cohesion_pa(dry.cohesion_pa);
+  const experiments::MohrCoulombFit dry = experiments::fit_mohr_coulomb(dry_peaks);
+  if (dry.ok()) {
+    resp->set_dry_friction_deg(*dry.friction_deg);
+    resp->set_dry_cohesion_pa(*dry.cohesion_pa);
+    if (dry.cohesion_stderr_pa) resp->set_dry_cohesion_stderr_pa(*dry.cohesion_stderr_pa);
+    if (dry.friction_stderr_deg) resp->set_dry_friction_stderr_deg(*dry.friction_stderr_deg);
   }
   for (const auto& [key, g] : groups) {
     auto* row = resp->add_rows();
     row->set_theta_deg(key.first);
     row->set_suction_pa(key.second);
     row->set_jobs(g.n);
+    row->set_jobs_total(g.total);
     if (g.n > 0) row->set_saturation(g.saturation / g.n);
-    auto fit = fit_mohr_coulomb(g.peaks);
-    if (fit.ok) {
-      row->set_cohesion_pa(fit.cohesion_pa);
-      row->set_friction_deg(fit.friction_deg);
-      row->set_fit_residual_pa(fit.residual_pa);
-      row->set_friction_stderr_deg(fit.friction_stderr_deg);
-    }
-    if (dry.ok) {
-      const CohesionAtFriction c = cohesion_at_friction(g.peaks, dry.friction_deg);
-      if (c.ok) {
-        row->set_cohesion_at_dry_phi_pa(c.mean_pa - dry.cohesion_pa);
-        row->set_cohesion_at_dry_phi_stderr_pa(c.stderr_pa);
-      }
-    }
+    const experiments::MohrCoulombFit fit = experiments::fit_mohr_coulomb(g.peaks);
+    row->set_confining_levels(static_cast<int>(fit.distinct_sigma3));
+    if (fit.cohesion_pa) row->set_cohesion_pa(*fit.cohesion_pa);
+    if (fit.friction_deg) row->set_friction_deg(*fit.friction_deg);
+    if (fit.residual_pa) row->set_fit_residual_pa(*fit.residual_pa);
+    if (fit.friction_stderr_deg) row->set_friction_stderr_deg(*fit.friction_stderr_deg);
+    if (fit.cohesion_stderr_pa) row->set_cohesion_stderr_pa(*fit.cohesion_stderr_pa);
+    if (!fit.ok()) row->set_no_fit_reason(fit.why);
+    const experiments::CohesionEstimate added = experiments::added_cohesion_at_dry_friction(g.peaks, dry);
+    if (added.mean_pa) row->set_cohesion_at_dry_phi_pa(*added.mean_pa);
+    if (added.stderr_pa) row->set_cohesion_at_dry_phi_stderr_pa(*added.stderr_pa);
   }
   return grpc::Status::OK;
 }

@@ -72,23 +72,4 @@ class ExperimentServiceImpl final
   std::unique_ptr<WatchHub> watchers_;
 };
 
-// Mohr–Coulomb fit of peak states, sigma1 = Kp sigma3 + 2 c sqrt(Kp), by
-// least squares over (sigma3, sigma1) pairs. Needs two distinct sigma3.
-struct MohrCoulomb {
-  bool ok = false;
-  double cohesion_pa = 0, friction_deg = 0, residual_pa = 0;
-  // Standard error of friction_deg from the slope's (needs three or more peaks; else 0).
-  double friction_stderr_deg = 0;
-};
-MohrCoulomb fit_mohr_coulomb(const std::vector<std::pair<double, double>>& sigma3_sigma1);
-// The cohesion of each peak at a given friction angle, c_i = (sigma1 - Kp sigma3) / (2 sqrt Kp),
-// Kp = (1 + sin phi) / (1 - sin phi): their mean and its standard error (0 for one peak).
-// Domain: friction_deg in (0, 90), at least one peak; else ok = false.
-struct CohesionAtFriction {
-  bool ok = false;
-  double mean_pa = 0, stderr_pa = 0;
-};
-CohesionAtFriction cohesion_at_friction(const std::vector<std::pair<double, double>>& sigma3_sigma1,
-                                        double friction_deg);
-
 }  // namespace pendular::server

@@ -6,6 +6,7 @@ add_library(pendular_experiments STATIC
   triaxial.cpp
   swcc.cpp
   bench_run.cpp
+  mohr_coulomb.cpp
   units.cpp
   validate.cpp
   csv.cpp

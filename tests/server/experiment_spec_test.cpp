@@ -1,6 +1,5 @@
 // Experiment specs at the service boundary: defaults, explicit zeros,
-// field-naming validation, and the Mohr–Coulomb fit of campaign peaks.
-#include "experiment_service.h"
+// field-naming validation. (The Mohr–Coulomb fits are core's: tests/core/experiments.)
 #include "experiment_spec.h"
 #include "experiments/validate.h"
 
@@ -423,58 +422,6 @@ TEST(ExperimentSpec, ASpecThatPassesValidationRuns) {
   EXPECT_GT(accepted, 40);
   EXPECT_GT(refused, 40);
   EXPECT_GT(refused_by_field.size(), 8u);
-}
-
-TEST(MohrCoulomb, FrictionStandardErrorFromTheSlope) {
-  // Exact peaks: no error. Scatter: the error is that of the slope Kp carried to phi.
-  const double kp = 3.0, b = 2 * 2e3 * std::sqrt(3.0);
-  std::vector<std::pair<double, double>> pts;
-  for (double s3 : {10e3, 20e3, 30e3}) pts.emplace_back(s3, kp * s3 + b);
-  EXPECT_NEAR(pendular::server::fit_mohr_coulomb(pts).friction_stderr_deg, 0.0, 1e-9);
-  pts = {{10e3, kp * 10e3 + b + 500}, {20e3, kp * 20e3 + b - 1000}, {30e3, kp * 30e3 + b + 500}};
-  const auto fit = pendular::server::fit_mohr_coulomb(pts);
-  ASSERT_TRUE(fit.ok);
-  // Residuals about the fitted line (slope unchanged by this symmetric scatter): +500, -1000, +500;
-  // ss = 1.5e6, se(Kp) = sqrt(1.5e6 / 1 / 2e8), phi = 30 deg, dphi/dKp = 2 / (16 cos 30).
-  const double se_kp = std::sqrt(1.5e6 / 2e8);
-  EXPECT_NEAR(fit.friction_deg, 30.0, 1e-9);
-  EXPECT_NEAR(fit.friction_stderr_deg, se_kp * 2.0 / (16.0 * std::cos(M_PI / 6)) * 180.0 / M_PI, 1e-9);
-  pts.pop_back();
-  EXPECT_EQ(pendular::server::fit_mohr_coulomb(pts).friction_stderr_deg, 0.0) << "two peaks: no estimate";
-}
-
-TEST(MohrCoulomb, CohesionAtAGivenFrictionAngle) {
-  // Peaks exactly on sigma1 = Kp sigma3 + 2 c sqrt(Kp) with phi = 30 deg (Kp = 3), c = 2 kPa.
-  const double kp = 3.0, c = 2e3;
-  std::vector<std::pair<double, double>> pts;
-  for (double s3 : {10e3, 20e3, 40e3}) pts.emplace_back(s3, kp * s3 + 2 * c * std::sqrt(kp));
-  auto at = pendular::server::cohesion_at_friction(pts, 30.0);
-  ASSERT_TRUE(at.ok);
-  EXPECT_NEAR(at.mean_pa, c, 1e-6);
-  EXPECT_NEAR(at.stderr_pa, 0.0, 1e-6);
-  // +-600 Pa of scatter in sigma1 about the line: c_i = c +- 600 / (2 sqrt 3); the standard error
-  // of two such values is their half-difference.
-  pts = {{10e3, kp * 10e3 + 2 * c * std::sqrt(kp) + 600}, {20e3, kp * 20e3 + 2 * c * std::sqrt(kp) - 600}};
-  at = pendular::server::cohesion_at_friction(pts, 30.0);
-  EXPECT_NEAR(at.mean_pa, c, 1e-6);
-  EXPECT_NEAR(at.stderr_pa, 600 / (2 * std::sqrt(kp)), 1e-6);
-  EXPECT_FALSE(pendular::server::cohesion_at_friction({}, 30.0).ok);
-  EXPECT_FALSE(pendular::server::cohesion_at_friction(pts, 0.0).ok);
-}
-
-TEST(MohrCoulomb, RecoversCohesionAndFrictionFromExactPeaks) {
-  const double phi = 30 * M_PI / 180, c = 2000;
-  const double kp = (1 + std::sin(phi)) / (1 - std::sin(phi));
-  std::vector<std::pair<double, double>> pts;
-  for (double s3 : {10e3, 20e3, 40e3}) pts.emplace_back(s3, kp * s3 + 2 * c * std::sqrt(kp));
-  auto fit = pendular::server::fit_mohr_coulomb(pts);
-  ASSERT_TRUE(fit.ok);
-  EXPECT_NEAR(fit.friction_deg, 30, 1e-9);
-  EXPECT_NEAR(fit.cohesion_pa, 2000, 1e-6);
-  EXPECT_NEAR(fit.residual_pa, 0, 1e-6);
-  pts[1].second += 300;  // scatter shows in the residual
-  EXPECT_GT(pendular::server::fit_mohr_coulomb(pts).residual_pa, 100);
-  EXPECT_FALSE(pendular::server::fit_mohr_coulomb({{10e3, 30e3}, {10e3, 31e3}}).ok) << "one sigma3 fits nothing";
 }
 
 }  // namespace

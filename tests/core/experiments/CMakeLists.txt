@@ -3,6 +3,7 @@ add_executable(experiments_tests
   isotropic_test.cpp
   triaxial_test.cpp
   packing_test.cpp
+  mohr_coulomb_test.cpp
   units_test.cpp
 )
 target_link_libraries(experiments_tests PRIVATE pendular_experiments GTest::gtest_main)
