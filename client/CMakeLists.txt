@@ -10,7 +10,8 @@ add_library(pendular_cli STATIC cli.cpp rpc.cpp output.cpp commands_info.cpp com
 target_include_directories(pendular_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # zlib (crc32 to verify a backup) comes with libprotobuf-dev and libgrpc-dev.
 find_package(ZLIB REQUIRED)
-target_link_libraries(pendular_cli PUBLIC pendular_proto pendular_result_layout pendular_units CLI11::CLI11 ZLIB::ZLIB)
+target_link_libraries(pendular_cli PUBLIC pendular_proto pendular_result_layout pendular_units CLI11::CLI11 ZLIB::ZLIB
+                      PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(pendular_cli PRIVATE ${PENDULAR_WARNINGS})
 
 add_executable(pendular main.cpp)

@@ -3,8 +3,11 @@
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/util/json_util.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -19,6 +22,37 @@ Format parse_format(const std::string& s) {
   throw std::invalid_argument("-o must be table, json or csv, got '" + s + "'");
 }
 
+namespace {
+
+// An unset optional scalar (proto3 `optional`) means "not known": protobuf's printer leaves it
+// out; we print it as null, so a reader sees the field and that it has no value (never a 0).
+void add_nulls(const pb::Message& msg, nlohmann::ordered_json& j) {
+  if (!j.is_object()) return;
+  const pb::Descriptor* d = msg.GetDescriptor();
+  const pb::Reflection* r = msg.GetReflection();
+  for (int i = 0; i < d->field_count(); ++i) {
+    const pb::FieldDescriptor* f = d->field(i);
+    const std::string& name = f->name();
+    if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE) {
+      if (f->is_map()) continue;
+      if (f->is_repeated()) {
+        auto it = j.find(name);
+        if (it == j.end() || !it->is_array()) continue;
+        for (int k = 0; k < r->FieldSize(msg, f) && k < static_cast<int>(it->size()); ++k)
+          add_nulls(r->GetRepeatedMessage(msg, f, k), (*it)[static_cast<std::size_t>(k)]);
+      } else if (r->HasField(msg, f) && j.contains(name)) {
+        add_nulls(r->GetMessage(msg, f), j[name]);
+      }
+      continue;
+    }
+    if (f->has_presence() && !f->is_repeated() && !f->real_containing_oneof() && !r->HasField(msg, f) &&
+        !j.contains(name))
+      j[name] = nullptr;
+  }
+}
+
+}  // namespace
+
 std::string to_json(const pb::Message& msg) {
   pb::util::JsonPrintOptions opts;
   opts.preserve_proto_field_names = true;
@@ -27,7 +61,9 @@ std::string to_json(const pb::Message& msg) {
   std::string out;
   auto st = pb::util::MessageToJsonString(msg, &out, opts);
   if (!st.ok()) throw std::runtime_error("cannot format JSON: " + std::string(st.message()));
-  return out;
+  auto j = nlohmann::ordered_json::parse(out);
+  add_nulls(msg, j);
+  return j.dump();
 }
 
 namespace {
@@ -70,9 +106,10 @@ std::string scalar_text(const pb::Message& msg, const pb::FieldDescriptor* f, in
 }
 
 // Scalar fields flatten to one cell each; repeated fields to a ';'-joined cell.
-// `keep_unset`: rows of a table need every column, so an unset optional
-// field gives an empty cell instead of no cell.
-std::vector<std::pair<std::string, std::string>> cells(const pb::Message& msg, bool keep_unset = false) {
+// `unset`: the text of an unset optional field ("n/a" in tables, "" in CSV rows, which need every
+// column); nullopt leaves the field out.
+std::vector<std::pair<std::string, std::string>> cells(const pb::Message& msg,
+                                                       const std::optional<std::string>& unset = std::nullopt) {
   std::vector<std::pair<std::string, std::string>> out;
   const pb::Descriptor* d = msg.GetDescriptor();
   const pb::Reflection* r = msg.GetReflection();
@@ -80,7 +117,7 @@ std::vector<std::pair<std::string, std::string>> cells(const pb::Message& msg, b
     const pb::FieldDescriptor* f = d->field(i);
     // An unset optional (proto3 `optional`) field means "not known": leave it out.
     if (f->has_presence() && !f->is_repeated() && !r->HasField(msg, f)) {
-      if (keep_unset) out.emplace_back(f->name(), "");
+      if (unset) out.emplace_back(f->name(), *unset);
       continue;
     }
     std::string text;
@@ -111,7 +148,7 @@ void print_message(const pb::Message& msg, Format fmt, std::ostream& out) {
     out << to_json(msg) << "\n";
     return;
   }
-  const auto row = cells(msg);
+  const auto row = cells(msg, fmt == Format::table ? std::optional<std::string>("n/a") : std::nullopt);
   if (fmt == Format::csv) {
     for (std::size_t i = 0; i < row.size(); ++i) out << (i ? "," : "") << csv_escape(row[i].first);
     out << "\n";
@@ -132,7 +169,7 @@ void print_rows(const std::vector<const pb::Message*>& rows, Format fmt, std::os
     return;
   }
   std::vector<std::vector<std::pair<std::string, std::string>>> table;
-  for (const auto* m : rows) table.push_back(cells(*m, true));
+  for (const auto* m : rows) table.push_back(cells(*m, std::string(fmt == Format::table ? "n/a" : "")));
   if (table.empty()) {
     if (fmt == Format::table) out << "(none)\n";
     return;

@@ -7,6 +7,7 @@
 #include "output.h"
 #include "pendular/v1/bridge.pb.h"
 #include "pendular/v1/server.pb.h"
+#include "pendular/v1/experiments.pb.h"
 
 #include <algorithm>
 
@@ -81,6 +82,29 @@ TEST(Output, RowsKeepColumnsAlignedWhenOptionalFieldsAreUnset) {
   EXPECT_EQ(count(row_a), count(header));
   EXPECT_EQ(count(row_b), count(header));
   EXPECT_NE(row_b.find(",,non-physical"), std::string::npos) << row_b;
+}
+
+// An unset optional field is "not known": null in JSON (also inside repeated messages), n/a in a
+// table, an empty cell in CSV rows; never 0. A set 0 stays 0.
+TEST(Output, UnsetOptionalFieldsAreNullAndNotApplicable) {
+  pendular::v1::CampaignSummary s;
+  auto* row = s.add_rows();
+  row->set_jobs(1);
+  row->set_cohesion_stderr_pa(0.0);
+  std::ostringstream json;
+  print_message(s, Format::json, json);
+  EXPECT_NE(json.str().find("\"cohesion_pa\":null"), std::string::npos) << json.str();
+  EXPECT_NE(json.str().find("\"dry_friction_deg\":null"), std::string::npos) << json.str();
+  EXPECT_NE(json.str().find("\"cohesion_stderr_pa\":0"), std::string::npos) << json.str();
+  pendular::v1::CampaignSummary back;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json.str(), &back).ok()) << json.str();
+  EXPECT_FALSE(back.rows(0).has_cohesion_pa());
+  EXPECT_TRUE(back.rows(0).has_cohesion_stderr_pa());
+  std::ostringstream table, csv;
+  print_rows({row}, Format::table, table);
+  EXPECT_NE(table.str().find("n/a"), std::string::npos) << table.str();
+  print_rows({row}, Format::csv, csv);
+  EXPECT_EQ(csv.str().find("n/a"), std::string::npos) << csv.str();
 }
 
 }  // namespace
