@@ -104,14 +104,16 @@ struct SpecFlags {
     c->add_option("--threads", threads, "OpenMP threads for this job (default 1)");
     c->add_option("--friction", friction, "Contact friction angle φ in degrees (default 30)");
     c->add_option("--compaction-friction", compaction_friction, "Contact friction during compaction, degrees (default 30)");
-    c->add_option("--theta", theta, "Contact angle θ in degrees");
-    c->add_option("--menisci", menisci, "dry (default), contacts_only, contacts_then_stretched or all_admissible");
+    c->add_option("--theta", theta, "Contact angle θ in degrees (a wet test: needs a suction)");
+    c->add_option("--menisci", menisci,
+                  "contacts_then_stretched (the paper's; default with a suction or --theta), contacts_only, "
+                  "all_admissible, or dry (default without them; refused with them)");
     if (triaxial) {
       c->add_option("--confining", confining, "Confining stress σ3 with unit, e.g. 20kPa (default 20kPa)");
       c->add_option("--max-strain", max_strain, "Largest axial strain (default 0.2)");
       c->add_option("--inertial-number", inertial_number, "Target inertial number, sets the loading rate (default 1e-3)");
       c->add_option("--record-interval", record_interval, "Axial strain between records (default 0.001)");
-      c->add_option("--suction", suction, "Suction u_c with unit, e.g. 20kPa");
+      c->add_option("--suction", suction, "Suction u_c with unit (Pa, kPa, MPa), e.g. 20kPa: a wet test");
       c->add_option("--wetting", wetting,
                     "Wet tests: before_loading (default: compacted dry as the dry test of the same seed, then "
                     "wetted at σ3) or during_compaction (compacted wet)");
@@ -242,7 +244,7 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
     auto* c = submit_cmd->add_subcommand("isotropic", "Isotropic compaction to a mean stress (and suction)");
     auto f = std::make_shared<SpecFlags>();
     f->add(c, false, true);
-    c->add_option("--suction", f->suction, "Suction u_c with unit, e.g. 20kPa (wet compaction with --menisci)");
+    c->add_option("--suction", f->suction, "Suction u_c with unit, e.g. 20kPa: a wet compaction");
     c->callback([&ctx, &action, f] {
       action = [&ctx, f] {
         auto s = f->spec();
@@ -280,7 +282,9 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
     c->remove_option(c->get_option("--confining"));
     c->remove_option(c->get_option("--seed"));
     c->add_option("--theta", *thetas, "Contact angles in degrees, e.g. 0,20,40,60");
-    c->add_option("--suction", *suctions, "Suctions with unit, e.g. 20kPa,300kPa");
+    c->add_option("--suction", *suctions,
+                  "Suctions with unit, e.g. 0,20kPa,300kPa (0 is the dry reference; the others run wet, "
+                  "contacts_then_stretched unless --menisci names another mode)");
     c->add_option("--confining", *confinings, "Confining stresses σ3 with unit")->capture_default_str();
     c->add_option("--seeds", *seeds, "Sample seeds, e.g. 1,2 (default 1)");
     c->callback([&ctx, &action, f, thetas, suctions, confinings, seeds] {
@@ -483,8 +487,21 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
           else
             for (const auto& r : s.rows()) rows.push_back(&r);
           print_rows(rows, ctx.format(), *ctx.out);
-          if (ctx.format() == Format::table)
+          if (ctx.format() == Format::table) {
+            // The dry reference's fit with its errors, so that a zero c is visibly zero (or not).
+            auto pm = [](bool has, double v, double scale) {
+              char b[32];
+              if (!has) return std::string("n/a");
+              std::snprintf(b, sizeof b, "%.4g", v / scale);
+              return std::string(b);
+            };
+            if (s.has_dry_friction_deg())
+              *ctx.out << "dry reference: c = " << pm(true, s.dry_cohesion_pa(), 1e3) << " ± "
+                       << pm(s.has_dry_cohesion_stderr_pa(), s.dry_cohesion_stderr_pa(), 1e3) << " kPa, φ = "
+                       << pm(true, s.dry_friction_deg(), 1) << " ± "
+                       << pm(s.has_dry_friction_stderr_deg(), s.dry_friction_stderr_deg(), 1) << " deg\n";
             *ctx.out << s.jobs_succeeded() << " of " << s.jobs_total() << " jobs succeeded\n";
+          }
         }
         return int{kOk};
       };

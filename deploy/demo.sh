@@ -43,14 +43,15 @@ table_id=$("$bin/pendular" -o json table build --theta 20 --rmin 0.0145mm --rmax
            sed -n 's/.*"id":"\([0-9a-f]*\)".*/\1/p')
 run table query "$table_id" --r 2 --ustar 11.9 --distance 0.01
 
-# A small dry campaign: 4 θ × 2 suctions × 2 σ3 = 16 triaxial compressions of 300 particles to 5 %.
-# It runs with --menisci dry, so θ and suction only label the jobs and the rows agree: the grid
-# exercises the queue, the workers and the Mohr–Coulomb fits in a few minutes. (Wet campaigns take
-# --menisci contacts_then_stretched and suctions > 0, and take longer.)
-campaign=$("$bin/pendular" -o json submit campaign --theta 0,20,40,60 --suction 20kPa,300kPa \
-             --confining 10kPa,20kPa --particles 300 --max-strain 0.05 --menisci dry)
+# A small wet campaign (paper Section 4, Fig. 10): θ = 0, 30, 60° at u_c = 20 kPa, with its dry
+# reference (suction 0), at σ3 = 10 and 20 kPa: 2 dry + 3 × 2 wet triaxial compressions of 300
+# particles to 5 %. Wet jobs run with the paper's menisci (contacts_then_stretched, the default
+# when a suction is given), each wetted at σ3 from the dry sample of its seed. The summary shows
+# c falling with θ: the free fit's c, and c at the dry φ (the paper's reading), with its error.
+campaign=$("$bin/pendular" -o json submit campaign --theta 0,30,60 --suction 0,20kPa \
+             --confining 10kPa,20kPa --particles 300 --max-strain 0.05)
 campaign_id=$(echo "$campaign" | sed -n 's/.*"campaign_id":"\([^"]*\)".*/\1/p')
-echo; echo "\$ pendular submit campaign ...   # -> $campaign_id"
+echo; echo "\$ pendular submit campaign --theta 0,30,60 --suction 0,20kPa --confining 10kPa,20kPa --particles 300 --max-strain 0.05   # -> $campaign_id"
 for job in $(echo "$campaign" | grep -o 'j-[0-9a-f]*'); do "$bin/pendular" watch "$job" >/dev/null; done
 run jobs --campaign "$campaign_id"
 run summary "$campaign_id"

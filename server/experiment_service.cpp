@@ -5,9 +5,11 @@
 #include <iterator>
 #include <map>
 #include <random>
+#include <set>
 #include <unordered_set>
 
 #include "experiments/mohr_coulomb.h"
+#include "format.h"
 #include "store_status.h"
 
 namespace pendular::server {
@@ -185,6 +187,9 @@ grpc::Status ExperimentServiceImpl::submit_campaign(const Caller& who, const v1:
                 std::to_string(std::max(1, c.confining_pa_size())) + " x " + std::to_string(std::max(1, c.seeds_size())) +
                 " jobs, more than this daemon's limit of " + std::to_string(limits_.max_queued_jobs) +
                 " queued jobs (pendulard --max-queued-jobs)"};
+  // The base's meniscus mode is chosen per job (a suction of 0 is the dry reference, the others
+  // wet), so with_defaults must not fix it from the base alone; a named mode stays.
+  const bool mode_named = !c.base().fluid().menisci().empty();
   const v1::ExperimentSpec base = with_defaults(c.base());
   if (!base.has_triaxial())
     return {grpc::StatusCode::INVALID_ARGUMENT, "campaign.base must be a triaxial spec (peaks are fitted over sigma3)"};
@@ -199,15 +204,41 @@ grpc::Status ExperimentServiceImpl::submit_campaign(const Caller& who, const v1:
   std::vector<JobRow> jobs;
   jobs.reserve(static_cast<std::size_t>(*expands));
   const std::string campaign_id = random_id("c-");
+  const bool dry_named = mode_named && base.fluid().menisci() == "dry";
+  const bool theta_given = c.theta_deg_size() > 0 || c.base().fluid().has_theta_deg();
+  for (double su : suctions)
+    if (dry_named && (su != 0 || theta_given))
+      return {grpc::StatusCode::INVALID_ARGUMENT,
+              "campaign: fluid.menisci dry with " +
+                  (su != 0 ? "campaign.suctions_pa " + format_number(su) + " Pa" : std::string("campaign.theta_deg")) +
+                  ": a dry campaign takes no suction or theta; drop fluid.menisci (wet jobs get "
+                  "contacts_then_stretched, suction 0 the dry reference) or the suctions and thetas"};
+  // A theta asks for a wet campaign, which needs a suction (0 alone is the dry reference only).
+  if (theta_given && std::none_of(suctions.begin(), suctions.end(), [](double su) { return su != 0; }))
+    return {grpc::StatusCode::INVALID_ARGUMENT,
+            "campaign.suctions_pa must hold a suction > 0 when campaign.theta_deg is given (a theta means a wet "
+            "test; add e.g. --suction 20kPa, or drop --theta for a dry campaign)"};
+  // A suction of 0 is the dry reference: one job per (sigma3, seed), without a theta, however many
+  // thetas the campaign lists (theta means nothing without liquid).
+  std::set<std::pair<double, std::uint64_t>> dry_done;
   for (double th : thetas)
     for (double su : suctions)
       for (double s3 : confining)
         for (std::uint64_t seed : seeds) {
           v1::ExperimentSpec s = base;
-          s.mutable_fluid()->set_theta_deg(th);
+          const bool dry = su == 0;
+          if (dry && !dry_done.insert({s3, seed}).second) continue;
+          if (dry) {
+            s.mutable_fluid()->clear_theta_deg();
+            s.mutable_fluid()->set_menisci("dry");
+          } else {
+            s.mutable_fluid()->set_theta_deg(th);
+            if (!mode_named) s.mutable_fluid()->clear_menisci();
+          }
           s.mutable_fluid()->set_suction_pa(su);
           s.mutable_triaxial()->set_confining_pa(s3);
           s.mutable_scene()->set_seed(seed);
+          s = with_defaults(s);
           if (auto e = validate(s, limits_)) return spec_status(*e, "campaign: ");
           JobRow row;
           row.id = random_id("j-");
@@ -215,7 +246,7 @@ grpc::Status ExperimentServiceImpl::submit_campaign(const Caller& who, const v1:
           row.kind = "triaxial";
           row.spec = s.SerializeAsString();
           row.priority = req->priority();
-          row.theta_deg = th;
+          row.theta_deg = dry ? 0.0 : th;
           row.suction_pa = su;
           row.confining_pa = s3;
           row.seed = static_cast<std::int64_t>(seed);

@@ -1,5 +1,6 @@
 #include "experiment_spec.h"
 
+#include "experiments/fluid_choice.h"
 #include "experiments/validate.h"
 #include "format.h"
 #include "capillary/meniscus_mode.h"
@@ -100,6 +101,19 @@ std::optional<SpecError> check_row_limits(const v1::ExperimentSpec& s, const Exp
   return std::nullopt;
 }
 
+// The request's liquid as core's choice sees it: a suction path (swcc.suctions_pa) is a suction.
+experiments::MeniscusChoice choose_meniscus_mode(const v1::ExperimentSpec& s) {
+  experiments::FluidRequest r;
+  if (!s.fluid().menisci().empty()) r.menisci = capillary::parse_meniscus_mode(s.fluid().menisci());
+  r.suction_pa = s.fluid().suction_pa();
+  if (s.has_swcc() && r.suction_pa == 0 && s.swcc().suctions_pa_size() > 0) r.suction_pa = s.swcc().suctions_pa(0);
+  // A NaN angle is the angle's own error (core names its range), not a question of mode.
+  if (s.fluid().has_theta_deg() && std::isfinite(s.fluid().theta_deg())) r.theta_deg = s.fluid().theta_deg();
+  const bool path = s.has_swcc() && s.fluid().suction_pa() == 0;
+  return experiments::choose_meniscus_mode(
+      r, {"fluid.menisci", path ? "swcc.suctions_pa" : "fluid.suction_pa", "fluid.theta_deg"});
+}
+
 }  // namespace
 
 v1::ExperimentSpec with_defaults(v1::ExperimentSpec s) {
@@ -118,7 +132,10 @@ v1::ExperimentSpec with_defaults(v1::ExperimentSpec s) {
   if (!m->has_rolling_stiffness_ratio()) m->set_rolling_stiffness_ratio(0.5);
   if (!m->has_rolling_damping_ratio()) m->set_rolling_damping_ratio(0.3);
   auto* f = s.mutable_fluid();
-  if (f->menisci().empty()) f->set_menisci("dry");
+  // Core decides (experiments/fluid_choice.h): a suction, a theta or a suction path is wet, with the
+  // paper's contacts_then_stretched unless a mode is named. A dry mode named with them stays, for
+  // validate() to refuse.
+  if (f->menisci().empty()) f->set_menisci(capillary::to_string(choose_meniscus_mode(s).mode));
   if (f->gamma_n_per_m() == 0) f->set_gamma_n_per_m(0.073);
   auto* p = s.mutable_preparation();
   if (!p->has_compaction_friction_deg()) p->set_compaction_friction_deg(30);
@@ -163,6 +180,7 @@ std::optional<SpecError> validate(const v1::ExperimentSpec& s, const ExperimentL
     return invalid("protocol", "one of isotropic, triaxial, swcc", "none", "");
   if (auto e = check_size_limits(s, limits)) return e;
   if (auto e = experiments::check_meniscus_mode_name(s.fluid().menisci())) return from_core(*e, s);
+  if (auto c = choose_meniscus_mode(s); c.error) return from_core(*c.error, s);
   if (auto e = experiments::check_contact_law_name(s.scene().material().contact_law())) return from_core(*e, s);
   if (s.has_triaxial())
     if (auto e = experiments::check_wetting_name(s.triaxial().wetting())) return from_core(*e, s);

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -22,6 +23,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "units.h"
+
 #include "dem/packing_io.h"
 #include "experiments/bench_run.h"
 #include "experiments/result_io.h"
@@ -29,7 +32,7 @@
 #include "experiments/isotropic.h"
 #include "experiments/swcc.h"
 #include "experiments/triaxial.h"
-#include "experiments/units.h"
+#include "experiments/fluid_choice.h"
 #include "experiments/validate.h"
 #ifdef PENDULAR_RUN_JOBS
 #include "job_command.h"
@@ -63,11 +66,11 @@ struct Common {
   int threads = 1;
   double compaction_friction_deg = 30.0;
   double friction_deg = 30.0;
-  // Wet (capillary bridges): enabled by --suction.
+  // Wet (capillary bridges): a --suction or a --theta asks for it (experiments/fluid_choice.h).
   std::string suction;
-  double theta_deg = 0.0;
+  std::optional<double> theta_deg;
   double gamma_n_per_m = 0.073;
-  std::string menisci = "contacts_then_stretched";
+  std::string menisci;  // empty: not named (wet: contacts_then_stretched, the paper's)
   double table_accuracy = 1e-4;
   double timestep_safety = 0.5;
   // A given packing (xyzr or LAMMPS data) instead of the loose cloud.
@@ -121,11 +124,13 @@ void add_common(CLI::App* c, Common& o) {
   c->add_option("--compaction-friction", o.compaction_friction_deg, "contact friction angle during compaction, deg");
   c->add_option("--friction", o.friction_deg, "contact friction angle during loading, deg");
   add_law(c, o);
-  c->add_option("--suction", o.suction, "matric suction with unit, e.g. 20kPa: enables capillary bridges");
-  c->add_option("--theta", o.theta_deg, "liquid contact angle, deg (wet)");
+  c->add_option("--suction", o.suction, "matric suction with unit (Pa, kPa, MPa), e.g. 20kPa: a wet test");
+  c->add_option("--theta", o.theta_deg, "liquid contact angle, deg (a wet test: needs --suction)");
   c->add_option("--gamma", o.gamma_n_per_m, "surface tension, N/m (wet)");
-  c->add_option("--menisci", o.menisci, "meniscus mode (wet)")
-      ->check(CLI::IsMember({"contacts_only", "contacts_then_stretched", "all_admissible"}));
+  c->add_option("--menisci", o.menisci,
+                "meniscus mode: contacts_then_stretched (the paper's; default with --suction or --theta), "
+                "contacts_only, all_admissible, or dry (default without them; refused with them)")
+      ->check(CLI::IsMember({"dry", "contacts_only", "contacts_then_stretched", "all_admissible"}));
   c->add_option("--table-accuracy", o.table_accuracy, "relative accuracy of the scene bridge table (wet)")
       ->capture_default_str();
   c->add_option("--timestep-safety", o.timestep_safety, "time step as a fraction of the critical step")
@@ -142,12 +147,21 @@ std::vector<pendular::dem::PsdPoint> psd_curve(double dmax_over_dmin) {
   return pendular::dem::ParticleSizeDistribution::linear_by_mass(0.058e-3, dmax_over_dmin).curve();
 }
 
-pendular::capillary::MeniscusMode meniscus_mode(const std::string& name) {
+// The mode the flags ask for, decided by core (experiments/fluid_choice.h) as for the daemon's specs.
+pendular::capillary::MeniscusMode meniscus_mode(const std::string& name, double suction_pa,
+                                                std::optional<double> theta_deg) {
   using pendular::capillary::MeniscusMode;  // (header-only here: the dry-only build links no core/wet)
-  if (name == "contacts_only") return MeniscusMode::contacts_only;
-  if (name == "contacts_then_stretched") return MeniscusMode::contacts_then_stretched;
-  if (name == "all_admissible") return MeniscusMode::all_admissible;
-  throw std::invalid_argument("--menisci: unknown mode " + name);
+  ex::FluidRequest r;
+  if (name == "dry") r.menisci = MeniscusMode::dry;
+  if (name == "contacts_only") r.menisci = MeniscusMode::contacts_only;
+  if (name == "contacts_then_stretched") r.menisci = MeniscusMode::contacts_then_stretched;
+  if (name == "all_admissible") r.menisci = MeniscusMode::all_admissible;
+  if (!name.empty() && !r.menisci) throw std::invalid_argument("--menisci: unknown mode " + name);
+  r.suction_pa = suction_pa;
+  r.theta_deg = theta_deg;
+  const ex::MeniscusChoice c = ex::choose_meniscus_mode(r, {"--menisci", "--suction", "--theta"});
+  if (c.error) throw std::invalid_argument(c.error->message);
+  return c.mode;
 }
 
 // --vtk DIR [--vtk-every X]: VTK records of the run (core/experiments/vtk_recorder.h). X is an
@@ -258,12 +272,14 @@ ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
   s.compaction_friction_deg = o.compaction_friction_deg;
   s.pressure_pa = pressure_pa;
   s.threads = o.threads;
-  if (!o.suction.empty()) {
-    s.fluid.enabled = true;
-    s.fluid.suction_pa = ex::parse_pressure_pa(o.suction, "--suction", 1.0, 1e8);
-    s.fluid.contact_angle_deg = o.theta_deg;
+  const double suction_pa = o.suction.empty() ? 0.0 : pendular::units::parse_pressure_pa(o.suction, "--suction", 1.0, 1e8);
+  const auto mode = meniscus_mode(o.menisci, suction_pa, o.theta_deg);
+  if (mode != pendular::capillary::MeniscusMode::dry) {
+    s.fluid.enabled = true;  // a --theta without --suction: core refuses the suction of 0
+    s.fluid.suction_pa = suction_pa;
+    s.fluid.contact_angle_deg = o.theta_deg.value_or(0.0);
     s.fluid.surface_tension_n_per_m = o.gamma_n_per_m;
-    s.fluid.menisci = meniscus_mode(o.menisci);
+    s.fluid.menisci = mode;
     s.fluid.table_accuracy = o.table_accuracy;
   }
   return s;
@@ -306,7 +322,7 @@ int run_and_print(const ex::ExperimentSpec& spec, const VtkFlags& vf, bool vtk_b
 }
 
 int run_isotropic_cmd(const Common& o, const std::string& pressure, const std::string& save, const VtkFlags& vf) {
-  const double p = ex::parse_pressure_pa(pressure, "--pressure", 100.0, 10e6);
+  const double p = pendular::units::parse_pressure_pa(pressure, "--pressure", 100.0, 10e6);
   const ex::IsotropicSpec spec = isotropic_spec(o, p);
   check_or_exit2(spec, "--pressure");
   return run_and_print(spec, vf, false, "", save);
@@ -315,7 +331,7 @@ int run_isotropic_cmd(const Common& o, const std::string& pressure, const std::s
 int run_triaxial_cmd(const Common& o, const std::string& confining, double max_strain, double inertial,
                      const std::string& wetting, const std::string& out_dir, const VtkFlags& vf) {
   ex::TriaxialSpec spec;
-  spec.confining_pa = ex::parse_pressure_pa(confining, "--confining", 100.0, 10e6);
+  spec.confining_pa = pendular::units::parse_pressure_pa(confining, "--confining", 100.0, 10e6);
   spec.preparation = isotropic_spec(o, spec.confining_pa);
   spec.wetting = ex::parse_wetting(wetting).value_or(ex::Wetting::before_loading);  // checked by CLI11
   if (spec.preparation.fluid.enabled && spec.wetting == ex::Wetting::before_loading) {
@@ -331,32 +347,27 @@ int run_triaxial_cmd(const Common& o, const std::string& confining, double max_s
 
 // "1kPa,2kPa,5kPa" -> Pa, in order; each entry named "--suctions[i]" in errors.
 std::vector<double> parse_suctions(const std::string& list) {
-  std::vector<double> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = list.find(',', start);
-    const std::string item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    const std::string field = "--suctions[" + std::to_string(out.size()) + "]";
-    if (item.find_first_not_of(" \t") == std::string::npos)
-      throw std::invalid_argument(field + ": empty entry (give e.g. --suctions 1kPa,2kPa,5kPa)");
-    out.push_back(ex::parse_pressure_pa(item, field, 1.0, 1e8));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
+  std::vector<double> out = pendular::units::parse_pressure_list_pa(list, "--suctions");
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (!(out[i] >= 1.0 && out[i] <= 1e8))
+      throw std::invalid_argument("--suctions[" + std::to_string(i) + "] must be in [1, 1e8] Pa, got " +
+                                  std::to_string(out[i]) + " Pa");
   return out;
 }
 
 int run_swcc_cmd(const Common& o, const std::string& pressure, const std::string& suctions, const std::string& out_dir,
                  bool table, const VtkFlags& vf) {
   ex::SwccSpec spec;
-  spec.pressure_pa = ex::parse_pressure_pa(pressure, "--pressure", 100.0, 10e6);
+  spec.pressure_pa = pendular::units::parse_pressure_pa(pressure, "--pressure", 100.0, 10e6);
   spec.suctions_pa = parse_suctions(suctions);
-  spec.preparation = isotropic_spec(o, spec.pressure_pa);  // dry: no --suction on this subcommand
+  spec.preparation = isotropic_spec(o, spec.pressure_pa);
+  spec.preparation.fluid = ex::FluidSpec{};  // prepared dry; the liquid comes with the path
   spec.threads = o.threads;
   spec.fluid.enabled = true;
-  spec.fluid.contact_angle_deg = o.theta_deg;
+  spec.fluid.contact_angle_deg = o.theta_deg.value_or(0.0);
   spec.fluid.surface_tension_n_per_m = o.gamma_n_per_m;
-  spec.fluid.menisci = meniscus_mode(o.menisci);
+  // A suction path is wet: contacts_then_stretched unless --menisci names another (dry is refused).
+  spec.fluid.menisci = meniscus_mode(o.menisci, spec.suctions_pa.empty() ? 0.0 : spec.suctions_pa.front(), o.theta_deg);
   check_or_exit2(spec, "--pressure");
   return run_and_print(spec, vf, false, out_dir, "", table);
 }
@@ -417,7 +428,6 @@ int main(int argc, char** argv) {
   add_vtk(iso, iso_vtk, "steps between VTK records during compaction (default: only the compacted sample)");
 
   Common swcc_o;
-  swcc_o.menisci.clear();
   std::string swcc_pressure = "10kPa", suctions, swcc_out;
   bool swcc_table = false;
   CLI::App* swcc = app.add_subcommand(
@@ -437,9 +447,9 @@ int main(int argc, char** argv) {
   swcc->add_option("--theta", swcc_o.theta_deg, "liquid contact angle, deg");
   swcc->add_option("--gamma", swcc_o.gamma_n_per_m, "surface tension, N/m");
   swcc->add_option("--menisci", swcc_o.menisci,
-                   "contacts_only (pseudo-wetting), all_admissible (pseudo-drying) or contacts_then_stretched")
-      ->required()
-      ->check(CLI::IsMember({"contacts_only", "contacts_then_stretched", "all_admissible"}));
+                   "contacts_only (pseudo-wetting), all_admissible (pseudo-drying) or contacts_then_stretched "
+                   "(default, the paper's)")
+      ->check(CLI::IsMember({"dry", "contacts_only", "contacts_then_stretched", "all_admissible"}));
   swcc->add_option("--out", swcc_out, "directory for result.json and swcc.csv (the layout of `pendular results`)");
   swcc->add_flag("--table", swcc_table, "print an aligned table with units instead of one JSON object per suction");
   VtkFlags swcc_vtk;

@@ -7,7 +7,7 @@ add_library(pendular_experiments STATIC
   swcc.cpp
   bench_run.cpp
   mohr_coulomb.cpp
-  units.cpp
+  fluid_choice.cpp
   validate.cpp
   csv.cpp
   vtk_recorder.cpp

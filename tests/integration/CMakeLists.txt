@@ -72,3 +72,9 @@ add_executable(layout_tests layout_test.cpp)
 target_link_libraries(layout_tests PRIVATE pendular_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_options(layout_tests PRIVATE ${PENDULAR_WARNINGS})
 gtest_discover_tests(layout_tests PROPERTIES TIMEOUT 300)
+
+# Defaults that give the paper's science: wet by default, the unit rule (CLI, daemon, pendular-run).
+add_executable(defaults_tests defaults_test.cpp)
+target_link_libraries(defaults_tests PRIVATE pendular_test_support pendular_proto GTest::gtest_main)
+target_compile_options(defaults_tests PRIVATE ${PENDULAR_WARNINGS})
+gtest_discover_tests(defaults_tests PROPERTIES TIMEOUT 600)

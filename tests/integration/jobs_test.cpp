@@ -271,7 +271,7 @@ TEST(Jobs, BadSpecsAreRejectedNamingTheField) {
       {{"submit", "triaxial", "--menisci", "contacts_only", "--theta", "20"}, "fluid.suction_pa"},
       {{"submit", "triaxial", "--menisci", "soggy"}, "fluid.menisci"},
       {{"submit", "isotropic", "--pressure", "1Pa"}, "isotropic.pressure_pa"},
-      {{"submit", "swcc", "--suctions", "1kPa,2kPa"}, "fluid.menisci"},  // a path needs a liquid
+      {{"submit", "swcc", "--suctions", "1kPa,2kPa", "--menisci", "dry"}, "fluid.menisci"},  // a path needs a liquid
       {{"submit", "swcc", "--menisci", "all_admissible"}, "swcc.suctions_pa"},
       {{"submit", "swcc", "--suctions", "1kPa,2kPa", "--menisci", "all_admissible", "--pressure", "50Pa"},
        "swcc.pressure_pa"},
@@ -434,7 +434,7 @@ TEST(Jobs, JsonSpecFileThroughProtobufMapping) {
 
 TEST(Jobs, CampaignRunsToASummaryTableAndPlot) {
   Daemon d({"--workers", "2"});
-  auto r = run({pendular_path(), "--server", d.address(), "-o", "json", "submit", "campaign", "--theta", "0,20",
+  auto r = run({pendular_path(), "--server", d.address(), "-o", "json", "submit", "campaign", "--seeds", "1,2",
                 "--confining", "10kPa,20kPa", "--particles", "100", "--max-strain", "0.01"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   v1::SubmitCampaignResponse c;
@@ -446,8 +446,30 @@ TEST(Jobs, CampaignRunsToASummaryTableAndPlot) {
   v1::CampaignSummary sum;
   ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(s.out, &sum).ok()) << s.out;
   EXPECT_EQ(sum.jobs_succeeded(), 4);
-  ASSERT_EQ(sum.rows_size(), 2);
-  for (const auto& row : sum.rows()) EXPECT_EQ(row.jobs(), 2);
+  ASSERT_EQ(sum.rows_size(), 1) << "one dry row";
+  EXPECT_EQ(sum.rows(0).jobs(), 4);
+  // A dry campaign's c comes with its error (four peaks over two sigma3), so a zero c is visibly zero.
+  EXPECT_TRUE(sum.rows(0).has_cohesion_pa());
+  EXPECT_TRUE(sum.rows(0).has_cohesion_stderr_pa());
+  ASSERT_TRUE(sum.has_dry_cohesion_stderr_pa());
+  auto table = run({pendular_path(), "--server", d.address(), "summary", c.campaign_id()});
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("dry reference: c = "), std::string::npos) << table.out;
+  // One sigma3: no fit, printed n/a (null in JSON), never 0.
+  auto one = run({pendular_path(), "--server", d.address(), "-o", "json", "submit", "campaign", "--confining", "20kPa",
+                  "--particles", "100", "--max-strain", "0.01"});
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  v1::SubmitCampaignResponse c1;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(one.out, &c1).ok()) << one.out;
+  for (const auto& id : c1.job_ids()) EXPECT_EQ(watch(d, id), "succeeded");
+  auto s1 = run({pendular_path(), "--server", d.address(), "-o", "json", "summary", c1.campaign_id()});
+  ASSERT_EQ(s1.exit_code, 0) << s1.err;
+  EXPECT_NE(s1.out.find("\"cohesion_pa\":null"), std::string::npos) << s1.out;
+  EXPECT_NE(s1.out.find("\"friction_deg\":null"), std::string::npos) << s1.out;
+  auto t1 = run({pendular_path(), "--server", d.address(), "summary", c1.campaign_id()});
+  ASSERT_EQ(t1.exit_code, 0) << t1.err;
+  EXPECT_NE(t1.out.find("n/a"), std::string::npos) << t1.out;
+  EXPECT_NE(t1.out.find("one sigma3"), std::string::npos) << t1.out;
   const std::string svg = d.data_dir() + "/campaign.svg";
   auto p = run({pendular_path(), "--server", d.address(), "plot", c.campaign_id(), "--out", svg});
   EXPECT_EQ(p.exit_code, 0) << p.err;
@@ -460,8 +482,7 @@ TEST(Jobs, WetCampaignMergesWithItsDryReferenceAndPlotsCapillaryAndFailureFigure
   Daemon d({"--workers", "2"});
   auto submit_campaign = [&](std::vector<std::string> extra) {
     std::vector<std::string> args{pendular_path(), "--server", d.address(), "-o", "json", "submit", "campaign",
-                                  "--theta", "0,40", "--confining", "10kPa,20kPa", "--particles", "100",
-                                  "--max-strain", "0.01"};
+                                  "--confining", "10kPa,20kPa", "--particles", "100", "--max-strain", "0.01"};
     args.insert(args.end(), extra.begin(), extra.end());
     auto r = run(args);
     EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -470,16 +491,17 @@ TEST(Jobs, WetCampaignMergesWithItsDryReferenceAndPlotsCapillaryAndFailureFigure
     for (const auto& id : c.job_ids()) EXPECT_EQ(watch(d, id), "succeeded") << job(d, id).error();
     return c;
   };
-  const auto wet = submit_campaign({"--suction", "20kPa", "--menisci", "contacts_then_stretched"});
+  const auto wet = submit_campaign({"--theta", "0,40", "--suction", "20kPa"});  // wet by default
   const auto dry = submit_campaign({});
   ASSERT_EQ(wet.job_ids_size(), 4);
+  ASSERT_EQ(dry.job_ids_size(), 2);
   auto s = run({pendular_path(), "--server", d.address(), "-o", "json", "summary", wet.campaign_id(), dry.campaign_id()});
   ASSERT_EQ(s.exit_code, 0) << s.err;
   v1::CampaignSummary sum;
   ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(s.out, &sum).ok()) << s.out;
-  EXPECT_EQ(sum.jobs_total(), 8);
-  EXPECT_EQ(sum.jobs_succeeded(), 8);
-  ASSERT_EQ(sum.points_size(), 8);
+  EXPECT_EQ(sum.jobs_total(), 6);
+  EXPECT_EQ(sum.jobs_succeeded(), 6);
+  ASSERT_EQ(sum.points_size(), 6);
   int wet_points = 0;
   for (const auto& p : sum.points()) {
     EXPECT_GT(p.peak_q_pa(), 0.0);
@@ -493,8 +515,8 @@ TEST(Jobs, WetCampaignMergesWithItsDryReferenceAndPlotsCapillaryAndFailureFigure
     }
   }
   EXPECT_EQ(wet_points, 4);
-  // Rows: one per (theta, suction) of the wet campaign plus the dry ones (theta 0 and 40, suction 0).
-  EXPECT_EQ(sum.rows_size(), 4);
+  // Rows: one per (theta, suction) of the wet campaign plus the dry one (suction 0).
+  EXPECT_EQ(sum.rows_size(), 3);
   // With the dry reference: its fit, and each row's cohesion at the dry friction angle (the dry
   // rows' own is zero: the least-squares line passes through the mean of its peaks).
   ASSERT_TRUE(sum.has_dry_friction_deg());

@@ -41,6 +41,33 @@ TEST(ExperimentSpec, DefaultsFollowTheIssueAndTable1) {
   EXPECT_FALSE(validate(s, ExperimentLimits{}).has_value());
 }
 
+// Wet by default (core/experiments/fluid_choice.h): a suction, an angle (even 0) or a suction path
+// without a named mode is the paper's contacts_then_stretched; a named mode stays.
+TEST(ExperimentSpec, ASuctionOrAnAngleWithoutAModeIsWet) {
+  auto wet = triaxial();
+  wet.mutable_fluid()->set_suction_pa(20e3);
+  auto s = with_defaults(wet);
+  EXPECT_EQ(s.fluid().menisci(), "contacts_then_stretched");
+  EXPECT_FALSE(validate(s, ExperimentLimits{}).has_value());
+  EXPECT_TRUE(pendular::server::to_triaxial(s).fluid.enabled);
+  auto angle = triaxial();
+  angle.mutable_fluid()->set_theta_deg(0);
+  EXPECT_EQ(with_defaults(angle).fluid().menisci(), "contacts_then_stretched");
+  const auto e = validate(with_defaults(angle), ExperimentLimits{});
+  ASSERT_TRUE(e.has_value()) << "a wet test needs a suction";
+  EXPECT_EQ(e->field, "fluid.suction_pa") << e->message;
+  v1::ExperimentSpec path;
+  path.mutable_swcc()->add_suctions_pa(1e3);
+  EXPECT_EQ(with_defaults(path).fluid().menisci(), "contacts_then_stretched");
+  wet.mutable_fluid()->set_menisci("contacts_only");
+  EXPECT_EQ(with_defaults(wet).fluid().menisci(), "contacts_only");
+  wet.mutable_fluid()->set_menisci("dry");
+  const auto dry = validate(with_defaults(wet), ExperimentLimits{});
+  ASSERT_TRUE(dry.has_value());
+  EXPECT_EQ(dry->field, "fluid.menisci");
+  EXPECT_NE(dry->message.find("fluid.suction_pa"), std::string::npos) << dry->message;
+}
+
 TEST(ExperimentSpec, WettingBeforeLoadingGivesADryPreparation) {
   auto in = triaxial();
   in.mutable_fluid()->set_menisci("contacts_then_stretched");
@@ -218,8 +245,10 @@ TEST(ExperimentSpec, WhatTheWorkerRefusedIsRefusedAtSubmit) {
          s.mutable_fluid()->set_gamma_n_per_m(5);
        },
        "fluid.gamma_n_per_m", "(0, 1] N/m", "5"},
-      // A wet request is never run dry.
-      {[](auto& s) { s.mutable_fluid()->set_suction_pa(2e4); }, "fluid.suction_pa", "0", "20000 Pa"},
+      // A wet request is never run dry: dry named with a suction or an angle is refused, naming the
+      // mode (the message names the other field too).
+      {[](auto& s) { s.mutable_fluid()->set_suction_pa(2e4); }, "fluid.menisci", "{contacts_only", "dry"},
+      {[](auto& s) { s.mutable_fluid()->set_theta_deg(20); }, "fluid.menisci", "{contacts_only", "dry"},
       {[](auto& s) { s.mutable_preparation()->set_pressure_pa(5e4); }, "preparation.pressure_pa", "0 or", "50000 Pa"},
       {[](auto& s) { s.mutable_scene()->set_particles(-5); }, "scene.particles", "[50, 2000000]", "-5"},
       {[](auto& s) { s.mutable_fluid()->set_theta_deg(std::nan("")); }, "fluid.theta_deg", "[0, 90) deg", "nan"},

@@ -4,7 +4,6 @@ add_executable(experiments_tests
   triaxial_test.cpp
   packing_test.cpp
   mohr_coulomb_test.cpp
-  units_test.cpp
 )
 target_link_libraries(experiments_tests PRIVATE pendular_experiments GTest::gtest_main)
 target_compile_options(experiments_tests PRIVATE ${PENDULAR_WARNINGS})
