@@ -40,6 +40,16 @@ v1::JobStatus status_of(const v1::Job& j) {
   s.set_error(j.error());
   s.set_owner(j.owner());
   s.set_slurm_job_id(j.slurm_job_id());
+  // What the job is, from its spec as run (the daemon's defaults applied).
+  const auto& spec = j.spec();
+  s.set_kind(j.kind());
+  s.set_menisci(spec.fluid().menisci());
+  const bool wet = !spec.fluid().menisci().empty() && spec.fluid().menisci() != "dry";
+  if (wet && spec.fluid().has_theta_deg()) s.set_theta_deg(spec.fluid().theta_deg());
+  if (wet && spec.fluid().suction_pa() > 0) s.set_suction_pa(spec.fluid().suction_pa());
+  if (spec.has_triaxial()) s.set_confining_pa(spec.triaxial().confining_pa());
+  s.set_campaign_id(j.campaign_id());
+  s.set_created_at(j.created_at());
   return s;
 }
 
@@ -182,10 +192,11 @@ std::vector<v1::SeriesRow> fetch_series(const Connection& conn, const std::strin
   return rows;
 }
 
-// Rows of a suction path (swcc) carry their suction; triaxial rows never do.
-bool is_suction_path(const std::vector<v1::SeriesRow>& series) {
-  return std::any_of(series.begin(), series.end(), [](const v1::SeriesRow& r) { return r.suction_pa() > 0; });
-}
+// Summary fields of a triaxial's loading: an isotropic or swcc job has none (they would print 0).
+const std::vector<std::string> kTriaxialOnly = {
+    "peak_q_pa",        "peak_p_pa",         "phi_peak_deg",      "residual_q_pa",      "eta_cont_peak",
+    "p_cont_at_peak_pa", "q_cont_at_peak_pa", "strain_at_peak",    "residual_p_pa",      "phi_residual_deg",
+    "max_lateral_error", "axial_strain_rate_per_s", "inertial_number", "loading_steps"};
 
 // One row per suction: the SWCC (S_r against u_c) and the capillary stresses (Eq. 17, 18).
 // csv: SI columns as pendular-run's swcc.csv; table: kPa and % with the units in the header.
@@ -196,7 +207,7 @@ void print_swcc_rows(const std::vector<v1::SeriesRow>& series, Format fmt, const
     write_series_csv(out, "swcc", series);  // the columns of pendular-run's swcc.csv
     return;
   }
-  print_message(summary, Format::table, out);
+  print_message(summary, Format::table, out, kTriaxialOnly);
   std::snprintf(buf, sizeof buf, "%10s %10s %8s %9s %7s %9s %11s %11s %13s %10s\n", "u_c[kPa]", "S_r[%]", "menisci",
                 "porosity", "Z[-]", "p[kPa]", "p_cap[kPa]", "p_chi[kPa]", "p_gamma[kPa]", "overlap[-]");
   out << buf;
@@ -318,7 +329,9 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
 
   // jobs
   {
-    auto* c = app.add_subcommand("jobs", "List jobs: id, state, attempts, progress, error");
+    auto* c = app.add_subcommand("jobs", "List jobs, newest first: id, state, progress, kind, θ, u_c, σ3, menisci, campaign");
+    auto oldest = std::make_shared<bool>(false);
+    c->add_flag("--oldest-first", *oldest, "List in submission order instead");
     auto state = std::make_shared<std::string>(), campaign = std::make_shared<std::string>();
     auto owner = std::make_shared<std::string>();
     auto limit = std::make_shared<int>(1000);
@@ -327,8 +340,8 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
         ->check(CLI::IsMember({"queued", "running", "succeeded", "failed", "cancelled"}));
     c->add_option("--campaign", *campaign, "Only jobs of this campaign");
     c->add_option("--limit", *limit, "Most jobs to list")->capture_default_str()->check(CLI::PositiveNumber);
-    c->callback([&ctx, &action, state, campaign, owner, limit] {
-      action = [&ctx, state, campaign, owner, limit] {
+    c->callback([&ctx, &action, state, campaign, owner, limit, oldest] {
+      action = [&ctx, state, campaign, owner, limit, oldest] {
         auto conn = ctx.connection();
         std::vector<v1::JobStatus> all;
         std::string token;
@@ -337,6 +350,7 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
           req.set_state(*state);
           req.set_campaign_id(*campaign);
           req.set_owner(*owner);
+          req.set_newest_first(!*oldest);
           req.set_page_size(std::min(*limit - static_cast<int>(all.size()), 1000));
           req.set_page_token(token);
           v1::ListJobsResponse resp;
@@ -355,7 +369,7 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
 
   // status
   {
-    auto* c = app.add_subcommand("status", "One job: id, state, attempts, progress, error");
+    auto* c = app.add_subcommand("status", "One job: id, state, progress, error, kind, θ, u_c, σ3 (or p), menisci, campaign");
     auto id = std::make_shared<std::string>();
     c->add_option("ID", *id, "Job id")->required();
     c->callback([&ctx, &action, id] {
@@ -447,11 +461,18 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
           *ctx.out << result_json(job.kind(), summary, series) << "\n";
         } else if (ctx.format() == Format::csv) {
           write_series_csv(*ctx.out, job.kind(), series);
-        } else if (is_suction_path(series)) {
-          print_swcc_rows(series, ctx.format(), summary, *ctx.out);
         } else {
-          print_message(summary, Format::table, *ctx.out);
-          *ctx.out << "(" << series.size() << " time-series rows: -o csv or -o json prints them)\n";
+          // What the job is first (kind, theta, u_c, sigma3, menisci, campaign), then its protocol's
+          // own results (no triaxial columns for a suction path or a compaction).
+          print_message(status_of(job), Format::table, *ctx.out, {"attempts", "error", "owner", "slurm_job_id"});
+          *ctx.out << "\n";
+          if (job.kind() == "swcc") {
+            print_swcc_rows(series, ctx.format(), summary, *ctx.out);
+          } else {
+            print_message(summary, Format::table, *ctx.out,
+                          job.kind() == "triaxial" ? std::vector<std::string>{} : kTriaxialOnly);
+            *ctx.out << "(" << series.size() << " time-series rows: -o csv or -o json prints them)\n";
+          }
         }
         return int{kOk};
       };

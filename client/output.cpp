@@ -143,12 +143,15 @@ std::string csv_escape(const std::string& s) {
 
 }  // namespace
 
-void print_message(const pb::Message& msg, Format fmt, std::ostream& out) {
+void print_message(const pb::Message& msg, Format fmt, std::ostream& out, const std::vector<std::string>& omit) {
   if (fmt == Format::json) {
     out << to_json(msg) << "\n";
     return;
   }
-  const auto row = cells(msg, fmt == Format::table ? std::optional<std::string>("n/a") : std::nullopt);
+  auto row = cells(msg, fmt == Format::table ? std::optional<std::string>("n/a") : std::nullopt);
+  row.erase(std::remove_if(row.begin(), row.end(),
+                           [&](const auto& c) { return std::find(omit.begin(), omit.end(), c.first) != omit.end(); }),
+            row.end());
   if (fmt == Format::csv) {
     for (std::size_t i = 0; i < row.size(); ++i) out << (i ? "," : "") << csv_escape(row[i].first);
     out << "\n";

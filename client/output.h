@@ -18,7 +18,9 @@ enum class Format { table, json, csv };
 Format parse_format(const std::string& s);
 
 // One message: a two-column table, a JSON object, or a CSV header plus row.
-void print_message(const google::protobuf::Message& msg, Format fmt, std::ostream& out);
+// `omit`: fields not to print (a protocol's summary leaves out another protocol's fields).
+void print_message(const google::protobuf::Message& msg, Format fmt, std::ostream& out,
+                   const std::vector<std::string>& omit = {});
 
 // Several messages of one type: a table with a header, a JSON array, or CSV rows.
 void print_rows(const std::vector<const google::protobuf::Message*>& rows, Format fmt, std::ostream& out);

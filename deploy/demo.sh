@@ -44,14 +44,16 @@ table_id=$("$bin/pendular" -o json table build --theta 20 --rmin 0.0145mm --rmax
 run table query "$table_id" --r 2 --ustar 11.9 --distance 0.01
 
 # A small wet campaign (paper Section 4, Fig. 10): θ = 0, 30, 60° at u_c = 20 kPa, with its dry
-# reference (suction 0), at σ3 = 10 and 20 kPa: 2 dry + 3 × 2 wet triaxial compressions of 300
-# particles to 5 %. Wet jobs run with the paper's menisci (contacts_then_stretched, the default
-# when a suction is given), each wetted at σ3 from the dry sample of its seed. The summary shows
-# c falling with θ: the free fit's c, and c at the dry φ (the paper's reading), with its error.
-campaign=$("$bin/pendular" -o json submit campaign --theta 0,30,60 --suction 0,20kPa \
-             --confining 10kPa,20kPa --particles 300 --max-strain 0.05)
+# reference (suction 0), at σ3 = 10 and 20 kPa, two samples (seeds): 4 dry + 3 × 4 wet triaxial
+# compressions of 300 particles to 5 %. Wet jobs run with the paper's menisci
+# (contacts_then_stretched, the default when a suction is given), each wetted at σ3 from the dry
+# sample of its seed. The summary shows c falling with θ: `cohesion_at_dry_phi_pa` is the
+# paper's reading (φ that of the dry samples, c what the liquid adds), with its standard error.
+args="--theta 0,30,60 --suction 0,20kPa --confining 10kPa,20kPa --seeds 1,2 --particles 300 --max-strain 0.05"
+# shellcheck disable=SC2086
+campaign=$("$bin/pendular" -o json submit campaign $args)
 campaign_id=$(echo "$campaign" | sed -n 's/.*"campaign_id":"\([^"]*\)".*/\1/p')
-echo; echo "\$ pendular submit campaign --theta 0,30,60 --suction 0,20kPa --confining 10kPa,20kPa --particles 300 --max-strain 0.05   # -> $campaign_id"
+echo; echo "\$ pendular submit campaign $args   # -> $campaign_id"
 for job in $(echo "$campaign" | grep -o 'j-[0-9a-f]*'); do "$bin/pendular" watch "$job" >/dev/null; done
 run jobs --campaign "$campaign_id"
 run summary "$campaign_id"

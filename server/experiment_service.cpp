@@ -298,6 +298,7 @@ grpc::Status ExperimentServiceImpl::ListJobs(grpc::ServerContext* ctx, const v1:
       if (!f.owner.empty() && f.owner != who.who.user) return not_yours("owner filter: the jobs of", f.owner);
       f.owner = who.who.user;
     }
+    f.newest_first = req->newest_first();
     f.limit = req->page_size() == 0 ? 100 : req->page_size();
     if (f.limit < 1 || f.limit > 1000)
       return {grpc::StatusCode::INVALID_ARGUMENT, "page_size must be in [1, 1000], got " + std::to_string(f.limit)};
@@ -489,7 +490,8 @@ grpc::Status ExperimentServiceImpl::campaign_summary(const Caller& who, const v1
     if (fit.friction_stderr_deg) row->set_friction_stderr_deg(*fit.friction_stderr_deg);
     if (fit.cohesion_stderr_pa) row->set_cohesion_stderr_pa(*fit.cohesion_stderr_pa);
     if (!fit.ok()) row->set_no_fit_reason(fit.why);
-    const experiments::CohesionEstimate added = experiments::added_cohesion_at_dry_friction(g.peaks, dry);
+    const experiments::CohesionEstimate added =
+        experiments::added_cohesion_at_dry_friction(g.peaks, dry, /*wet_is_dry=*/key.second == 0);
     if (added.mean_pa) row->set_cohesion_at_dry_phi_pa(*added.mean_pa);
     if (added.stderr_pa) row->set_cohesion_at_dry_phi_stderr_pa(*added.stderr_pa);
   }

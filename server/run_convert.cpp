@@ -111,6 +111,7 @@ namespace {
 // Share of a triaxial job's wall time spent preparing the sample: a rough
 // split, used only to turn phase fractions into one job fraction for ETAs.
 constexpr double kPreparationShare = 0.3;
+constexpr double kCompactionShare = 0.25;
 }  // namespace
 
 JobProgressTracker::JobProgressTracker(std::string job_id, std::string kind)
@@ -118,8 +119,11 @@ JobProgressTracker::JobProgressTracker(std::string job_id, std::string kind)
 
 v1::JobProgress JobProgressTracker::update(const ex::Progress& p) {
   double f = p.fraction;
-  if (triaxial_) f = p.phase == "loading" ? kPreparationShare + (1 - kPreparationShare) * p.fraction
-                                          : kPreparationShare * p.fraction;
+  // A triaxial: compaction, then the short re-balance (stabilisation, wetting), then loading.
+  if (triaxial_)
+    f = p.phase == "loading"      ? kPreparationShare + (1 - kPreparationShare) * p.fraction
+        : p.phase == "compaction" ? kCompactionShare * p.fraction
+                                  : kCompactionShare + (kPreparationShare - kCompactionShare) * p.fraction;
   f = std::clamp(f, last_fraction_, 1.0);  // never runs backwards
   last_fraction_ = f;
   v1::JobProgress out;

@@ -90,8 +90,9 @@ struct JobFilter {
   std::string campaign_id;
   std::string owner;     // empty: every owner
   std::string executor;  // empty: every executor
-  std::int64_t after_seq = 0;  // pagination: jobs with seq > after_seq
+  std::int64_t after_seq = 0;  // pagination: jobs with seq > after_seq (newest_first: seq < after_seq, 0: from the newest)
   int limit = 100;
+  bool newest_first = false;   // descending submission order
 };
 
 // What insert_job and insert_campaign did.

@@ -176,13 +176,15 @@ std::optional<JobRow> Store::job_by_idempotency_key(const std::string& key) cons
 
 std::vector<JobRow> Store::list_jobs(const JobFilter& f) const {
   std::lock_guard<std::recursive_mutex> lock(mu_);
-  Stmt s(db_, select_jobs("WHERE seq > ? AND (? = '' OR state = ?) AND (? = '' OR campaign_id = ?) "
-                          "AND (? = '' OR owner = ?) AND (? = '' OR executor = ?) ORDER BY seq LIMIT ?")
+  const std::string where = f.newest_first ? "WHERE (? = 0 OR seq < ?) " : "WHERE (? >= 0 AND seq > ?) ";
+  Stmt s(db_, select_jobs(where + "AND (? = '' OR state = ?) AND (? = '' OR campaign_id = ?) "
+                                  "AND (? = '' OR owner = ?) AND (? = '' OR executor = ?) ORDER BY seq" +
+                          (f.newest_first ? " DESC" : "") + " LIMIT ?")
                   .c_str());
   const std::string state = f.state ? to_string(*f.state) : "";
-  s.bind(1, f.after_seq).bind(2, state).bind(3, state).bind(4, f.campaign_id).bind(5, f.campaign_id);
-  s.bind(6, f.owner).bind(7, f.owner).bind(8, f.executor).bind(9, f.executor);
-  s.bind(10, static_cast<std::int64_t>(f.limit));
+  s.bind(1, f.after_seq).bind(2, f.after_seq).bind(3, state).bind(4, state).bind(5, f.campaign_id).bind(6, f.campaign_id);
+  s.bind(7, f.owner).bind(8, f.owner).bind(9, f.executor).bind(10, f.executor);
+  s.bind(11, static_cast<std::int64_t>(f.limit));
   std::vector<JobRow> out;
   while (s.row()) out.push_back(read_job(s));
   return out;

@@ -34,6 +34,7 @@ HoldResult hold_isotropic(dem::Scene& scene, double pressure_pa, double max_rate
   StressServo servo({true, true, true}, Eigen::Vector3d::Constant(pressure_pa), ss);
   HoldResult r;
   const double v0 = scene.cell().volume_m3();
+  double ub0 = -1;  // unbalanced force ratio at the first check
   for (std::int64_t k = 1; k <= max_steps; ++k) {
     scene.step(true);
     servo.update(scene);
@@ -50,7 +51,13 @@ HoldResult hold_isotropic(dem::Scene& scene, double pressure_pa, double max_rate
     pr.strain = 1.0 - scene.cell().volume_m3() / v0;
     pr.p_pa = p;
     pr.q_pa = s(2, 2) - 0.5 * (s(0, 0) + s(1, 1));
-    pr.fraction = std::min(1.0, std::max(0.0, p / pressure_pa));
+    // Half for the stress reaching its target, half for the unbalanced force falling to its
+    // threshold (on a log scale from the first check): p arrives early, the settling takes the time.
+    const double ub = dem::unbalanced_force_ratio(scene);
+    if (ub0 < 0) ub0 = std::max(ub, unbalanced_threshold * 1.0001);
+    const double settled = ub <= unbalanced_threshold ? 1.0
+                           : std::clamp(std::log(ub0 / ub) / std::log(ub0 / unbalanced_threshold), 0.0, 1.0);
+    pr.fraction = 0.5 * std::clamp(p / pressure_pa, 0.0, 1.0) + 0.5 * settled;
     pr.eta_s = -1.0;  // convergence time of a servo is not predictable from progress so far
     observer.on_progress(pr);
     observer.on_record(scene, {phase, pr.strain, false, ok});

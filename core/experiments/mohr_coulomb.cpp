@@ -105,8 +105,16 @@ CohesionEstimate cohesion_at_friction(const std::vector<Peak>& peaks, double fri
   return out;
 }
 
-CohesionEstimate added_cohesion_at_dry_friction(const std::vector<Peak>& wet, const MohrCoulombFit& dry) {
+CohesionEstimate added_cohesion_at_dry_friction(const std::vector<Peak>& wet, const MohrCoulombFit& dry,
+                                                bool wet_is_dry) {
   if (!dry.ok()) return {};
+  if (wet_is_dry) {
+    CohesionEstimate self;
+    self.peaks = dry.peaks;
+    self.mean_pa = 0.0;
+    self.stderr_pa = dry.cohesion_stderr_pa;
+    return self;
+  }
   CohesionEstimate out = cohesion_at_friction(wet, *dry.friction_deg);
   if (out.mean_pa) *out.mean_pa -= *dry.cohesion_pa;
   return out;

@@ -48,8 +48,11 @@ struct CohesionEstimate {
 CohesionEstimate cohesion_at_friction(const std::vector<Peak>& peaks, double friction_deg);
 
 // The cohesion a liquid adds at the dry friction angle: cohesion_at_friction(wet, dry phi) minus the
-// dry fit's c (so that the dry peaks themselves give exactly 0). Its standard error is that of the
-// wet peaks' mean. nullopt without a dry fit.
-CohesionEstimate added_cohesion_at_dry_friction(const std::vector<Peak>& wet, const MohrCoulombFit& dry);
+// dry fit's c. Its standard error is that of the wet peaks' mean. nullopt without a dry fit.
+// `wet_is_dry`: the peaks are the dry fit's own (the dry row): exactly 0 (the fitted line passes
+// through their mean), with the dry c's standard error (nullopt for an exact two-peak fit: their
+// scatter about the line they define says nothing).
+CohesionEstimate added_cohesion_at_dry_friction(const std::vector<Peak>& wet, const MohrCoulombFit& dry,
+                                                bool wet_is_dry = false);
 
 }  // namespace pendular::experiments

@@ -150,6 +150,7 @@ RunResult to_run_result(TriaxialResult&& r, const TriaxialSpec& spec) {
     row.q_cont_pa = rec.q_cont_pa;
     row.unbalanced = rec.unbalanced;
     copy_wet(row, rec);
+    row.suction_pa = spec.fluid.enabled ? spec.fluid.suction_pa : 0.0;  // constant-suction test
     out.series.push_back(row);
   }
   out.bridge_table = r.preparation.bridge_table;

@@ -208,4 +208,71 @@ TEST(Defaults, UnitsAreCaseInsensitiveInBothPrograms) {
   EXPECT_NE(r.out.find("\"triaxial\""), std::string::npos) << r.out.substr(0, 600);  // (the scale: units_tests)
 }
 
+// Jobs you can read: `jobs` lists newest first with each job's kind, liquid and sigma3; `status`
+// and `results` say the same; a wet series carries its suction; an swcc's results print no
+// triaxial columns.
+TEST(Defaults, JobsSayWhatEachJobIs) {
+  Daemon d;
+  auto submit = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), {"-o", "json", "submit"});
+    auto r = cli(d, args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    v1::SubmitExperimentResponse id;
+    EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &id).ok()) << r.out;
+    EXPECT_EQ(wait_done(d, id.id()), "succeeded") << job(d, id.id()).error();
+    return id.id();
+  };
+  const std::string dry = submit({"triaxial", "--particles", "100", "--max-strain", "0.003"});
+  const std::string wet = submit({"triaxial", "--particles", "100", "--max-strain", "0.003", "--suction", "20kPa",
+                                  "--theta", "30", "--confining", "10kPa"});
+  const std::string path = submit({"swcc", "--particles", "100", "--suctions", "20kPa,5kPa", "--theta", "30"});
+  auto list = cli(d, {"-o", "json", "jobs"});
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  const auto at = [&](const std::string& id) { return list.out.find(id); };
+  ASSERT_NE(at(dry), std::string::npos) << list.out;
+  EXPECT_LT(at(path), at(wet)) << "newest first";
+  EXPECT_LT(at(wet), at(dry)) << "newest first";
+  auto oldest = cli(d, {"-o", "json", "jobs", "--oldest-first"});
+  EXPECT_LT(oldest.out.find(dry), oldest.out.find(wet)) << oldest.out;
+  auto one = cli(d, {"-o", "json", "jobs", "--limit", "1"});
+  EXPECT_NE(one.out.find(path), std::string::npos) << "the newest: " << one.out;
+  EXPECT_EQ(one.out.find(dry), std::string::npos) << one.out;
+  auto status = cli(d, {"-o", "json", "status", wet});
+  ASSERT_EQ(status.exit_code, 0) << status.err;
+  v1::JobStatus st;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(status.out, &st).ok()) << status.out;
+  EXPECT_EQ(st.kind(), "triaxial");
+  EXPECT_EQ(st.menisci(), "contacts_then_stretched");
+  EXPECT_EQ(st.theta_deg(), 30.0);
+  EXPECT_EQ(st.suction_pa(), 20e3);
+  EXPECT_EQ(st.confining_pa(), 10e3);
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(cli(d, {"-o", "json", "status", dry}).out, &st).ok());
+  EXPECT_EQ(st.menisci(), "dry");
+  EXPECT_FALSE(st.has_theta_deg()) << "a dry job has no theta";
+  EXPECT_FALSE(st.has_suction_pa());
+  auto table = cli(d, {"jobs"});
+  for (const char* col : {"kind", "menisci", "theta_deg", "suction_pa", "confining_pa", "campaign_id"})
+    EXPECT_NE(table.out.find(col), std::string::npos) << col << "\n" << table.out;
+  // The wet series' suction column is the test's suction.
+  auto csv = cli(d, {"-o", "csv", "results", wet});
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  const auto header = csv.out.substr(0, csv.out.find('\n'));
+  std::size_t col = 0;
+  for (std::size_t pos = 0; pos < header.find("suction_pa"); ++pos) col += header[pos] == ',';
+  ASSERT_NE(header.find("suction_pa"), std::string::npos) << header;
+  const std::string row = csv.out.substr(header.size() + 1, csv.out.find('\n', header.size() + 1) - header.size() - 1);
+  std::size_t start = 0;
+  for (std::size_t k = 0; k < col; ++k) start = row.find(',', start) + 1;
+  EXPECT_EQ(std::stod(row.substr(start)), 20e3) << header << "\n" << row;
+  // Results say what the job is; a suction path prints no triaxial columns.
+  auto res = cli(d, {"results", path});
+  ASSERT_EQ(res.exit_code, 0) << res.err;
+  EXPECT_NE(res.out.find("swcc"), std::string::npos) << res.out;
+  EXPECT_EQ(res.out.find("peak_q_pa"), std::string::npos) << res.out;
+  EXPECT_EQ(res.out.find("phi_peak_deg"), std::string::npos) << res.out;
+  auto tri = cli(d, {"results", wet});
+  EXPECT_NE(tri.out.find("peak_q_pa"), std::string::npos) << tri.out;
+  EXPECT_NE(tri.out.find("contacts_then_stretched"), std::string::npos) << tri.out;
+}
+
 }  // namespace

@@ -1,5 +1,6 @@
 // Isotropic compaction to a target mean stress.
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -60,6 +61,34 @@ class CancelAfterFirst final : public Observer {
   bool cancel_requested() override { return calls > 0; }
   int calls = 0;
 };
+
+class ProgressLog final : public Observer {
+ public:
+  void on_progress(const Progress& p) override { log.push_back({p.fraction, p.p_pa}); }
+  std::vector<std::pair<double, double>> log;  // (fraction, p)
+};
+
+// Progress through a compaction: half for the stress reaching its target, half for the unbalanced
+// force settling (log scale), so it keeps moving after p arrives instead of sitting there.
+TEST(IsotropicCompaction, ProgressMovesUntilTheSampleSettles) {
+  ProgressLog obs;
+  const IsotropicSpec spec = small_spec();
+  const IsotropicResult r = run_isotropic(spec, obs);
+  ASSERT_TRUE(r.converged);
+  ASSERT_GE(obs.log.size(), 2u);
+  for (const auto& [f, p] : obs.log) {
+    EXPECT_GE(f, 0.0);
+    EXPECT_LE(f, 1.0);
+  }
+  EXPECT_LT(obs.log.front().first, 0.5) << "the loose cloud: p far below the target, nothing settled";
+  // At convergence p is within the tolerance and the unbalanced force at its threshold.
+  EXPECT_GE(obs.log.back().first, 0.5 * (1 - spec.stress_tolerance) + 0.5);
+  // Once p is at the target, the reports still differ while the sample settles.
+  std::vector<double> at_target;
+  for (const auto& [f, p] : obs.log)
+    if (std::abs(p - spec.pressure_pa) <= spec.stress_tolerance * spec.pressure_pa) at_target.push_back(f);
+  if (at_target.size() >= 2) EXPECT_LT(at_target.front(), at_target.back());
+}
 
 TEST(IsotropicCompaction, ObserverCanCancel) {
   CancelAfterFirst obs;

@@ -163,6 +163,16 @@ TEST(MohrCoulomb, CohesionAddedAtTheDryFrictionAngle) {
   const auto wet = added_cohesion_at_dry_friction(on_line(*dry.friction_deg, 2300, {10e3, 20e3}), dry);
   EXPECT_NEAR(*wet.mean_pa, 2300 - *dry.cohesion_pa, 1e-6);
   EXPECT_FALSE(added_cohesion_at_dry_friction(dry_pts, fit_mohr_coulomb({})).mean_pa.has_value());
+  // The dry row itself: exactly 0, and no error from an exact two-peak fit (its peaks' c_i agree
+  // by construction); with three peaks, the dry c's own standard error.
+  const auto own = added_cohesion_at_dry_friction(dry_pts, dry, true);
+  EXPECT_EQ(*own.mean_pa, 0.0);
+  EXPECT_FALSE(own.stderr_pa.has_value());
+  dry_pts.push_back({30e3, kp_of(30) * 30e3 + 2 * 300 * std::sqrt(kp_of(30)) - 150});
+  const auto dry3 = fit_mohr_coulomb(dry_pts);
+  const auto own3 = added_cohesion_at_dry_friction(dry_pts, dry3, true);
+  ASSERT_TRUE(own3.stderr_pa.has_value());
+  EXPECT_EQ(*own3.stderr_pa, *dry3.cohesion_stderr_pa);
 }
 
 }  // namespace
