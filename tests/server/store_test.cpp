@@ -262,6 +262,18 @@ TEST_F(StoreTest, ListJobsFiltersAndPages) {
   pendular::server::JobFilter running;
   running.state = pendular::server::JobState::running;
   EXPECT_EQ(s->list_jobs(running).size(), 1u);
+  // Newest first, paged the other way: j4 j3 | j2 j1 | j0.
+  pendular::server::JobFilter newest;
+  newest.newest_first = true;
+  newest.limit = 2;
+  std::vector<std::string> ids;
+  for (int page = 0; page < 4; ++page) {
+    auto rows = s->list_jobs(newest);
+    for (const auto& r : rows) ids.push_back(r.id);
+    if (rows.size() < 2) break;
+    newest.after_seq = rows.back().seq;
+  }
+  EXPECT_EQ(ids, (std::vector<std::string>{"j4", "j3", "j2", "j1", "j0"}));
 }
 
 }  // namespace
