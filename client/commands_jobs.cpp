@@ -500,7 +500,7 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
         auto cc = conn.context();
         check(stub(conn)->GetCampaignSummary(cc.get(), req, &s), conn);
         if (ctx.format() == Format::json) {
-          print_message(s, ctx.format(), *ctx.out);
+          *ctx.out << to_json_with_nulls(s) << "\n";  // what was not estimated is null, never 0
         } else {
           std::vector<const google::protobuf::Message*> rows;
           if (*points)

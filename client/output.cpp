@@ -25,7 +25,7 @@ Format parse_format(const std::string& s) {
 namespace {
 
 // An unset optional scalar (proto3 `optional`) means "not known": protobuf's printer leaves it
-// out; we print it as null, so a reader sees the field and that it has no value (never a 0).
+// out; to_json_with_nulls prints it as null, so a reader sees the field and that it has no value.
 void add_nulls(const pb::Message& msg, nlohmann::ordered_json& j) {
   if (!j.is_object()) return;
   const pb::Descriptor* d = msg.GetDescriptor();
@@ -53,6 +53,12 @@ void add_nulls(const pb::Message& msg, nlohmann::ordered_json& j) {
 
 }  // namespace
 
+std::string to_json_with_nulls(const pb::Message& msg) {
+  auto j = nlohmann::ordered_json::parse(to_json(msg));
+  add_nulls(msg, j);
+  return j.dump();
+}
+
 std::string to_json(const pb::Message& msg) {
   pb::util::JsonPrintOptions opts;
   opts.preserve_proto_field_names = true;
@@ -61,9 +67,7 @@ std::string to_json(const pb::Message& msg) {
   std::string out;
   auto st = pb::util::MessageToJsonString(msg, &out, opts);
   if (!st.ok()) throw std::runtime_error("cannot format JSON: " + std::string(st.message()));
-  auto j = nlohmann::ordered_json::parse(out);
-  add_nulls(msg, j);
-  return j.dump();
+  return out;
 }
 
 namespace {

@@ -25,7 +25,11 @@ void print_message(const google::protobuf::Message& msg, Format fmt, std::ostrea
 // Several messages of one type: a table with a header, a JSON array, or CSV rows.
 void print_rows(const std::vector<const google::protobuf::Message*>& rows, Format fmt, std::ostream& out);
 
-// The JSON text of a message, with proto field names and default values printed.
+// The JSON text of a message, with proto field names and default values printed; an unset
+// optional field is left out (the documented "where known" fields).
 std::string to_json(const google::protobuf::Message& msg);
+// The same with every unset optional scalar as null (nested messages too): for results where
+// "not estimated" must be visible as such (the campaign summary), never a 0 or a missing key.
+std::string to_json_with_nulls(const google::protobuf::Message& msg);
 
 }  // namespace pendular::client

@@ -213,8 +213,9 @@ grpc::Status ExperimentServiceImpl::submit_campaign(const Caller& who, const v1:
                   (su != 0 ? "campaign.suctions_pa " + format_number(su) + " Pa" : std::string("campaign.theta_deg")) +
                   ": a dry campaign takes no suction or theta; drop fluid.menisci (wet jobs get "
                   "contacts_then_stretched, suction 0 the dry reference) or the suctions and thetas"};
-  // A theta asks for a wet campaign, which needs a suction (0 alone is the dry reference only).
-  if (theta_given && std::none_of(suctions.begin(), suctions.end(), [](double su) { return su != 0; }))
+  // A theta asks for a wet campaign, which needs a suction. (Suctions listed, all 0: a dry campaign
+  // asked as such; its jobs carry no theta.)
+  if (theta_given && c.suctions_pa_size() == 0 && base.fluid().suction_pa() == 0)
     return {grpc::StatusCode::INVALID_ARGUMENT,
             "campaign.suctions_pa must hold a suction > 0 when campaign.theta_deg is given (a theta means a wet "
             "test; add e.g. --suction 20kPa, or drop --theta for a dry campaign)"};

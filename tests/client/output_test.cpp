@@ -84,15 +84,15 @@ TEST(Output, RowsKeepColumnsAlignedWhenOptionalFieldsAreUnset) {
   EXPECT_NE(row_b.find(",,non-physical"), std::string::npos) << row_b;
 }
 
-// An unset optional field is "not known": null in JSON (also inside repeated messages), n/a in a
-// table, an empty cell in CSV rows; never 0. A set 0 stays 0.
+// An unset optional field is "not known": null in to_json_with_nulls (also inside repeated
+// messages; plain to_json leaves it out), n/a in a table, an empty cell in CSV rows; never 0.
 TEST(Output, UnsetOptionalFieldsAreNullAndNotApplicable) {
   pendular::v1::CampaignSummary s;
   auto* row = s.add_rows();
   row->set_jobs(1);
   row->set_cohesion_stderr_pa(0.0);
   std::ostringstream json;
-  print_message(s, Format::json, json);
+  json << pendular::client::to_json_with_nulls(s);
   EXPECT_NE(json.str().find("\"cohesion_pa\":null"), std::string::npos) << json.str();
   EXPECT_NE(json.str().find("\"dry_friction_deg\":null"), std::string::npos) << json.str();
   EXPECT_NE(json.str().find("\"cohesion_stderr_pa\":0"), std::string::npos) << json.str();
@@ -100,6 +100,7 @@ TEST(Output, UnsetOptionalFieldsAreNullAndNotApplicable) {
   ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json.str(), &back).ok()) << json.str();
   EXPECT_FALSE(back.rows(0).has_cohesion_pa());
   EXPECT_TRUE(back.rows(0).has_cohesion_stderr_pa());
+  EXPECT_EQ(pendular::client::to_json(s).find("null"), std::string::npos) << "left out, as documented";
   std::ostringstream table, csv;
   print_rows({row}, Format::table, table);
   EXPECT_NE(table.str().find("n/a"), std::string::npos) << table.str();
