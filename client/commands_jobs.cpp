@@ -43,6 +43,16 @@ v1::JobStatus status_of(const v1::Job& j) {
   s.set_error(j.error());
   s.set_owner(j.owner());
   s.set_slurm_job_id(j.slurm_job_id());
+  // What the job is, from its spec as run (the daemon's defaults applied).
+  const auto& spec = j.spec();
+  s.set_kind(j.kind());
+  s.set_menisci(spec.fluid().menisci());
+  const bool wet = !spec.fluid().menisci().empty() && spec.fluid().menisci() != "dry";
+  if (wet && spec.fluid().has_theta_deg()) s.set_theta_deg(spec.fluid().theta_deg());
+  if (wet && spec.fluid().suction_pa() > 0) s.set_suction_pa(spec.fluid().suction_pa());
+  if (spec.has_triaxial()) s.set_confining_pa(spec.triaxial().confining_pa());
+  s.set_campaign_id(j.campaign_id());
+  s.set_created_at(j.created_at());
   return s;
 }
 
@@ -116,14 +126,16 @@ struct SpecFlags {
     c->add_option("--compaction-friction", compaction_friction,
                   "Instead of --preparation: contact friction during compaction, degrees (preset custom)")
         ->excludes(prep);
-    c->add_option("--theta", theta, "Contact angle θ in degrees");
-    c->add_option("--menisci", menisci, "dry (default), contacts_only, contacts_then_stretched or all_admissible");
+    c->add_option("--theta", theta, "Contact angle θ in degrees (a wet test: needs a suction)");
+    c->add_option("--menisci", menisci,
+                  "contacts_then_stretched (the paper's; default with a suction or --theta), contacts_only, "
+                  "all_admissible, or dry (default without them; refused with them)");
     if (triaxial) {
       c->add_option("--confining", confining, "Confining stress σ3 with unit, e.g. 20kPa (default 20kPa)");
       c->add_option("--max-strain", max_strain, "Largest axial strain (default 0.2)");
       c->add_option("--inertial-number", inertial_number, "Target inertial number, sets the loading rate (default 1e-3)");
       c->add_option("--record-interval", record_interval, "Axial strain between records (default 0.001)");
-      c->add_option("--suction", suction, "Suction u_c with unit, e.g. 20kPa");
+      c->add_option("--suction", suction, "Suction u_c with unit (Pa, kPa, MPa), e.g. 20kPa: a wet test");
       c->add_option("--wetting", wetting,
                     "Wet tests: before_loading (default: compacted dry as the dry test of the same seed, then "
                     "wetted at σ3) or during_compaction (compacted wet)");
@@ -223,10 +235,11 @@ std::vector<v1::SeriesRow> fetch_series(const Connection& conn, const std::strin
   return rows;
 }
 
-// Rows of a suction path (swcc) carry their suction; triaxial rows never do.
-bool is_suction_path(const std::vector<v1::SeriesRow>& series) {
-  return std::any_of(series.begin(), series.end(), [](const v1::SeriesRow& r) { return r.suction_pa() > 0; });
-}
+// Summary fields of a triaxial's loading: an isotropic or swcc job has none (they would print 0).
+const std::vector<std::string> kTriaxialOnly = {
+    "peak_q_pa",        "peak_p_pa",         "phi_peak_deg",      "residual_q_pa",      "eta_cont_peak",
+    "p_cont_at_peak_pa", "q_cont_at_peak_pa", "strain_at_peak",    "residual_p_pa",      "phi_residual_deg",
+    "max_lateral_error", "axial_strain_rate_per_s", "inertial_number", "loading_steps"};
 
 // One row per suction: the SWCC (S_r against u_c) and the capillary stresses (Eq. 17, 18).
 // csv: SI columns as pendular-run's swcc.csv; table: kPa and % with the units in the header.
@@ -237,7 +250,7 @@ void print_swcc_rows(const std::vector<v1::SeriesRow>& series, Format fmt, const
     write_series_csv(out, "swcc", series);  // the columns of pendular-run's swcc.csv
     return;
   }
-  print_message(summary, Format::table, out);
+  print_message(summary, Format::table, out, kTriaxialOnly);
   std::snprintf(buf, sizeof buf, "%10s %10s %8s %9s %7s %9s %11s %11s %13s %10s\n", "u_c[kPa]", "S_r[%]", "menisci",
                 "porosity", "Z[-]", "p[kPa]", "p_cap[kPa]", "p_chi[kPa]", "p_gamma[kPa]", "overlap[-]");
   out << buf;
@@ -285,7 +298,7 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
     auto* c = submit_cmd->add_subcommand("isotropic", "Isotropic compaction to a mean stress (and suction)");
     auto f = std::make_shared<SpecFlags>();
     f->add(c, false, true);
-    c->add_option("--suction", f->suction, "Suction u_c with unit, e.g. 20kPa (wet compaction with --menisci)");
+    c->add_option("--suction", f->suction, "Suction u_c with unit, e.g. 20kPa: a wet compaction");
     c->callback([&ctx, &action, f] {
       action = [&ctx, f] {
         auto s = f->spec();
@@ -323,7 +336,9 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
     c->remove_option(c->get_option("--confining"));
     c->remove_option(c->get_option("--seed"));
     c->add_option("--theta", *thetas, "Contact angles in degrees, e.g. 0,20,40,60");
-    c->add_option("--suction", *suctions, "Suctions with unit, e.g. 20kPa,300kPa");
+    c->add_option("--suction", *suctions,
+                  "Suctions with unit, e.g. 0,20kPa,300kPa (0 is the dry reference; the others run wet, "
+                  "contacts_then_stretched unless --menisci names another mode)");
     c->add_option("--confining", *confinings, "Confining stresses σ3 with unit")->capture_default_str();
     c->add_option("--seeds", *seeds, "Sample seeds, e.g. 1,2 (default 1)");
     c->callback([&ctx, &action, f, thetas, suctions, confinings, seeds] {
@@ -357,7 +372,9 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
 
   // jobs
   {
-    auto* c = app.add_subcommand("jobs", "List jobs: id, state, attempts, progress, error");
+    auto* c = app.add_subcommand("jobs", "List jobs, newest first: id, state, progress, kind, θ, u_c, σ3, menisci, campaign");
+    auto oldest = std::make_shared<bool>(false);
+    c->add_flag("--oldest-first", *oldest, "List in submission order instead");
     auto state = std::make_shared<std::string>(), campaign = std::make_shared<std::string>();
     auto owner = std::make_shared<std::string>();
     auto limit = std::make_shared<int>(1000);
@@ -366,8 +383,8 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
         ->check(CLI::IsMember({"queued", "running", "succeeded", "failed", "cancelled"}));
     c->add_option("--campaign", *campaign, "Only jobs of this campaign");
     c->add_option("--limit", *limit, "Most jobs to list")->capture_default_str()->check(CLI::PositiveNumber);
-    c->callback([&ctx, &action, state, campaign, owner, limit] {
-      action = [&ctx, state, campaign, owner, limit] {
+    c->callback([&ctx, &action, state, campaign, owner, limit, oldest] {
+      action = [&ctx, state, campaign, owner, limit, oldest] {
         auto conn = ctx.connection();
         std::vector<v1::JobStatus> all;
         std::string token;
@@ -376,6 +393,7 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
           req.set_state(*state);
           req.set_campaign_id(*campaign);
           req.set_owner(*owner);
+          req.set_newest_first(!*oldest);
           req.set_page_size(std::min(*limit - static_cast<int>(all.size()), 1000));
           req.set_page_token(token);
           v1::ListJobsResponse resp;
@@ -394,7 +412,7 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
 
   // status
   {
-    auto* c = app.add_subcommand("status", "One job: id, state, attempts, progress, error");
+    auto* c = app.add_subcommand("status", "One job: id, state, progress, error, kind, θ, u_c, σ3 (or p), menisci, campaign");
     auto id = std::make_shared<std::string>();
     c->add_option("ID", *id, "Job id")->required();
     c->callback([&ctx, &action, id] {
@@ -500,11 +518,18 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
           *ctx.out << result_json(job.kind(), summary, series) << "\n";
         } else if (ctx.format() == Format::csv) {
           write_series_csv(*ctx.out, job.kind(), series);
-        } else if (is_suction_path(series)) {
-          print_swcc_rows(series, ctx.format(), summary, *ctx.out);
         } else {
-          print_message(summary, Format::table, *ctx.out);
-          *ctx.out << "(" << series.size() << " time-series rows: -o csv or -o json prints them)\n";
+          // What the job is first (kind, theta, u_c, sigma3, menisci, campaign), then its protocol's
+          // own results (no triaxial columns for a suction path or a compaction).
+          print_message(status_of(job), Format::table, *ctx.out, {"attempts", "error", "owner", "slurm_job_id"});
+          *ctx.out << "\n";
+          if (job.kind() == "swcc") {
+            print_swcc_rows(series, ctx.format(), summary, *ctx.out);
+          } else {
+            print_message(summary, Format::table, *ctx.out,
+                          job.kind() == "triaxial" ? std::vector<std::string>{} : kTriaxialOnly);
+            *ctx.out << "(" << series.size() << " time-series rows: -o csv or -o json prints them)\n";
+          }
         }
         return int{kOk};
       };
@@ -532,7 +557,7 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
         auto cc = conn.context();
         check(stub(conn)->GetCampaignSummary(cc.get(), req, &s), conn);
         if (ctx.format() == Format::json) {
-          print_message(s, ctx.format(), *ctx.out);
+          *ctx.out << to_json_with_nulls(s) << "\n";  // what was not estimated is null, never 0
         } else {
           std::vector<const google::protobuf::Message*> rows;
           if (*points)
@@ -540,8 +565,21 @@ void add_job_commands(CLI::App& app, Context& ctx, std::function<int()>& action)
           else
             for (const auto& r : s.rows()) rows.push_back(&r);
           print_rows(rows, ctx.format(), *ctx.out);
-          if (ctx.format() == Format::table)
+          if (ctx.format() == Format::table) {
+            // The dry reference's fit with its errors, so that a zero c is visibly zero (or not).
+            auto pm = [](bool has, double v, double scale) {
+              char b[32];
+              if (!has) return std::string("n/a");
+              std::snprintf(b, sizeof b, "%.4g", v / scale);
+              return std::string(b);
+            };
+            if (s.has_dry_friction_deg())
+              *ctx.out << "dry reference: c = " << pm(true, s.dry_cohesion_pa(), 1e3) << " ± "
+                       << pm(s.has_dry_cohesion_stderr_pa(), s.dry_cohesion_stderr_pa(), 1e3) << " kPa, φ = "
+                       << pm(true, s.dry_friction_deg(), 1) << " ± "
+                       << pm(s.has_dry_friction_stderr_deg(), s.dry_friction_stderr_deg(), 1) << " deg\n";
             *ctx.out << s.jobs_succeeded() << " of " << s.jobs_total() << " jobs succeeded\n";
+          }
         }
         return int{kOk};
       };

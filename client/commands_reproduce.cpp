@@ -225,7 +225,7 @@ std::map<double, std::map<double, double>> cohesion_of(const v1::CampaignSummary
   for (const auto& r : s.rows()) {
     if (!(r.suction_pa() > 0)) continue;
     out[r.theta_deg()][r.suction_pa()] =
-        r.has_cohesion_at_dry_phi_pa() ? r.cohesion_at_dry_phi_pa() : (r.jobs() >= 2 ? r.cohesion_pa() : std::nan(""));
+        r.has_cohesion_at_dry_phi_pa() ? r.cohesion_at_dry_phi_pa() : (r.has_cohesion_pa() ? r.cohesion_pa() : std::nan(""));
   }
   return out;
 }

@@ -5,8 +5,11 @@
 #include <iterator>
 #include <map>
 #include <random>
+#include <set>
 #include <unordered_set>
 
+#include "experiments/mohr_coulomb.h"
+#include "format.h"
 #include "spec_packing.h"
 #include "store_status.h"
 
@@ -186,6 +189,9 @@ grpc::Status ExperimentServiceImpl::submit_campaign(const Caller& who, const v1:
                 std::to_string(std::max(1, c.confining_pa_size())) + " x " + std::to_string(std::max(1, c.seeds_size())) +
                 " jobs, more than this daemon's limit of " + std::to_string(limits_.max_queued_jobs) +
                 " queued jobs (pendulard --max-queued-jobs)"};
+  // The base's meniscus mode is chosen per job (a suction of 0 is the dry reference, the others
+  // wet), so with_defaults must not fix it from the base alone; a named mode stays.
+  const bool mode_named = !c.base().fluid().menisci().empty();
   const v1::ExperimentSpec base = with_defaults(c.base());
   if (!base.has_triaxial())
     return {grpc::StatusCode::INVALID_ARGUMENT, "campaign.base must be a triaxial spec (peaks are fitted over sigma3)"};
@@ -200,15 +206,42 @@ grpc::Status ExperimentServiceImpl::submit_campaign(const Caller& who, const v1:
   std::vector<JobRow> jobs;
   jobs.reserve(static_cast<std::size_t>(*expands));
   const std::string campaign_id = random_id("c-");
+  const bool dry_named = mode_named && base.fluid().menisci() == "dry";
+  const bool theta_given = c.theta_deg_size() > 0 || c.base().fluid().has_theta_deg();
+  for (double su : suctions)
+    if (dry_named && (su != 0 || theta_given))
+      return {grpc::StatusCode::INVALID_ARGUMENT,
+              "campaign: fluid.menisci dry with " +
+                  (su != 0 ? "campaign.suctions_pa " + format_number(su) + " Pa" : std::string("campaign.theta_deg")) +
+                  ": a dry campaign takes no suction or theta; drop fluid.menisci (wet jobs get "
+                  "contacts_then_stretched, suction 0 the dry reference) or the suctions and thetas"};
+  // A theta asks for a wet campaign, which needs a suction. (Suctions listed, all 0: a dry campaign
+  // asked as such; its jobs carry no theta.)
+  if (theta_given && c.suctions_pa_size() == 0 && base.fluid().suction_pa() == 0)
+    return {grpc::StatusCode::INVALID_ARGUMENT,
+            "campaign.suctions_pa must hold a suction > 0 when campaign.theta_deg is given (a theta means a wet "
+            "test; add e.g. --suction 20kPa, or drop --theta for a dry campaign)"};
+  // A suction of 0 is the dry reference: one job per (sigma3, seed), without a theta, however many
+  // thetas the campaign lists (theta means nothing without liquid).
+  std::set<std::pair<double, std::uint64_t>> dry_done;
   for (double th : thetas)
     for (double su : suctions)
       for (double s3 : confining)
         for (std::uint64_t seed : seeds) {
           v1::ExperimentSpec s = base;
-          s.mutable_fluid()->set_theta_deg(th);
+          const bool dry = su == 0;
+          if (dry && !dry_done.insert({s3, seed}).second) continue;
+          if (dry) {
+            s.mutable_fluid()->clear_theta_deg();
+            s.mutable_fluid()->set_menisci("dry");
+          } else {
+            s.mutable_fluid()->set_theta_deg(th);
+            if (!mode_named) s.mutable_fluid()->clear_menisci();
+          }
           s.mutable_fluid()->set_suction_pa(su);
           s.mutable_triaxial()->set_confining_pa(s3);
           s.mutable_scene()->set_seed(seed);
+          s = with_defaults(s);
           if (auto e = validate(s, limits_)) return spec_status(*e, "campaign: ");
           JobRow row;
           row.id = random_id("j-");
@@ -216,7 +249,7 @@ grpc::Status ExperimentServiceImpl::submit_campaign(const Caller& who, const v1:
           row.kind = "triaxial";
           row.spec = s.SerializeAsString();
           row.priority = req->priority();
-          row.theta_deg = th;
+          row.theta_deg = dry ? 0.0 : th;
           row.suction_pa = su;
           row.confining_pa = s3;
           row.seed = static_cast<std::int64_t>(seed);
@@ -268,6 +301,7 @@ grpc::Status ExperimentServiceImpl::ListJobs(grpc::ServerContext* ctx, const v1:
       if (!f.owner.empty() && f.owner != who.who.user) return not_yours("owner filter: the jobs of", f.owner);
       f.owner = who.who.user;
     }
+    f.newest_first = req->newest_first();
     f.limit = req->page_size() == 0 ? 100 : req->page_size();
     if (f.limit < 1 || f.limit > 1000)
       return {grpc::StatusCode::INVALID_ARGUMENT, "page_size must be in [1, 1000], got " + std::to_string(f.limit)};
@@ -362,56 +396,6 @@ grpc::Status ExperimentServiceImpl::get_results(const Caller& who, const v1::Get
   return grpc::Status::OK;
 }
 
-MohrCoulomb fit_mohr_coulomb(const std::vector<std::pair<double, double>>& pts) {
-  MohrCoulomb out;
-  const double n = static_cast<double>(pts.size());
-  if (pts.size() < 2) return out;
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (auto [x, y] : pts) {
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-  }
-  const double den = n * sxx - sx * sx;
-  if (std::abs(den) <= 1e-12 * n * sxx) return out;  // all at one sigma3
-  const double kp = (n * sxy - sx * sy) / den;
-  const double b = (sy - kp * sx) / n;
-  if (kp <= 1) return out;  // no friction: the fit says nothing physical
-  out.ok = true;
-  out.friction_deg = std::asin((kp - 1) / (kp + 1)) * 180.0 / M_PI;
-  out.cohesion_pa = b / (2 * std::sqrt(kp));
-  double ss = 0;
-  for (auto [x, y] : pts) ss += (y - kp * x - b) * (y - kp * x - b);
-  out.residual_pa = std::sqrt(ss / n);
-  if (pts.size() > 2) {
-    // se(Kp) = sqrt(ss / (n - 2) / Sxx), and d(phi)/d(Kp) = 2 / ((Kp + 1)^2 cos(phi)).
-    const double sxx_c = sxx - sx * sx / n;
-    const double se_kp = std::sqrt(ss / (n - 2) / sxx_c);
-    const double dphi = 2.0 / ((kp + 1) * (kp + 1) * std::cos(out.friction_deg * M_PI / 180.0));
-    out.friction_stderr_deg = se_kp * dphi * 180.0 / M_PI;
-  }
-  return out;
-}
-
-CohesionAtFriction cohesion_at_friction(const std::vector<std::pair<double, double>>& pts, double friction_deg) {
-  CohesionAtFriction out;
-  if (pts.empty() || !(friction_deg > 0 && friction_deg < 90)) return out;
-  const double sn = std::sin(friction_deg * M_PI / 180.0);
-  const double kp = (1 + sn) / (1 - sn);
-  double sum = 0, sum2 = 0;
-  for (auto [s3, s1] : pts) {
-    const double c = (s1 - kp * s3) / (2 * std::sqrt(kp));
-    sum += c;
-    sum2 += c * c;
-  }
-  const double n = static_cast<double>(pts.size());
-  out.ok = true;
-  out.mean_pa = sum / n;
-  if (pts.size() > 1) out.stderr_pa = std::sqrt(std::max(0.0, (sum2 - n * out.mean_pa * out.mean_pa) / (n - 1)) / n);
-  return out;
-}
-
 grpc::Status ExperimentServiceImpl::GetCampaignSummary(grpc::ServerContext* ctx,
                                                        const v1::GetCampaignSummaryRequest* req,
                                                        v1::CampaignSummary* resp) {
@@ -448,15 +432,18 @@ grpc::Status ExperimentServiceImpl::campaign_summary(const Caller& who, const v1
   }
   resp->set_campaign_id(req->campaign_id());
   resp->set_jobs_total(static_cast<int>(jobs.size()));
+  // One row per (theta, suction) of the wet jobs; the dry jobs (suction 0) make one row of their own,
+  // whatever theta they carry (theta means nothing without liquid).
   struct Group {
-    std::vector<std::pair<double, double>> peaks;
+    std::vector<experiments::Peak> peaks;
     double saturation = 0;
-    int n = 0;
+    int n = 0, total = 0;
   };
   std::map<std::pair<double, double>, Group> groups;
   int ok = 0;
   for (const auto& j : jobs) {
-    auto& g = groups[{j.theta_deg, j.suction_pa}];
+    auto& g = groups[{j.suction_pa > 0 ? j.theta_deg : 0.0, j.suction_pa}];
+    ++g.total;
     if (j.state != JobState::succeeded) continue;
     auto bytes = store_.job_summary(j.id);  // checksum verified: a damaged one is DATA_LOSS, not left out
     v1::ResultSummary s;
@@ -476,40 +463,40 @@ grpc::Status ExperimentServiceImpl::campaign_summary(const Caller& who, const v1
     pt->set_p_cont_at_peak_pa(s.p_cont_at_peak_pa());
     pt->set_q_cont_at_peak_pa(s.q_cont_at_peak_pa());
     // Peak q = sigma1 - sigma3 at constant lateral sigma3.
-    g.peaks.emplace_back(j.confining_pa, j.confining_pa + s.peak_q_pa());
+    g.peaks.push_back({j.confining_pa, j.confining_pa + s.peak_q_pa()});
     g.saturation += s.saturation();
     ++g.n;
   }
   resp->set_jobs_succeeded(ok);
-  // The dry reference: every suction-0 peak (theta means nothing without liquid).
-  std::vector<std::pair<double, double>> dry_peaks;
+  std::vector<experiments::Peak> dry_peaks;
   for (const auto& [key, g] : groups)
     if (key.second == 0) dry_peaks.insert(dry_peaks.end(), g.peaks.begin(), g.peaks.end());
-  const MohrCoulomb dry = fit_mohr_coulomb(dry_peaks);
-  if (dry.ok) {
-    resp->set_dry_friction_deg(dry.friction_deg);
-    resp->set_dry_cohesion_pa(dry.cohesion_pa);
+  const experiments::MohrCoulombFit dry = experiments::fit_mohr_coulomb(dry_peaks);
+  if (dry.ok()) {
+    resp->set_dry_friction_deg(*dry.friction_deg);
+    resp->set_dry_cohesion_pa(*dry.cohesion_pa);
+    if (dry.cohesion_stderr_pa) resp->set_dry_cohesion_stderr_pa(*dry.cohesion_stderr_pa);
+    if (dry.friction_stderr_deg) resp->set_dry_friction_stderr_deg(*dry.friction_stderr_deg);
   }
   for (const auto& [key, g] : groups) {
     auto* row = resp->add_rows();
     row->set_theta_deg(key.first);
     row->set_suction_pa(key.second);
     row->set_jobs(g.n);
+    row->set_jobs_total(g.total);
     if (g.n > 0) row->set_saturation(g.saturation / g.n);
-    auto fit = fit_mohr_coulomb(g.peaks);
-    if (fit.ok) {
-      row->set_cohesion_pa(fit.cohesion_pa);
-      row->set_friction_deg(fit.friction_deg);
-      row->set_fit_residual_pa(fit.residual_pa);
-      row->set_friction_stderr_deg(fit.friction_stderr_deg);
-    }
-    if (dry.ok) {
-      const CohesionAtFriction c = cohesion_at_friction(g.peaks, dry.friction_deg);
-      if (c.ok) {
-        row->set_cohesion_at_dry_phi_pa(c.mean_pa - dry.cohesion_pa);
-        row->set_cohesion_at_dry_phi_stderr_pa(c.stderr_pa);
-      }
-    }
+    const experiments::MohrCoulombFit fit = experiments::fit_mohr_coulomb(g.peaks);
+    row->set_confining_levels(static_cast<int>(fit.distinct_sigma3));
+    if (fit.cohesion_pa) row->set_cohesion_pa(*fit.cohesion_pa);
+    if (fit.friction_deg) row->set_friction_deg(*fit.friction_deg);
+    if (fit.residual_pa) row->set_fit_residual_pa(*fit.residual_pa);
+    if (fit.friction_stderr_deg) row->set_friction_stderr_deg(*fit.friction_stderr_deg);
+    if (fit.cohesion_stderr_pa) row->set_cohesion_stderr_pa(*fit.cohesion_stderr_pa);
+    if (!fit.ok()) row->set_no_fit_reason(fit.why);
+    const experiments::CohesionEstimate added =
+        experiments::added_cohesion_at_dry_friction(g.peaks, dry, /*wet_is_dry=*/key.second == 0);
+    if (added.mean_pa) row->set_cohesion_at_dry_phi_pa(*added.mean_pa);
+    if (added.stderr_pa) row->set_cohesion_at_dry_phi_stderr_pa(*added.stderr_pa);
   }
   return grpc::Status::OK;
 }

@@ -7,7 +7,8 @@ add_library(pendular_experiments STATIC
   triaxial.cpp
   swcc.cpp
   bench_run.cpp
-  units.cpp
+  mohr_coulomb.cpp
+  fluid_choice.cpp
   validate.cpp
   csv.cpp
   vtk_recorder.cpp
