@@ -95,9 +95,12 @@ std::unique_ptr<v1::ExperimentService::Stub> stub(const Connection& conn) {
 v1::ExperimentSpec triaxial_base(const Options& o, const std::string& menisci) {
   v1::ExperimentSpec s;
   s.mutable_scene()->set_particles(o.particles);
-  s.mutable_fluid()->set_menisci(menisci);
+  // The dry reference names no mode: a campaign whose only suction is 0 is the dry one.
+  if (!menisci.empty()) {
+    s.mutable_fluid()->set_menisci(menisci);
+    s.mutable_triaxial()->set_wetting("before_loading");
+  }
   s.mutable_triaxial()->set_max_axial_strain(o.max_strain);
-  if (menisci != "dry") s.mutable_triaxial()->set_wetting("before_loading");
   return s;
 }
 
@@ -294,7 +297,7 @@ int run_reproduce(Context& ctx, const Options& o) {
 
   std::string dry, wet, contacts_only;
   std::vector<SwccPath> swcc;
-  if (need.dry) dry = submit_campaign(conn, "dry", campaign(o, "dry", {0}, {0}));
+  if (need.dry) dry = submit_campaign(conn, "dry", campaign(o, "", {}, {0}));
   if (need.wet) wet = submit_campaign(conn, "wet", campaign(o, "contacts_then_stretched", kThetasDeg, kSuctionsPa));
   if (need.contacts_only) contacts_only = submit_campaign(conn, "contacts-only", campaign(o, "contacts_only", {0}, kSuctionsPa));
   if (need.swcc) swcc = submit_swcc(conn, o);
