@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "pendular/v1/experiments.grpc.pb.h"
+#include "job_calls.h"
 #include "job_labels.h"
 #include "plot.h"
 #include "result_layout.h"
@@ -219,20 +220,7 @@ int submit(Context& ctx, const v1::ExperimentSpec& spec, const SpecFlags& f) {
 }
 
 std::vector<v1::SeriesRow> fetch_series(const Connection& conn, const std::string& id, v1::ResultSummary* summary) {
-  std::vector<v1::SeriesRow> rows;
-  std::string token;
-  do {
-    v1::GetResultsRequest req;
-    req.set_id(id);
-    req.set_page_token(token);
-    v1::GetResultsResponse resp;
-    auto c = conn.context();
-    check(stub(conn)->GetResults(c.get(), req, &resp), conn);
-    if (summary) *summary = resp.summary();
-    rows.insert(rows.end(), resp.series().begin(), resp.series().end());
-    token = resp.next_page_token();
-  } while (!token.empty());
-  return rows;
+  return job_series(conn, id, summary);
 }
 
 // Summary fields of a triaxial's loading: an isotropic or swcc job has none (they would print 0).

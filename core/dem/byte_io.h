@@ -10,19 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "tables/fnv.h"
+
 namespace pendular::dem::bytes {
 
-inline constexpr std::uint64_t kFnvOffset = 14695981039346656037ull;
-inline constexpr std::uint64_t kFnvPrime = 1099511628211ull;
-
-inline std::uint64_t fnv1a64(const void* data, std::size_t n, std::uint64_t h = kFnvOffset) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= p[i];
-    h *= kFnvPrime;
-  }
-  return h;
-}
+// The same FNV-1a 64 as the tables' blobs (tables/fnv.h), one definition.
+using tables::detail::fnv1a64;
+using tables::detail::kFnvOffset;
 
 struct Writer {
   std::vector<std::uint8_t> b;
