@@ -8,7 +8,7 @@
 namespace pendular::bridge {
 
 inline double force_n(double fstar, double r2_m, double gamma_n_per_m) noexcept {
-  return fstar * 2 * std::numbers::pi * gamma_n_per_m * r2_m;
+  return 2 * std::numbers::pi * gamma_n_per_m * r2_m * fstar;
 }
 inline double volume_m3(double vstar, double r2_m) noexcept { return vstar * r2_m * r2_m * r2_m; }
 inline double length_m(double length_star, double r2_m) noexcept { return length_star * r2_m; }

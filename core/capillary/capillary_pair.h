@@ -5,11 +5,11 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <numbers>
 #include <optional>
 #include <span>
 #include <string>
 
+#include "bridge/scaling.h"
 #include "tables/bridge_table.h"
 #include "capillary/capillary_params.h"
 #include "capillary/meniscus.h"
@@ -47,7 +47,7 @@ struct PairStar {
 };
 inline PairStar pair_star(const CapillaryParams& p, double r1_m, double r2_m, double gap_m) noexcept {
   const double big = std::max(r1_m, r2_m), small = std::min(r1_m, r2_m);
-  return {big, big / small, p.suction_pa * big / p.gamma_n_per_m, std::max(gap_m, 0.0) / big};
+  return {big, big / small, bridge::ustar_of(p.suction_pa, big, p.gamma_n_per_m), std::max(gap_m, 0.0) / big};
 }
 
 // One pair, one step.
@@ -108,13 +108,13 @@ inline CapillaryResult capillary_pair(const CapillaryParams& p, double r1_m, dou
   state.delta1_rad = static_cast<float>(v.delta1_rad);
   state.delta2_rad = static_cast<float>(v.delta2_rad);
   res.status = CapillaryStatus::bridge;
-  res.force_n = 2 * std::numbers::pi * p.gamma_n_per_m * s.r2_m * v.fstar;
+  res.force_n = bridge::force_n(v.fstar, s.r2_m, p.gamma_n_per_m);
   return res;
 }
 
 // Liquid volume of a present meniscus, m^3 (0 if none). Domain: r2_m the pair's larger radius.
 inline double liquid_volume_m3(const Meniscus& m, double r2_m) noexcept {
-  return m.present ? static_cast<double>(m.vstar) * r2_m * r2_m * r2_m : 0.0;
+  return m.present ? bridge::volume_m3(static_cast<double>(m.vstar), r2_m) : 0.0;
 }
 
 // The error text for an out_of_domain pair: names the pair (radii, optional particle ids), its

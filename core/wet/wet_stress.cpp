@@ -7,6 +7,7 @@
 #include <string>
 
 #include "bridge/meniscus_stress.h"
+#include "bridge/scaling.h"
 #include "capillary/capillary_pair.h"
 
 namespace pendular::wet {
@@ -75,7 +76,7 @@ bool WetStress::add(double r1_m, double r2_m, const Eigen::Vector3d& l12_m, cons
   // f2 = -F l12/|l12| (attraction), f2 (x) l12 = -F l12 (x) l12 / |l12|.
   const double force_n = 2 * kPi * params_.gamma_n_per_m * s.r2_m * v.fstar;
   forces_ -= (force_n / len) * (l12_m * l12_m.transpose());
-  liquid_m3_ += v.vstar * s.r2_m * s.r2_m * s.r2_m;
+  liquid_m3_ += bridge::volume_m3(v.vstar, s.r2_m);
   ++count_;
   return true;
 }
