@@ -154,11 +154,13 @@ template <class Law, bool kMeasure, bool kWet>
       const Contact<double> g =
           make_contact<double>(v3t(d), dist, ri, rj, V3T<double>{vx[j] - vi.x, vy[j] - vi.y, vz[j] - vi.z}, affine,
                                v3t(wi), V3T<double>{wx[j], wy[j], wz[j]});
-      double meff = 0.0;
-      if constexpr (Law::kNeedsMass) meff = in.reduced_mass != nullptr ? in.reduced_mass[q] : 1.0 / (imi + im[j]);
+      PairConsts<double> c{0.0, 0.0, 0.0};  // as the lanes load them (law.h)
+      if constexpr (Law::kNeedsMass) c.meff = in.reduced_mass != nullptr ? in.reduced_mass[q] : 1.0 / (imi + im[j]);
+      if constexpr (Law::kNeedsReducedRadius) c.reduced_radius = in.reduced_radius[q];
+      if constexpr (Law::kCachesRollingDamping) c.rolling_damping = in.rolling_damping[q];
       V3T<double> fs = v3t(state[q].shear_force_n);
       V3T<double> fr = kRolling ? v3t(rolling[q].spring_n) : V3T<double>{0.0, 0.0, 0.0};
-      const PairOut<double> pf = Law::apply(prm, g, meff, dt, fs, fr);
+      const PairOut<double> pf = Law::apply(prm, g, c, dt, fs, fr);
       state[q].shear_force_n = v3(fs);
       if constexpr (kRolling) rolling[q].spring_n = v3(fr);
       const V3 f = v3(pf.force_on_1), nft = v3(pf.n_cross_ft);

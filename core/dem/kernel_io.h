@@ -39,6 +39,10 @@ struct ForceInputs {
   const std::uint32_t* owner;   // i of each pair (PairList::owner)
   const double* kin = nullptr;           // kKinStride doubles per particle (AVX-512 lanes only)
   const double* reduced_mass = nullptr;  // PairList::reduced_mass, or nullptr (the kernel divides)
+  // PairList::reduced_radius and ::rolling_damping (law/law.h's PairConsts): set whenever the
+  // scene's law reads them (Law::kNeedsReducedRadius, kCachesRollingDamping).
+  const double* reduced_radius = nullptr;
+  const double* rolling_damping = nullptr;
   PairState* state;
   RollingState* rolling = nullptr;       // parallel to packed; rolling laws only
   V3 shift[27];                 // Cartesian image vectors of the current cell

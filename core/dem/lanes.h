@@ -30,6 +30,7 @@ template <> struct Lanes<double> {
   static bool mnot(bool m) { return !m; }
   static bool mask_all(bool b) { return b; }
   static int bit(bool m, int) { return m ? 1 : 0; }
+  static bool any(bool m) { return m; }
 };
 template <> struct Lanes<D2> {
   static constexpr int kWidth = 2;
@@ -41,6 +42,7 @@ template <> struct Lanes<D2> {
   static M2 mnot(M2 m) { return ~m; }
   static M2 mask_all(bool b) { return M2{} - static_cast<long>(b); }
   static int bit(M2 m, int l) { return static_cast<int>(m[l] & 1); }
+  static bool any(M2 m) { return _mm_movemask_pd(reinterpret_cast<__m128d>(m)) != 0; }
 };
 
 #ifdef __AVX2__
@@ -58,6 +60,7 @@ template <> struct Lanes<D4> {
   static M4 mnot(M4 m) { return ~m; }
   static M4 mask_all(bool b) { return M4{} - static_cast<long>(b); }
   static int bit(M4 m, int l) { return static_cast<int>(m[l] & 1); }
+  static bool any(M4 m) { return _mm256_movemask_pd(reinterpret_cast<__m256d>(m)) != 0; }
 };
 #endif
 
@@ -78,6 +81,10 @@ template <> struct Lanes<D8> {
   static M8 mnot(M8 m) { return ~m; }
   static M8 mask_all(bool b) { return M8{} - static_cast<long>(b); }
   static int bit(M8 m, int l) { return static_cast<int>(m[l] & 1); }
+  static bool any(M8 m) {
+    const __m512i v = reinterpret_cast<__m512i>(m);
+    return _mm512_test_epi64_mask(v, v) != 0;
+  }
 };
 #endif
 

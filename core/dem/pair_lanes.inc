@@ -171,20 +171,23 @@ template <class Law, class T, bool kWet = false, bool kKin = false>
   const double* l = in.l;
   const V3T<T> affine{l[0] * d.x + l[1] * d.y + l[2] * d.z, l[3] * d.x + l[4] * d.y + l[5] * d.z,
                       l[6] * d.x + l[7] * d.y + l[8] * d.z};
-  const Contact<T> g = make_contact<T>(d, dist, ri, rj, V3T<T>{vxj - vxi, vyj - vyi, vzj - vzi}, affine,
+  Contact<T> g = make_contact<T>(d, dist, ri, rj, V3T<T>{vxj - vxi, vyj - vyi, vzj - vzi}, affine,
                                        V3T<T>{wxi, wyi, wzi}, V3T<T>{wxj, wyj, wzj});
-  T meff = L::zero();
-  if constexpr (Law::kNeedsMass) {
-    if (in.reduced_mass != nullptr) {  // the same value, computed at the list build
-      if constexpr (W == 1) {
-        meff = in.reduced_mass[q];
-      } else {
-        std::memcpy(&meff, in.reduced_mass + q, sizeof(T));
-      }
+  g.live = contact;
+  // The pair's cached constants (law.h's PairConsts; the same values the law would compute).
+  const auto pair_const = [&](const double* a) {
+    T v;
+    if constexpr (W == 1) {
+      v = a[q];
     } else {
-      meff = 1.0 / (imi + imj);
+      std::memcpy(&v, a + q, sizeof(T));
     }
-  }
+    return v;
+  };
+  PairConsts<T> c{L::zero(), L::zero(), L::zero()};
+  if constexpr (Law::kNeedsMass) c.meff = in.reduced_mass != nullptr ? pair_const(in.reduced_mass) : 1.0 / (imi + imj);
+  if constexpr (Law::kNeedsReducedRadius) c.reduced_radius = pair_const(in.reduced_radius);
+  if constexpr (Law::kCachesRollingDamping) c.rolling_damping = pair_const(in.rolling_damping);
   double* st = &in.state[0].shear_force_n.x;  // PairState is exactly one V3
   V3T<T> fs = load_springs<T>(st + 3 * q);
   V3T<T> fr = zero3<T>();
@@ -193,7 +196,7 @@ template <class Law, class T, bool kWet = false, bool kKin = false>
     rst = &in.rolling[0].spring_n.x;  // RollingState is exactly one V3
     fr = load_springs<T>(rst + 3 * q);
   }
-  const PairOut<T> po = Law::apply(in.params, g, meff, in.dt_s, fs, fr);
+  const PairOut<T> po = Law::apply(in.params, g, c, in.dt_s, fs, fr);
   const V3T<T> zero = zero3<T>();
   fs = select<T>(contact, fs, zero);
   V3T<T> fo = select<T>(contact, po.force_on_1, zero);

@@ -82,6 +82,11 @@ class PairList {
   // the build exactly as the kernel would (so either gives the same bits); empty otherwise.
   // Masses must not change between rebuilds (call Scene::rebuild_neighbors after changing them).
   std::vector<double> reduced_mass;
+  // Parallel to pairs when the scene's law reads them (filled by the scene after each build or
+  // restore with the law's own expressions: law/law.h's PairConsts), empty otherwise: R*, m, and
+  // the rolling dashpot's coefficient, kg/s. Derived, so not part of PairListState.
+  std::vector<double> reduced_radius;
+  std::vector<double> rolling_damping;
   static constexpr std::uint32_t kIndexBits = kPackedIndexBits;
   static constexpr std::uint32_t kIndexMask = kPackedIndexMask;
 

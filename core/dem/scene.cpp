@@ -130,6 +130,27 @@ void Scene::rebuild_neighbors() {
   kin_valid_ = false;  // wrapped and sorted
 }
 
+void Scene::refresh_pair_constants() {
+  const PairConstantsKey key{static_cast<std::int64_t>(pairs_.rebuild_count), settings_.law, settings_.rolling,
+                             settings_.params};
+  if (key == pair_constants_for_) return;
+  detail::with_law(settings_.law, settings_.rolling, [&]<class Law, int>() {
+    const std::size_t np = pairs_.pairs.size();
+    const bool radius = Law::kNeedsReducedRadius, damping = Law::kCachesRollingDamping;
+    pairs_.reduced_radius.resize(radius ? np : 0);
+    pairs_.rolling_damping.resize(damping ? np : 0);
+    if (!radius && !damping) return;
+    const Particles& p = particles_;
+    for (std::size_t q = 0; q < np; ++q) {
+      const std::uint32_t i = pairs_.pairs[q].i, j = pairs_.pairs[q].j;
+      const auto c = Law::pair_constants(settings_.params, p.radius[i], p.radius[j], p.inv_mass[i], p.inv_mass[j]);
+      if (radius) pairs_.reduced_radius[q] = c.reduced_radius;
+      if (damping) pairs_.rolling_damping[q] = c.rolling_damping;
+    }
+  });
+  pair_constants_for_ = key;
+}
+
 std::size_t chunk_count(std::size_t particles, std::size_t particles_per_chunk) {
   return std::clamp<std::size_t>(particles / std::max<std::size_t>(1, particles_per_chunk), 1, kMaxChunks);
 }
@@ -280,6 +301,9 @@ detail::ForceInputs Scene::force_inputs(bool measure) {
   in.packed = pairs_.packed.data();
   in.owner = pairs_.owner.data();
   in.reduced_mass = pairs_.reduced_mass.size() == pairs_.pairs.size() ? pairs_.reduced_mass.data() : nullptr;
+  refresh_pair_constants();
+  in.reduced_radius = pairs_.reduced_radius.empty() ? nullptr : pairs_.reduced_radius.data();
+  in.rolling_damping = pairs_.rolling_damping.empty() ? nullptr : pairs_.rolling_damping.data();
   in.state = pairs_.state.data();
   in.rolling = settings_.rolling != RollingModel::none ? pairs_.rolling.data() : nullptr;
   const Eigen::Matrix3d& h = cell_.h();

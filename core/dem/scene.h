@@ -131,11 +131,22 @@ class Scene {
 
  private:
   void apply_capillary(std::optional<capillary::CapillaryParams> params);
+  // Fills the pair list's per-pair law constants (PairList::reduced_radius, ::rolling_damping)
+  // when the list, the law or its parameters changed since they were filled.
+  void refresh_pair_constants();
 
   Particles particles_;
   PeriodicCell cell_;
   SceneSettings settings_;
   PairList pairs_;
+  // What PairList's law constants were filled for (refresh_pair_constants).
+  struct PairConstantsKey {
+    std::int64_t build = -1;
+    ContactLaw law = ContactLaw::linear;
+    RollingModel rolling = RollingModel::none;
+    LawParams params;
+    bool operator==(const PairConstantsKey&) const = default;
+  } pair_constants_for_;
   StepMeasure measure_;
   double dt_ = 0.0;
   double time_ = 0.0;

@@ -7,6 +7,13 @@
 namespace pendular::dem::detail {
 namespace {
 
+// The reduced radius R* = R1 R2 / (R1 + R2), m. One expression: the pair list's cache
+// (PairList::reduced_radius) and the kernels compute it alike.
+template <class T>
+inline T reduced_radius(T r1, T r2) {
+  return r1 * r2 / (r1 + r2);
+}
+
 template <class T>
 struct Contact {
   V3T<T> normal;            // unit, from sphere 1 towards sphere 2
@@ -15,6 +22,9 @@ struct Contact {
   T normal_velocity;        // relative_velocity . normal (> 0 separating)
   T r1, r2;                 // m
   V3T<T> w1, w2;            // angular velocities, rad/s (the rolling model reads them)
+  // Lanes whose result the caller keeps (the lanes compute pairs apart too, then discard them):
+  // the sliders' caps branch on these lanes only. Always true for a scalar.
+  MaskOf<T> live = Lanes<T>::mask_all(true);
 };
 
 // branch = x2 (its periodic image) - x1, distance = |branch|; dv = v2 - v1 (fluctuations);

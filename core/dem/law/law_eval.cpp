@@ -12,7 +12,7 @@ double with_normal(ContactLaw law, F&& f) {
 }  // namespace
 
 double normal_force_n(ContactLaw law, const LawParams& p, double r1_m, double r2_m, double overlap_m) {
-  return with_normal(law, [&]<class Law>() { return Law::NormalModel::eval(p, r1_m, r2_m, overlap_m).fn; });
+  return with_normal(law, [&]<class Law>() { return Law::NormalModel::eval(p, r1_m, r2_m, detail::reduced_radius(r1_m, r2_m), overlap_m).fn; });
 }
 
 double normal_stiffness_n_per_m(ContactLaw law, const LawParams& p, double r1_m, double r2_m, double overlap_m) {
@@ -21,7 +21,7 @@ double normal_stiffness_n_per_m(ContactLaw law, const LawParams& p, double r1_m,
 
 double tangential_stiffness_n_per_m(ContactLaw law, const LawParams& p, double r1_m, double r2_m, double overlap_m) {
   return with_normal(law, [&]<class Law>() {
-    const auto n = Law::NormalModel::eval(p, r1_m, r2_m, overlap_m);
+    const auto n = Law::NormalModel::eval(p, r1_m, r2_m, detail::reduced_radius(r1_m, r2_m), overlap_m);
     return Law::TangentialModel::stiffness(p, n, r1_m, r2_m, overlap_m);
   });
 }

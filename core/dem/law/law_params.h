@@ -57,6 +57,8 @@ struct LawParams {
   double rolling_friction = 0.0;
   double rolling_stiffness_ratio = 0.5;
   double rolling_damping_ratio = 0.3;
+
+  bool operator==(const LawParams&) const = default;
 };
 
 }  // namespace pendular::dem

@@ -16,19 +16,19 @@ namespace pendular::dem::detail {
 namespace {
 
 struct HertzNormal {
+  static constexpr bool kStiffnessFromRadii = false;  // kn = 2 E* a grows with the overlap
   static double effective_modulus_pa(const LawParams& p) {
     return p.young_pa / (2.0 * (1.0 - p.poisson_ratio * p.poisson_ratio));
   }
   // Contact radius a = sqrt(R* overlap) (0 apart: the lanes evaluate pairs apart too).
   template <class T>
-  static T contact_radius(T r1, T r2, T overlap) {
-    const T reduced = r1 * r2 / (r1 + r2);
+  static T contact_radius(T reduced, T overlap) {
     return Lanes<T>::sqrt(reduced * Lanes<T>::select(overlap > 0.0, overlap, Lanes<T>::zero()));
   }
   template <class T>
-  static NormalState<T> eval(const LawParams& p, T r1, T r2, T overlap) {
+  static NormalState<T> eval(const LawParams& p, T, T, T reduced, T overlap) {
     const double es = effective_modulus_pa(p);
-    const T a = contact_radius(r1, r2, overlap);
+    const T a = contact_radius(reduced, overlap);
     const T tangent = 2.0 * es * a;
     return {(2.0 / 3.0) * tangent * overlap, tangent, a};
   }

@@ -18,10 +18,17 @@ struct NormalState {
   T a;   // contact radius, m (Hertzian models; unused, and never computed, by the linear ones)
 };
 
-// Yade FrictMat: kn = 2 Y R1 R2 / (R1 + R2).
+// Every normal model: eval(p, r1, r2, reduced, overlap) with reduced = R* (law/geometry.h's
+// reduced_radius, which the kernels may load from the pair list's cache), and
+// kStiffnessFromRadii: kn depends on the radii only (not on the overlap), so that per-pair
+// constants built on it (the rolling dashpot) can be computed once at the list build.
+
+// Yade FrictMat: kn = 2 Y R1 R2 / (R1 + R2) (its own order of products: not 2 Y R*, which would
+// round differently from every result computed so far).
 struct YoungLinearNormal {
+  static constexpr bool kStiffnessFromRadii = true;
   template <class T>
-  static NormalState<T> eval(const LawParams& p, T r1, T r2, T overlap) {
+  static NormalState<T> eval(const LawParams& p, T r1, T r2, T /*reduced*/, T overlap) {
     const T kn = 2.0 * p.young_pa * r1 * r2 / (r1 + r2);
     return {kn * overlap, kn, Lanes<T>::zero()};
   }
@@ -38,8 +45,9 @@ struct YoungLinearNormal {
 
 // LAMMPS gran/hooke: one kn for every pair.
 struct ConstantLinearNormal {
+  static constexpr bool kStiffnessFromRadii = true;
   template <class T>
-  static NormalState<T> eval(const LawParams& p, T, T, T overlap) {
+  static NormalState<T> eval(const LawParams& p, T, T, T, T overlap) {
     const T kn = Lanes<T>::zero() + p.kn_n_per_m;
     return {kn * overlap, kn, Lanes<T>::zero()};
   }

@@ -24,16 +24,21 @@ struct NoRolling {
 
 struct SdsRolling {
   static constexpr bool kActive = true;
-  // Returns the moment on sphere 1; the spring part of F_r is written back to fr.
+  // The dashpot's coefficient gamma_r = rolling_damping_ratio 2 sqrt(k_r m*), kg/s, of a pair of
+  // contact stiffness kn and reduced mass meff (per pair, when kn depends on the radii only: Law).
   template <class T>
-  static V3T<T> update(const LawParams& p, const Contact<T>& g, const NormalState<T>& n, T meff, T fn, double dt_s,
-                       V3T<T>& fr) {
-    const T reduced = g.r1 * g.r2 / (g.r1 + g.r2);
+  static T dashpot(const LawParams& p, T kn, T meff) {
+    return p.rolling_damping_ratio * 2.0 * Lanes<T>::sqrt(p.rolling_stiffness_ratio * kn * meff);
+  }
+  // Returns the moment on sphere 1; the spring part of F_r is written back to fr. reduced: R*, m;
+  // gamma: dashpot(p, n.kn, m*).
+  template <class T>
+  static V3T<T> update(const LawParams& p, const Contact<T>& g, const NormalState<T>& n, T reduced, T gamma, T fn,
+                       double dt_s, V3T<T>& fr) {
     const V3T<T> vr = reduced * cross(g.w1 - g.w2, g.normal);
     const T kr = p.rolling_stiffness_ratio * n.kn;
-    const T gamma = p.rolling_damping_ratio * 2.0 * Lanes<T>::sqrt(kr * meff);
     const V3T<T> damping = gamma * vr;
-    const V3T<T> total = spring_slider(p.rolling_friction, kr, g.normal, vr, dt_s, fn, damping, fr);
+    const V3T<T> total = spring_slider(p.rolling_friction, kr, g.normal, vr, dt_s, fn, damping, g.live, fr);
     return -1.0 * (reduced * cross(g.normal, total));
   }
 };

@@ -13,11 +13,13 @@ namespace {
 // Returns the total force (spring + damping); the spring part is written back to spring. The frame
 // carry's exact factor sqrt(|s|^2 / (|s|^2 - sn^2)) is replaced by its expansion 1 + sn^2 / (2 |s|^2)
 // (the normal tilts by ~|dv| dt / d per step: relative error O(tilt^4)): one division instead of a
-// square root and a division, and no branch (the tiny term guards s = 0). The cap is a branch for a
-// scalar (most contacts stick) and a select for lanes; the expressions are the same.
+// square root and a division, and no branch (the tiny term guards s = 0). The cap is a branch (most
+// contacts stick): for lanes, taken when any lane slides, and then a select; the expressions are
+// the same, so a lane's result does not depend on its neighbours. `live`: the lanes whose result
+// the caller keeps (a pair apart has no normal force, so its lane would always "slide").
 template <class T>
 inline V3T<T> spring_slider(double mu, T k, V3T<T> normal, V3T<T> v, double dt_s, T fn, V3T<T> damping,
-                            V3T<T>& spring) {
+                            MaskOf<T> live, V3T<T>& spring) {
   V3T<T> s = spring;
   const T sn = dot(s, normal);
   const T factor = 1.0 + 0.5 * sn * sn / (dot(s, s) + 1e-300);
@@ -26,17 +28,16 @@ inline V3T<T> spring_slider(double mu, T k, V3T<T> normal, V3T<T> v, double dt_s
   V3T<T> total = s + damping;
   const T limit = mu * Lanes<T>::select(fn > 0.0, fn, Lanes<T>::zero());
   const T t2 = dot(total, total);
-  if constexpr (kScalar<T>) {
-    if (t2 > limit * limit) {
-      const T scale = limit / Lanes<T>::sqrt(t2);
+  const auto slide = t2 > limit * limit;
+  if (Lanes<T>::any(slide & live)) {
+    const T scale = limit / Lanes<T>::sqrt(t2);
+    if constexpr (kScalar<T>) {
       total = scale * total;
       s = total - damping;
+    } else {
+      total = select<T>(slide, scale * total, total);
+      s = select<T>(slide, total - damping, s);
     }
-  } else {
-    const auto slide = t2 > limit * limit;
-    const T scale = limit / Lanes<T>::sqrt(t2);
-    total = select<T>(slide, scale * total, total);
-    s = select<T>(slide, total - damping, s);
   }
   spring = s;
   return total;

@@ -17,8 +17,8 @@ namespace {
 // part is written back to fs.
 template <class T>
 inline V3T<T> coulomb_slider(const LawParams& p, T ks, V3T<T> normal, V3T<T> vt, double dt_s, T fn, V3T<T> damping,
-                             V3T<T>& fs) {
-  return spring_slider(p.friction_coefficient, ks, normal, vt, dt_s, fn, damping, fs);
+                             MaskOf<T> live, V3T<T>& fs) {
+  return spring_slider(p.friction_coefficient, ks, normal, vt, dt_s, fn, damping, live, fs);
 }
 
 // ks = P kn (Yade FrictMat, LAMMPS gran/hooke/history's kt = P kn).

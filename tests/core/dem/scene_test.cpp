@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dem/law/law_eval.h"
 #include "dem/loose_cloud.h"
 #include "dem/measurements.h"
 #include "dem/scene.h"
@@ -76,9 +77,15 @@ void expect_blocked_kernel_matches_scalar(ContactLaw law, int threads, Simd simd
   }
   ASSERT_GT(b.last_measure().contacts, 0);
   EXPECT_GT(a.pair_list().rebuild_count, 2);
-  // The laws with a dashpot load the pairs' reduced masses (filled from the first rebuild on).
-  const bool mass = law == ContactLaw::peer_linear || rolling != RollingModel::none;
-  EXPECT_EQ(a.pair_list().reduced_mass.size(), mass ? a.pair_list().pairs.size() : 0u);
+  // The laws with a dashpot computed per step load the pairs' reduced masses; a rolling dashpot on a
+  // stiffness set by the radii is a per-pair constant instead, and rolling and Hertz read R*
+  // (filled from the first rebuild on).
+  const bool rolls = rolling != RollingModel::none, hertz = law == ContactLaw::hertz_mindlin;
+  const bool mass = law == ContactLaw::peer_linear || (rolls && hertz);
+  const std::size_t np = a.pair_list().pairs.size();
+  EXPECT_EQ(a.pair_list().reduced_mass.size(), mass ? np : 0u);
+  EXPECT_EQ(a.pair_list().reduced_radius.size(), rolls || hertz ? np : 0u);
+  EXPECT_EQ(a.pair_list().rolling_damping.size(), rolls && !hertz ? np : 0u);
   EXPECT_EQ(a.pair_list().rolling.size(), rolling != RollingModel::none ? a.pair_list().pairs.size() : 0u);
   EXPECT_EQ(a.particles().x, b.particles().x);
   EXPECT_EQ(a.particles().vy, b.particles().vy);
@@ -100,6 +107,30 @@ TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelRollingResistance) {
   expect_blocked_kernel_matches_scalar(ContactLaw::linear, 1, GetParam(), 2500, RollingModel::sds);
   expect_blocked_kernel_matches_scalar(ContactLaw::hertz_mindlin, 1, GetParam(), 2500, RollingModel::sds);
 }
+// The per-pair constants follow the law's parameters: changed through settings() between steps,
+// the next step recomputes them (the rolling dashpot's coefficient, 2 zeta sqrt(k_r m*)).
+TEST(Scene, PairConstantsFollowTheLawParameters) {
+  Scene s = compressed_cloud(1);
+  s.settings().rolling = RollingModel::sds;
+  s.settings().params.rolling_friction = 0.1;
+  for (int k = 0; k < 200; ++k) s.step(false);
+  s.settings().params.rolling_damping_ratio = 0.7;
+  s.settings().params.young_pa *= 2.0;
+  s.step(false);
+  const PairList& pl = s.pair_list();
+  const Particles& p = s.particles();
+  const LawParams& prm = s.settings().params;
+  ASSERT_EQ(pl.rolling_damping.size(), pl.pairs.size());
+  ASSERT_GT(pl.pairs.size(), 0u);
+  for (std::size_t q = 0; q < pl.pairs.size(); ++q) {
+    const std::uint32_t i = pl.pairs[q].i, j = pl.pairs[q].j;
+    const double kn = normal_stiffness_n_per_m(ContactLaw::linear, prm, p.radius[i], p.radius[j], 0.0);
+    const double meff = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
+    ASSERT_EQ(pl.rolling_damping[q], 0.7 * 2.0 * std::sqrt(prm.rolling_stiffness_ratio * kn * meff)) << q;
+    ASSERT_EQ(pl.reduced_radius[q], p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j])) << q;
+  }
+}
+
 TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelTwoThreads) {
   expect_blocked_kernel_matches_scalar(ContactLaw::linear, 2, GetParam(), 2000);
   expect_blocked_kernel_matches_scalar(ContactLaw::peer_linear, 2, GetParam(), 2000);
