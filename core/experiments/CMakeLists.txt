@@ -5,6 +5,7 @@ add_library(pendular_experiments STATIC
   stress_servo.cpp
   isotropic.cpp
   triaxial.cpp
+  prepared_sample.cpp
   swcc.cpp
   bench_run.cpp
   mohr_coulomb.cpp

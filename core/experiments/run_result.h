@@ -61,6 +61,9 @@ struct RunResult {
   // Non-empty when the run ended but did not succeed (a servo did not converge): why, in one line.
   // The summary and the series are still what was measured.
   std::string failure;
+  // A triaxial run with a SampleCache: "cached" or "fresh" and the sample's key (TriaxialResult).
+  // Not part of the summary: the result is the same either way.
+  std::string prepared_sample, prepared_sample_key;
   // The final state of the sample, and the bridge table its wet law points into.
   std::shared_ptr<const dem::Scene> scene;
   std::shared_ptr<const tables::BridgeTable> bridge_table;

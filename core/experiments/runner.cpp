@@ -153,6 +153,8 @@ RunResult to_run_result(TriaxialResult&& r, const TriaxialSpec& spec) {
     row.suction_pa = spec.fluid.enabled ? spec.fluid.suction_pa : 0.0;  // constant-suction test
     out.series.push_back(row);
   }
+  out.prepared_sample = r.prepared_sample;
+  out.prepared_sample_key = r.prepared_sample_key;
   out.bridge_table = r.preparation.bridge_table;
   out.scene = std::move(r.preparation.scene);
   return out;
@@ -209,14 +211,15 @@ RunResult to_run_result(SwccResult&& r, const SwccSpec& spec) {
   return out;
 }
 
-RunResult run_experiment(const ExperimentSpec& spec, Observer& observer) {
+RunResult run_experiment(const ExperimentSpec& spec, Observer& observer, SampleCache* cache) {
   struct Run {
     Observer& obs;
+    SampleCache* cache;
     RunResult operator()(const IsotropicSpec& s) const { return to_run_result(run_isotropic(s, obs), s); }
-    RunResult operator()(const TriaxialSpec& s) const { return to_run_result(run_triaxial(s, obs), s); }
+    RunResult operator()(const TriaxialSpec& s) const { return to_run_result(run_triaxial(s, obs, cache), s); }
     RunResult operator()(const SwccSpec& s) const { return to_run_result(run_swcc(s, obs), s); }
   };
-  return std::visit(Run{observer}, spec);
+  return std::visit(Run{observer, cache}, spec);
 }
 
 }  // namespace pendular::experiments

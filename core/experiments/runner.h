@@ -28,7 +28,9 @@ void set_table_provider(ExperimentSpec& spec, const TableProvider& provider);
 // Runs the protocol. A cancelled run returns with `cancelled` set and what was measured so far; a
 // run that ends without converging returns with `failure` saying why. Throws std::invalid_argument
 // for a spec check() refuses, std::runtime_error for a fault of the run itself.
-RunResult run_experiment(const ExperimentSpec& spec, Observer& observer);
+// `cache` (optional, must outlive the call): where a triaxial test finds and leaves its dry
+// prepared sample (run_triaxial, experiments/prepared_sample.h); the other protocols ignore it.
+RunResult run_experiment(const ExperimentSpec& spec, Observer& observer, SampleCache* cache = nullptr);
 
 // The protocols' own results as the one result type.
 RunResult to_run_result(IsotropicResult&& r, const IsotropicSpec& spec);

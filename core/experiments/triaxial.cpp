@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "dem/measurements.h"
+#include "experiments/prepared_sample.h"
 #include "experiments/stress_servo.h"
 
 namespace pendular::experiments {
@@ -171,55 +172,155 @@ TriaxialResult load_triaxial(dem::Scene& scene, const TriaxialSpec& spec, Observ
   return res;
 }
 
-TriaxialResult run_triaxial(const TriaxialSpec& spec, Observer& observer) {
-  validate(spec);
-  const auto t0 = std::chrono::steady_clock::now();
+namespace {
+
+// The test's sample before any liquid of a before_loading test: compacted, then re-balanced at the
+// loading friction. What a SampleCache keeps.
+struct Prepared {
+  IsotropicResult prep;
+  std::int64_t stabilisation_steps = 0;
+  bool cancelled = false;
+};
+
+// Servo the prepared sample back to sigma3 (prep.pressure_pa) after a change of its law.
+HoldResult rebalance(dem::Scene& scene, const IsotropicSpec& prep, const char* phase, Observer& observer) {
+  return hold_isotropic(scene, prep.pressure_pa, compaction_max_rate_per_s(prep), prep.stress_tolerance,
+                        prep.unbalanced_threshold, prep.max_steps, prep.check_interval, phase, observer);
+}
+
+Prepared prepare(const TriaxialSpec& spec, const IsotropicSpec& prep, Observer& observer) {
+  Prepared p;
+  p.prep = run_isotropic(prep, observer);
+  p.cancelled = p.prep.cancelled;
+  const double loading_friction = spec.preparation.material.friction_deg;
+  if (p.cancelled || loading_friction == preparation_friction_deg(prep)) return p;
+  // New friction, same stress: let the servo re-balance before loading.
+  dem::Scene& scene = *p.prep.scene;
+  scene.settings().params.friction_coefficient = std::tan(loading_friction * std::numbers::pi / 180.0);
+  const HoldResult h = rebalance(scene, prep, "stabilisation", observer);
+  p.stabilisation_steps = h.steps;
+  p.cancelled = h.cancelled;
+  return p;
+}
+
+PreparedSample to_sample(const Prepared& p) {
+  PreparedSample s;
+  s.scene = p.prep.scene->state();
+  s.converged = p.prep.converged;
+  s.porosity = p.prep.porosity;
+  s.p_pa = p.prep.p_pa;
+  s.coordination = p.prep.coordination;
+  s.unbalanced = p.prep.unbalanced;
+  s.stress_pa = p.prep.stress_pa;
+  s.timestep_s = p.prep.timestep_s;
+  s.critical_timestep_s = p.prep.critical_timestep_s;
+  s.preparation_steps = p.prep.steps;
+  s.stabilisation_steps = p.stabilisation_steps;
+  return s;
+}
+
+// Throws std::invalid_argument when the stored scene cannot be made (Scene(SceneState)).
+Prepared from_sample(PreparedSample&& s, const TriaxialSpec& spec) {
+  // Threads and lanes are this run's choice; the bits do not depend on them.
+  s.scene.settings.threads = spec.threads;
+  s.scene.settings.simd = spec.preparation.sample.simd;
+  Prepared p;
+  p.prep.scene = std::make_unique<dem::Scene>(std::move(s.scene));
+  p.prep.converged = s.converged;
+  p.prep.porosity = s.porosity;
+  p.prep.p_pa = s.p_pa;
+  p.prep.coordination = s.coordination;
+  p.prep.unbalanced = s.unbalanced;
+  p.prep.stress_pa = s.stress_pa;
+  p.prep.timestep_s = s.timestep_s;
+  p.prep.critical_timestep_s = s.critical_timestep_s;
+  p.prep.steps = s.preparation_steps;
+  p.stabilisation_steps = s.stabilisation_steps;
+  return p;
+}
+
+// The stored sample when the cache holds a sound one; nullopt (the cache told why) otherwise.
+std::optional<Prepared> cached(const TriaxialSpec& spec, const PreparedSampleKey& key, SampleCache& cache) {
+  std::optional<std::vector<std::uint8_t>> bytes = cache.find(key.hex);
+  if (!bytes) return std::nullopt;
+  std::string why;
+  std::optional<PreparedSample> s = decode_prepared_sample(*bytes, key, &why);
+  if (s) {
+    try {
+      return from_sample(std::move(*s), spec);
+    } catch (const std::invalid_argument& e) {
+      why = e.what();
+    }
+  }
+  cache.on_damaged(key.hex, why);
+  return std::nullopt;
+}
+
+// With a cache: the stored sample, else a fresh one offered to the cache (unless cancelled).
+Prepared prepare_with(SampleCache& cache, const PreparedSampleKey& key, const TriaxialSpec& spec,
+                      const IsotropicSpec& prep, Observer& observer, TriaxialResult& res) {
+  res.prepared_sample_key = key.hex;
+  if (std::optional<Prepared> hit = cached(spec, key, cache)) {
+    res.prepared_sample = "cached";
+    cache.on_used(key.hex);
+    Progress pr;
+    pr.phase = "cached sample";
+    pr.fraction = 1.0;
+    pr.p_pa = hit->prep.p_pa;
+    observer.on_progress(pr);
+    return std::move(*hit);
+  }
+  res.prepared_sample = "fresh";
+  Prepared p = prepare(spec, prep, observer);
+  if (!p.cancelled) cache.put(key.hex, encode_prepared_sample(to_sample(p), key));
+  return p;
+}
+
+}  // namespace
+
+IsotropicSpec preparation_spec(const TriaxialSpec& spec) {
   IsotropicSpec prep = spec.preparation;
   prep.pressure_pa = spec.confining_pa;
   prep.threads = spec.threads;
-  const bool wet_before_loading = spec.fluid.enabled && spec.wetting == Wetting::before_loading;
   // during_compaction: the wet law for the whole protocol; before_loading: dry until loading.
-  if (spec.fluid.enabled && !wet_before_loading) prep.fluid = spec.fluid;
-  IsotropicResult pr = run_isotropic(prep, observer);
+  if (spec.fluid.enabled && spec.wetting == Wetting::during_compaction) prep.fluid = spec.fluid;
+  return prep;
+}
+
+TriaxialResult run_triaxial(const TriaxialSpec& spec, Observer& observer, SampleCache* cache) {
+  validate(spec);
+  const auto t0 = std::chrono::steady_clock::now();
+  const IsotropicSpec prep = preparation_spec(spec);
+  const bool wet_before_loading = spec.fluid.enabled && spec.wetting == Wetting::before_loading;
   TriaxialResult res;
-  if (pr.cancelled) {
-    res.cancelled = true;
-    res.preparation = std::move(pr);
-    return res;
-  }
-  dem::Scene& scene = *pr.scene;
-  std::int64_t stab = 0;
-  // Servo the prepared sample back to sigma3 after a change of its law; false if cancelled.
-  const auto rebalance = [&](const char* phase) {
-    const HoldResult h = hold_isotropic(scene, spec.confining_pa, compaction_max_rate_per_s(prep), prep.stress_tolerance,
-                                        prep.unbalanced_threshold, prep.max_steps, prep.check_interval, phase,
-                                        observer);
-    stab += h.steps;
-    return !h.cancelled;
+  const std::optional<PreparedSampleKey> key = cache ? prepared_sample_key(spec) : std::nullopt;
+  Prepared p = key ? prepare_with(*cache, *key, spec, prep, observer, res) : prepare(spec, prep, observer);
+  const auto cancelled = [&] {
+    TriaxialResult out;
+    out.cancelled = true;
+    out.preparation = std::move(p.prep);
+    out.prepared_sample = res.prepared_sample;
+    out.prepared_sample_key = res.prepared_sample_key;
+    return out;
   };
-  const double loading_friction = spec.preparation.material.friction_deg;
-  if (loading_friction != preparation_friction_deg(prep)) {
-    // New friction, same stress: let the servo re-balance before loading.
-    scene.settings().params.friction_coefficient = std::tan(loading_friction * std::numbers::pi / 180.0);
-    if (!rebalance("stabilisation")) {
-      res.cancelled = true;
-      res.preparation = std::move(pr);
-      return res;
-    }
-  }
+  if (p.cancelled) return cancelled();
+  IsotropicResult& pr = p.prep;
+  dem::Scene& scene = *pr.scene;
+  std::int64_t stab = p.stabilisation_steps;
   if (wet_before_loading) {
     // Menisci form at the contacts of the prepared (dry) sample; the capillary attraction then
     // contracts it until the total stress is back at sigma3.
     const auto [lo, hi] = std::minmax_element(scene.particles().radius.begin(), scene.particles().radius.end());
     pr.bridge_table = build_fluid_table(spec.fluid, *lo, *hi, spec.threads);
     scene.set_capillary(capillary_params(spec.fluid, pr.bridge_table));
-    if (!rebalance("wetting")) {
-      res.cancelled = true;
-      res.preparation = std::move(pr);
-      return res;
-    }
+    const HoldResult h = rebalance(scene, prep, "wetting", observer);
+    stab += h.steps;
+    if (h.cancelled) return cancelled();
   }
+  const std::string source = res.prepared_sample, key_hex = res.prepared_sample_key;
   res = load_triaxial(scene, spec, observer);
+  res.prepared_sample = source;
+  res.prepared_sample_key = key_hex;
   res.stabilisation_steps = stab;
   res.steps = pr.steps + stab + res.loading_steps;
   res.preparation = std::move(pr);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "experiments/isotropic.h"
+#include "experiments/sample_cache.h"
 
 namespace pendular::experiments {
 
@@ -102,10 +103,22 @@ struct TriaxialResult {
   double contacts_per_particle = 0.0; // coordination number at the start of loading
   bool cancelled = false;
   bool completed = false;
+  // Run with a SampleCache and a shared preparation (experiments/prepared_sample.h): "cached" when
+  // it started from the stored sample, "fresh" when it prepared one (and offered it to the cache);
+  // empty otherwise. prepared_sample_key is the key (16 hex digits).
+  std::string prepared_sample;
+  std::string prepared_sample_key;
 };
 
 void validate(const TriaxialSpec& spec);
-TriaxialResult run_triaxial(const TriaxialSpec& spec, Observer& observer);
+// The preparation run_triaxial runs: spec.preparation at sigma3 with the test's threads, compacted
+// wet only for Wetting::during_compaction.
+IsotropicSpec preparation_spec(const TriaxialSpec& spec);
+// `cache` (optional, must outlive the call): the dry prepared sample (compaction and
+// stabilisation) is taken from it when it holds this spec's, and put into it when prepared here.
+// A run from the cache has no compaction or stabilisation progress or record points (it reports
+// the phase "cached sample" once); its results are bit-identical to a fresh run's, wall time aside.
+TriaxialResult run_triaxial(const TriaxialSpec& spec, Observer& observer, SampleCache* cache = nullptr);
 // Loading only, on an already prepared scene (at sigma3). Used by run_triaxial and by tests.
 TriaxialResult load_triaxial(dem::Scene& scene, const TriaxialSpec& spec, Observer& observer);
 TriaxialSummary summarise(const std::vector<TriaxialRecord>& records, double confining_pa, double residual_window);
