@@ -5,7 +5,7 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/gen/version.h @ONLY)
 
 # zlib (crc32 for row checksums) comes with libprotobuf-dev and libgrpc-dev.
 find_package(ZLIB REQUIRED)
-add_library(pendular_store STATIC store.cpp store_jobs.cpp store_recover.cpp)
+add_library(pendular_store STATIC store.cpp store_jobs.cpp store_recover.cpp store_samples.cpp)
 target_include_directories(pendular_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pendular_store PRIVATE SQLite::SQLite3 ZLIB::ZLIB)
 target_compile_options(pendular_store PRIVATE ${PENDULAR_WARNINGS})

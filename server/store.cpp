@@ -18,7 +18,7 @@ namespace {
 // Numbered migrations. Entry i takes the schema from version i to i + 1.
 // Append only: a released migration is never edited, because databases in
 // the field have already run it.
-constexpr std::array<std::string_view, 6> kMigrations = {
+constexpr std::array<std::string_view, 7> kMigrations = {
     // 0 -> 1: key/value facts about the store itself.
     R"sql(
       CREATE TABLE meta (
@@ -120,6 +120,17 @@ constexpr std::array<std::string_view, 6> kMigrations = {
       ALTER TABLE campaigns ADD COLUMN owner TEXT NOT NULL DEFAULT '';
       UPDATE jobs SET owner_crc = pendular_crc(id, owner);
       CREATE INDEX jobs_owner ON jobs(owner, seq);
+    )sql",
+    // 6 -> 7: prepared triaxial samples (core/experiments/prepared_sample.h), so the jobs of a
+    // campaign that share a preparation run it once. A cache: a lost row costs a preparation.
+    R"sql(
+      CREATE TABLE prepared_samples (
+        key        TEXT PRIMARY KEY,      -- PreparedSampleKey::hex: FNV-1a 64 of what determines it
+        bytes      BLOB NOT NULL,         -- encode_prepared_sample
+        size       INTEGER NOT NULL,      -- length(bytes)
+        crc        INTEGER NOT NULL,      -- pendular_crc(key, bytes)
+        created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now'))
+      );
     )sql",
 };
 

@@ -58,6 +58,16 @@ struct TableRow {
   std::vector<std::uint8_t> blob;  // empty in list_tables()
 };
 
+// One stored prepared sample (core/experiments/prepared_sample.h): the store keeps its bytes
+// opaque, under the key the protocol derived, with a checksum verified at read.
+struct PreparedSampleRow {
+  std::string key;
+  std::int64_t size = 0;
+  std::string created_at;
+  bool checksum_ok = true;          // false: the row's bytes are not the ones written
+  std::vector<std::uint8_t> bytes;  // empty in list_prepared_samples()
+};
+
 enum class JobState { queued, running, succeeded, failed, cancelled };
 const char* to_string(JobState s);
 // Parses a state name; false when it is none of the five.
@@ -171,6 +181,17 @@ class Store {
   // Flips one byte in the middle of a stored blob: tests use it to check that
   // a corrupt row is detected and rebuilt, never served.
   void corrupt_table_for_test(const std::string& id);
+
+  // Prepared samples, keyed by PreparedSampleKey::hex; put replaces a row with the same key.
+  // A row whose checksum fails is returned with checksum_ok false (the caller prepares anew and
+  // puts over it), never as good bytes.
+  void put_prepared_sample(const std::string& key, const std::vector<std::uint8_t>& bytes);
+  std::optional<PreparedSampleRow> get_prepared_sample(const std::string& key) const;
+  std::vector<PreparedSampleRow> list_prepared_samples() const;  // without bytes, oldest first
+  // Deletes every prepared sample (pendulard --clear-sample-cache); returns how many.
+  int clear_prepared_samples();
+  // Flips one byte of a stored sample without updating its checksum, as a damaged disk would.
+  void corrupt_prepared_sample_for_test(const std::string& key);
 
   // ---- The experiment queue ----
   // Every job row carries a checksum of the fields fixed at submit (id, kind,

@@ -152,6 +152,36 @@ TEST_F(StoreTest, BridgeTableRowsRoundTripAndReplace) {
   EXPECT_EQ(s->get_table(row.id)->blob.size(), row.blob.size());
 }
 
+TEST_F(StoreTest, PreparedSamplesRoundTripReplaceAndADamagedRowIsFlaggedNeverServedAsGood) {
+  auto s = Store::open(path_);
+  EXPECT_TRUE(table_exists("prepared_samples"));
+  EXPECT_FALSE(s->get_prepared_sample("0123456789abcdef"));
+  const std::vector<std::uint8_t> bytes = {'P', 0, 1, 2, 255, 7, 0, 9};
+  s->put_prepared_sample("0123456789abcdef", bytes);
+  auto got = s->get_prepared_sample("0123456789abcdef");
+  ASSERT_TRUE(got);
+  EXPECT_TRUE(got->checksum_ok);
+  EXPECT_EQ(got->bytes, bytes);
+  EXPECT_EQ(got->size, 8);
+  EXPECT_FALSE(got->created_at.empty());
+  const std::vector<std::uint8_t> other = {9, 9, 9};
+  s->put_prepared_sample("0123456789abcdef", other);  // replaces
+  s->put_prepared_sample("fedcba9876543210", bytes);
+  EXPECT_EQ(s->get_prepared_sample("0123456789abcdef")->bytes, other);
+  const auto list = s->list_prepared_samples();
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_TRUE(list[0].bytes.empty()) << "listing does not load bytes";
+  s->corrupt_prepared_sample_for_test("fedcba9876543210");
+  got = s->get_prepared_sample("fedcba9876543210");
+  ASSERT_TRUE(got);
+  EXPECT_FALSE(got->checksum_ok);
+  EXPECT_NE(got->bytes, bytes);
+  s->put_prepared_sample("fedcba9876543210", bytes);  // the fresh sample over the damaged row
+  EXPECT_TRUE(s->get_prepared_sample("fedcba9876543210")->checksum_ok);
+  EXPECT_EQ(s->clear_prepared_samples(), 2);
+  EXPECT_TRUE(s->list_prepared_samples().empty());
+}
+
 pendular::server::JobRow job_row(const std::string& id, int priority = 0, const std::string& key = "") {
   pendular::server::JobRow j;
   j.id = id;
