@@ -16,7 +16,7 @@ target_include_directories(pendular_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pendular_runner PUBLIC pendular_proto pendular_experiments PRIVATE ZLIB::ZLIB)
 target_compile_options(pendular_runner PRIVATE ${PENDULAR_WARNINGS})
 
-add_library(pendular_services STATIC server_service.cpp bridge_service.cpp bridge_convert.cpp table_cache.cpp table_service.cpp job_queue.cpp slurm_executor.cpp subprocess.cpp auth.cpp experiment_service.cpp logging.cpp daemon_lock.cpp store_state.cpp store_startup.cpp store_status.cpp store_service.cpp watch_hub.cpp job_vtk_files.cpp result_files_service.cpp)
+add_library(pendular_services STATIC server_service.cpp bridge_service.cpp bridge_convert.cpp table_cache.cpp table_service.cpp job_queue.cpp slurm_executor.cpp subprocess.cpp auth.cpp experiment_service.cpp logging.cpp daemon_lock.cpp store_state.cpp store_startup.cpp store_status.cpp store_service.cpp watch_hub.cpp job_vtk_files.cpp result_files_service.cpp sample_store_cache.cpp)
 target_include_directories(pendular_services PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(pendular_services PUBLIC pendular_runner pendular_proto pendular_store pendular_bridge pendular_tables pendular_experiments spdlog::spdlog ZLIB::ZLIB nlohmann_json::nlohmann_json)
 target_compile_options(pendular_services PRIVATE ${PENDULAR_WARNINGS})

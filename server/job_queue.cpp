@@ -10,6 +10,7 @@
 #include "experiments/vtk_recorder.h"
 #include "job_vtk_files.h"
 #include "run_convert.h"
+#include "sample_store_cache.h"
 #include "vtk_output.h"
 
 namespace pendular::server {
@@ -274,13 +275,17 @@ void JobQueue::run_job(const JobRow& job) {
   // files go first), kept with their manifest only when the job succeeds.
   const std::string vtk_dir = wants_vtk(spec) ? job_vtk_dir(data_dir_, job.id) : std::string();
   std::unique_ptr<ex::VtkRecorder> vtk;
+  // Triaxial jobs of one sample share its preparation (core/experiments/prepared_sample.h); a run
+  // from a stored sample writes no preparation records, so VTK jobs prepare their own.
+  StoreSampleCache samples(store_, job.id, data_dir_);
+  ex::SampleCache* cache = sample_cache_ && vtk_dir.empty() ? &samples : nullptr;
   v1::RunOutput out;
   try {
     if (!vtk_dir.empty()) {
       remove_vtk_files(vtk_dir);
       vtk = std::make_unique<ex::VtkRecorder>(obs, vtk_output_of(spec, vtk_dir, max_vtk_records_, max_vtk_bytes_));
     }
-    out = run_spec(spec, vtk ? static_cast<ex::Observer&>(*vtk) : obs, provider);
+    out = run_spec(spec, vtk ? static_cast<ex::Observer&>(*vtk) : obs, provider, cache);
     if (!out.cancelled() && !out.failure().empty()) throw std::runtime_error(out.failure());
     if (vtk && !out.cancelled()) keep_vtk_files(vtk_dir, job.id, vtk->files());
   } catch (const std::exception& e) {

@@ -42,6 +42,10 @@ class JobQueue {
     max_vtk_bytes_ = max_bytes;
   }
 
+  // Whether triaxial jobs share prepared samples through the store (pendulard --no-sample-cache
+  // turns it off). Jobs with VTK output never do: theirs must show the preparation. Before start().
+  void set_sample_cache(bool on) { sample_cache_ = on; }
+
   // Runs jobs on Slurm instead of local worker threads (pendulard --executor slurm). Before start().
   void use_slurm(SlurmOptions options);
   bool uses_slurm() const { return slurm_ != nullptr; }
@@ -90,6 +94,7 @@ class JobQueue {
   const std::string data_dir_;
   std::size_t max_vtk_records_ = 1000;
   std::uint64_t max_vtk_bytes_ = std::uint64_t{2048} << 20;
+  bool sample_cache_ = true;
   std::function<void()> listener_;
   std::vector<std::thread> threads_;
   std::mutex mu_;

@@ -135,6 +135,12 @@ int main(int argc, char** argv) {
   auto* restore_flag = app.add_option("--restore", startup.restore_from,
                                       "Put a backup made by `pendular backup FILE` in place (checked first; the files "
                                       "it replaces go to DIR/replaced-<time>/), then start from it");
+  bool no_sample_cache = false, clear_sample_cache = false;
+  app.add_flag("--no-sample-cache", no_sample_cache,
+               "Prepare every triaxial sample anew instead of starting from one a job of the same sample, "
+               "preparation and sigma3 stored (the results are the same bits either way)");
+  app.add_flag("--clear-sample-cache", clear_sample_cache,
+               "Delete the prepared samples the store keeps, at start (they are prepared again when needed)");
   app.add_flag("--integrity-check", startup.full_check,
                "Check the store with SQLite's full integrity_check at start (default: quick_check)");
   init_flag->excludes(recover_flag);
@@ -268,6 +274,8 @@ int main(int argc, char** argv) {
     pendular::server::StoreServiceImpl::remove_leftovers(data_dir);
     if (int crashed = store->reap_crashed_runs(); crashed > 0)
       spdlog::warn("the previous pendulard on this data directory did not stop cleanly ({} run(s))", crashed);
+    if (clear_sample_cache)
+      spdlog::warn("--clear-sample-cache: deleted {} prepared sample(s)", store->clear_prepared_samples());
 
     pendular::server::DaemonInfo info{pendular::kVersion, pendular::kGitRevision, data_dir, listen,
                                       workers, store->schema_version(), std::chrono::steady_clock::now()};
@@ -279,6 +287,7 @@ int main(int argc, char** argv) {
     pendular::server::JobQueue job_queue(*store, workers, &table_cache, max_attempts, data_dir);
     job_queue.set_vtk_limits(static_cast<std::size_t>(limits.max_vtk_records),
                              static_cast<std::uint64_t>(limits.max_vtk_bytes));
+    job_queue.set_sample_cache(!no_sample_cache);
     slurm.data_dir = data_dir;
     slurm.max_vtk_records = static_cast<std::size_t>(limits.max_vtk_records);
     slurm.max_vtk_bytes = static_cast<std::uint64_t>(limits.max_vtk_bytes);

@@ -98,10 +98,11 @@ void to_proto(const ex::RunResult& r, v1::RunOutput* o) {
   o->set_failure(r.failure);
 }
 
-v1::RunOutput run_spec(const v1::ExperimentSpec& spec, ex::Observer& observer, const ex::TableProvider& provider) {
+v1::RunOutput run_spec(const v1::ExperimentSpec& spec, ex::Observer& observer, const ex::TableProvider& provider,
+                       ex::SampleCache* cache) {
   ex::ExperimentSpec core = to_core_spec(spec);
   if (provider) ex::set_table_provider(core, provider);
-  const ex::RunResult r = ex::run_experiment(core, observer);
+  const ex::RunResult r = ex::run_experiment(core, observer, cache);
   v1::RunOutput out;
   to_proto(r, &out);
   return out;

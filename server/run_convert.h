@@ -20,9 +20,11 @@ void to_proto(const experiments::SeriesRecord& r, pendular::v1::SeriesRow* out);
 void to_proto(const experiments::RunResult& r, pendular::v1::RunOutput* out);
 
 // Runs a validated spec through core's one runner and returns its outcome as protobuf.
-// `provider` (may be empty) supplies wet scene tables. Throws what run_experiment throws.
+// `provider` (may be empty) supplies wet scene tables, `cache` (may be null) prepared triaxial
+// samples. Throws what run_experiment throws.
 pendular::v1::RunOutput run_spec(const pendular::v1::ExperimentSpec& spec, experiments::Observer& observer,
-                                 const experiments::TableProvider& provider = {});
+                                 const experiments::TableProvider& provider = {},
+                                 experiments::SampleCache* cache = nullptr);
 
 // Turns core's per-phase progress into one job's JobProgress: the fraction of the whole job (a
 // triaxial's preparation counts for a fixed share), never running backwards, and an ETA from the

@@ -15,6 +15,12 @@ target_link_libraries(store_fault_tests PRIVATE pendular_test_support pendular_p
 target_compile_options(store_fault_tests PRIVATE ${PENDULAR_WARNINGS})
 gtest_discover_tests(store_fault_tests PROPERTIES TIMEOUT 600)
 
+add_executable(sample_cache_daemon_tests sample_cache_test.cpp)
+target_link_libraries(sample_cache_daemon_tests PRIVATE pendular_test_support pendular_proto SQLite::SQLite3
+                      GTest::gtest_main)
+target_compile_options(sample_cache_daemon_tests PRIVATE ${PENDULAR_WARNINGS})
+gtest_discover_tests(sample_cache_daemon_tests PROPERTIES TIMEOUT 600)
+
 add_executable(limits_tests limits_test.cpp)
 target_link_libraries(limits_tests PRIVATE pendular_test_support pendular_proto GTest::gtest_main)
 target_compile_options(limits_tests PRIVATE ${PENDULAR_WARNINGS})
