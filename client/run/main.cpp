@@ -25,6 +25,7 @@
 #include <CLI/CLI.hpp>
 
 #include "units.h"
+#include "dir_sample_cache.h"
 
 #include "dem/packing_io.h"
 #include "experiments/bench_run.h"
@@ -312,12 +313,12 @@ ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
 // aligned table instead; a run with --vtk adds "vtk_dir" and "vtk_records"); --out DIR also writes
 // DIR/result.json and DIR/<kind>.csv, the layout of `pendular results`.
 int run_and_print(const ex::ExperimentSpec& spec, const VtkFlags& vf, bool vtk_by_strain, const std::string& out_dir,
-                  const std::string& save = "", bool table = false) {
+                  const std::string& save = "", bool table = false, ex::SampleCache* cache = nullptr) {
   if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
   StderrProgress progress;
   const auto vtk = vtk_recorder(vf, vtk_by_strain, progress);
   ex::Observer& obs = vtk ? static_cast<ex::Observer&>(*vtk) : progress;
-  const ex::RunResult r = ex::run_experiment(spec, obs);
+  const ex::RunResult r = ex::run_experiment(spec, obs, cache);
   if (!save.empty() && r.scene) pendular::dem::save_packing(save, r.scene->cell(), r.scene->particles());
   std::vector<std::string> files;
   if (!out_dir.empty()) files = ex::write_result_dir(out_dir, r);
@@ -351,7 +352,8 @@ int run_isotropic_cmd(const Common& o, const std::string& pressure, const std::s
 }
 
 int run_triaxial_cmd(const Common& o, const std::string& confining, double max_strain, double inertial,
-                     const std::string& wetting, const std::string& out_dir, const VtkFlags& vf) {
+                     const std::string& wetting, const std::string& out_dir, const VtkFlags& vf,
+                     const std::string& sample_cache) {
   ex::TriaxialSpec spec;
   spec.confining_pa = pendular::units::parse_pressure_pa(confining, "--confining", 100.0, 10e6);
   spec.preparation = isotropic_spec(o, spec.confining_pa);
@@ -364,7 +366,8 @@ int run_triaxial_cmd(const Common& o, const std::string& confining, double max_s
   spec.inertial_number = inertial;
   spec.threads = o.threads;
   check_or_exit2(spec, "--confining");
-  return run_and_print(spec, vf, true, out_dir);
+  pendular::run::DirSampleCache cache(sample_cache);
+  return run_and_print(spec, vf, true, out_dir, "", false, sample_cache.empty() ? nullptr : &cache);
 }
 
 // "1kPa,2kPa,5kPa" -> Pa, in order; each entry named "--suctions[i]" in errors.
@@ -439,6 +442,11 @@ int main(int argc, char** argv) {
   tri->add_option("--out", out_dir, "directory for result.json and triaxial.csv (the layout of `pendular results`)");
   VtkFlags tri_vtk;
   add_vtk(tri, tri_vtk, "axial strain between VTK loading records (default 0.01); the prepared sample is recorded too");
+  std::string sample_cache;
+  tri->add_option("--sample-cache", sample_cache,
+                  "keep the dry prepared sample in DIR and start from it when a run of the same sample, "
+                  "preparation and sigma3 left one there (same results, bit for bit; docs/reproduction.md)")
+      ->excludes("--vtk");
 
   Common iso_o;
   std::string pressure = "10kPa", save;
@@ -517,7 +525,7 @@ int main(int argc, char** argv) {
 #ifdef PENDULAR_RUN_JOBS
     if (*job) return run_job_command(job_args);
 #endif
-    if (*tri) return run_triaxial_cmd(tri_o, confining, max_strain, inertial, wetting, out_dir, tri_vtk);
+    if (*tri) return run_triaxial_cmd(tri_o, confining, max_strain, inertial, wetting, out_dir, tri_vtk, sample_cache);
     if (*iso) return run_isotropic_cmd(iso_o, pressure, save, iso_vtk);
     if (*swcc) return run_swcc_cmd(swcc_o, swcc_pressure, suctions, swcc_out, swcc_table, swcc_vtk);
     bs.sort_particles = !no_sort;

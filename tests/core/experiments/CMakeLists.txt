@@ -26,4 +26,9 @@ if(TARGET pendular-run)
   add_test(NAME packing_cli COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/packing_cli.py
                                     $<TARGET_FILE:pendular-run> ${PROJECT_SOURCE_DIR}/../shared)
   set_tests_properties(packing_cli PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+  if("wet" IN_LIST PENDULAR_CORE_PARTS)
+    add_test(NAME sample_cache_cli COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/sample_cache_cli.py
+                                          $<TARGET_FILE:pendular-run>)
+    set_tests_properties(sample_cache_cli PROPERTIES TIMEOUT 300)
+  endif()
 endif()
