@@ -347,7 +347,8 @@ TEST_F(DiskFull, DuringARunTheJobFailsSayingSoAndTheDaemonKeepsServing) {
     v1::Job j;
     ASSERT_TRUE(get_job(d, id, &j).ok());
     if (j.state() != "running") break;
-    if (d.stderr_text().find("disk full") != std::string::npos) break;
+    // Its results' own disk-full error (a warning that its prepared sample was not stored comes first).
+    if (d.stderr_text().find("disk full: " + dir_ + ": its results") != std::string::npos) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
   auto health = run({pendular_path(), "--server", d.address(), "health"});
