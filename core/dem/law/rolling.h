@@ -6,7 +6,8 @@
 // spring is) with k_r = rolling_stiffness_ratio kn; a dashpot adds gamma_r v_r with gamma_r =
 // rolling_damping_ratio 2 sqrt(k_r m*); the total is capped at rolling_friction fn. The moments are
 // -R* n x F_r on sphere 1 and +R* n x F_r on sphere 2 (equal and opposite: no net force, and they
-// oppose w1 - w2), at most rolling_friction R* fn in magnitude.
+// oppose w1 - w2), at most rolling_friction R* fn in magnitude. R* and, on a linear normal model,
+// gamma_r are per-pair constants the pair list caches (law.h's PairConsts).
 #pragma once
 
 #include "dem/lanes.h"
@@ -39,7 +40,9 @@ struct SdsRolling {
     const T kr = p.rolling_stiffness_ratio * n.kn;
     const V3T<T> damping = gamma * vr;
     const V3T<T> total = spring_slider(p.rolling_friction, kr, g.normal, vr, dt_s, fn, damping, g.live, fr);
-    return -1.0 * (reduced * cross(g.normal, total));
+    // -R* n x F_r, written R* F_r x n: the same bits (a cross product's sign is exact) without a
+    // negation per component.
+    return reduced * cross(total, g.normal);
   }
 };
 
