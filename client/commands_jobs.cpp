@@ -571,6 +571,9 @@ void add_summary_command(CLI::App& app, Context& ctx, std::function<int()>& acti
                      << pm(s.has_dry_cohesion_stderr_pa(), s.dry_cohesion_stderr_pa(), 1e3) << " kPa, φ = "
                      << pm(true, s.dry_friction_deg(), 1) << " ± "
                      << pm(s.has_dry_friction_stderr_deg(), s.dry_friction_stderr_deg(), 1) << " deg\n";
+          if (s.has_dry_friction_c0_deg())
+            *ctx.out << "dry reference with c = 0 (σ1 = Kp σ3 through the origin): φ = "
+                     << pm(true, s.dry_friction_c0_deg(), 1) << " deg\n";
           *ctx.out << s.jobs_succeeded() << " of " << s.jobs_total() << " jobs succeeded\n";
         }
       }

@@ -336,11 +336,16 @@ int run_reproduce(Context& ctx, const Options& o) {
   if (items.count("phi")) {
     const double phi = main_summary.has_dry_friction_deg() ? main_summary.dry_friction_deg() : std::nan("");
     const double c = main_summary.has_dry_cohesion_pa() ? main_summary.dry_cohesion_pa() : std::nan("");
+    const double phi0 = main_summary.has_dry_friction_c0_deg() ? main_summary.dry_friction_c0_deg() : std::nan("");
     report["phi_dry_deg"] = num(phi);
     report["cohesion_dry_pa"] = num(c);
+    report["phi_dry_c0_deg"] = num(phi0);
     md << "## Dry friction angle\n\nMohr–Coulomb fit of the dry peaks over σ3 = 10 and 20 kPa: φ = "
        << fmt("%.2f", phi) << "° (c = " << fmt("%.0f", c) << " Pa); the paper: " << kPaperDryPhiDeg
-       << " ± 0.3°; difference " << fmt("%+.2f", phi - kPaperDryPhiDeg) << "°.\n\n";
+       << " ± 0.3°; difference " << fmt("%+.2f", phi - kPaperDryPhiDeg) << "°.\n\n"
+       << "The same peaks with c = 0 (σ1 = Kp σ3 through the origin, the calibration's reading of a dry sample, "
+          "docs/calibration.md): φ = "
+       << fmt("%.2f", phi0) << "°; difference " << fmt("%+.2f", phi0 - kPaperDryPhiDeg) << "°.\n\n";
   }
   if (items.count("table2")) {
     const auto t2 = table2_of(main_summary);

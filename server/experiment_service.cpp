@@ -472,6 +472,7 @@ grpc::Status ExperimentServiceImpl::campaign_summary(const Caller& who, const v1
   for (const auto& [key, g] : groups)
     if (key.second == 0) dry_peaks.insert(dry_peaks.end(), g.peaks.begin(), g.peaks.end());
   const experiments::MohrCoulombFit dry = experiments::fit_mohr_coulomb(dry_peaks);
+  if (const auto c0 = experiments::cohesionless_friction_deg(dry_peaks)) resp->set_dry_friction_c0_deg(*c0);
   if (dry.ok()) {
     resp->set_dry_friction_deg(*dry.friction_deg);
     resp->set_dry_cohesion_pa(*dry.cohesion_pa);

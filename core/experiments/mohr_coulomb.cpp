@@ -84,6 +84,19 @@ MohrCoulombFit fit_mohr_coulomb(const std::vector<Peak>& peaks) {
   return out;
 }
 
+std::optional<double> cohesionless_friction_deg(const std::vector<Peak>& peaks) {
+  double s31 = 0, s33 = 0;
+  for (const Peak& p : finite(peaks)) {
+    if (!(p.sigma3_pa > 0)) continue;
+    s31 += p.sigma3_pa * p.sigma1_pa;
+    s33 += p.sigma3_pa * p.sigma3_pa;
+  }
+  if (!(s33 > 0)) return std::nullopt;
+  const double kp = s31 / s33;
+  if (!(kp > 1)) return std::nullopt;
+  return std::asin((kp - 1) / (kp + 1)) * kDeg;
+}
+
 CohesionEstimate cohesion_at_friction(const std::vector<Peak>& peaks, double friction_deg) {
   CohesionEstimate out;
   const std::vector<Peak> pts = finite(peaks);

@@ -38,6 +38,12 @@ struct MohrCoulombFit {
 // Least squares of sigma1 on sigma3. Non-finite peaks are not used (counted in `peaks` all the same).
 MohrCoulombFit fit_mohr_coulomb(const std::vector<Peak>& peaks);
 
+// The friction angle of a cohesionless fit, sigma1 = Kp sigma3 through the origin (least squares:
+// Kp = sum sigma3 sigma1 / sum sigma3^2): a dry sample's angle when its c is taken as 0, as the
+// calibration (docs/calibration.md) reads it. One peak suffices. Domain: finite peaks with sigma3 > 0
+// (others are not used); nullopt without one, or when Kp <= 1 (no friction).
+std::optional<double> cohesionless_friction_deg(const std::vector<Peak>& peaks);
+
 // The cohesion of each peak at a given friction angle, c_i = (sigma1 - Kp sigma3) / (2 sqrt Kp):
 // their mean and its standard error (two or more peaks). Domain: friction_deg in (0, 90) and at
 // least one finite peak; else both nullopt.

@@ -14,6 +14,7 @@ namespace {
 
 using pendular::experiments::added_cohesion_at_dry_friction;
 using pendular::experiments::cohesion_at_friction;
+using pendular::experiments::cohesionless_friction_deg;
 using pendular::experiments::fit_mohr_coulomb;
 using pendular::experiments::Peak;
 
@@ -176,3 +177,27 @@ TEST(MohrCoulomb, CohesionAddedAtTheDryFrictionAngle) {
 }
 
 }  // namespace
+
+// The cohesionless fit recovers phi from peaks on a line through the origin (one peak suffices),
+// and, for peaks on a line with c != 0, gives the least-squares Kp through the origin, computed
+// here from its definition; no usable peak, or Kp <= 1, is no angle.
+TEST(MohrCoulomb, CohesionlessFit) {
+  for (double phi : {10.0, 30.1, 45.0}) {
+    const auto one = cohesionless_friction_deg(on_line(phi, 0, {20e3}));
+    ASSERT_TRUE(one);
+    EXPECT_NEAR(*one, phi, 1e-12 * phi);
+    const auto two = cohesionless_friction_deg(on_line(phi, 0, {10e3, 20e3}));
+    ASSERT_TRUE(two);
+    EXPECT_NEAR(*two, phi, 1e-12 * phi);
+  }
+  // sigma1 = 3 sigma3 + 1000 Pa at 10 and 20 kPa: Kp = (1e4 * 31e3 + 2e4 * 61e3) / (1e8 + 4e8) = 3.064.
+  const auto c = cohesionless_friction_deg({{10e3, 31e3}, {20e3, 61e3}});
+  ASSERT_TRUE(c);
+  const double kp = (1e4 * 31e3 + 2e4 * 61e3) / 5e8;
+  EXPECT_NEAR(*c, std::asin((kp - 1) / (kp + 1)) * 180 / std::numbers::pi, 1e-12);
+  EXPECT_GT(*c, 30.0);  // above the free fit's phi = asin(1/2) = 30 deg, the c > 0 pulled into Kp
+  EXPECT_FALSE(cohesionless_friction_deg({}));
+  EXPECT_FALSE(cohesionless_friction_deg({{0.0, 5e3}, {-1e3, 2e3}}));  // no sigma3 > 0
+  EXPECT_FALSE(cohesionless_friction_deg({{10e3, 9e3}}));              // Kp < 1
+  EXPECT_FALSE(cohesionless_friction_deg({{NAN, 1e3}}));
+}
