@@ -27,7 +27,7 @@ struct PairFlags {
     cmd->add_option("--r1", r1, "Radius of one sphere, with unit: m, mm, um (dimensional input)");
     cmd->add_option("--r2", r2, "Radius of the other sphere, with unit: m, mm, um");
     cmd->add_option("--suction", suction, "Suction u_c with unit: Pa, kPa, MPa");
-    cmd->add_option("--gamma", gamma, "Surface tension γ in N/m (default 0.073)");
+    cmd->add_option("--gamma", gamma, "Surface tension γ with unit (N/m, mN/m), e.g. 0.073N/m (default 0.073 N/m)");
   }
 
   bool dimensional() const { return r1 || r2 || suction || gamma; }
@@ -45,7 +45,7 @@ struct PairFlags {
       d->set_r1_m(units::parse_length_m(*r1, "--r1"));
       d->set_r2_m(units::parse_length_m(*r2, "--r2"));
       d->set_suction_pa(units::parse_pressure_pa(*suction, "--suction"));
-      d->set_gamma_n_per_m(gamma ? units::parse_number(*gamma, "--gamma") : 0.073);
+      d->set_gamma_n_per_m(gamma ? units::parse_surface_tension_n_per_m(*gamma, "--gamma") : 0.073);
       if (d->gamma_n_per_m() <= 0) throw units::UnitError("--gamma must be > 0 N/m");
     } else {
       if (!r || !ustar) throw units::UnitError("give --r and --ustar (or --r1, --r2 and --suction)");

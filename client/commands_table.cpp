@@ -38,7 +38,7 @@ void add_table_commands(CLI::App& app, Context& ctx, std::function<int()>& actio
     struct Flags {
       double theta = 0;
       std::string rmin, rmax, suction;
-      std::optional<double> gamma;
+      std::optional<std::string> gamma;
       double accuracy = 1e-4;
       bool blanket = false;
     };
@@ -47,7 +47,7 @@ void add_table_commands(CLI::App& app, Context& ctx, std::function<int()>& actio
     cmd->add_option("--rmin", f->rmin, "Smallest particle radius, with unit: m, mm, um")->required();
     cmd->add_option("--rmax", f->rmax, "Largest particle radius, with unit: m, mm, um")->required();
     cmd->add_option("--suction", f->suction, "Suction u_c with unit (Pa, kPa, MPa), or a list: 20kPa,300kPa");
-    cmd->add_option("--gamma", f->gamma, "Surface tension γ in N/m (default 0.073)");
+    cmd->add_option("--gamma", f->gamma, "Surface tension γ with unit (N/m, mN/m), e.g. 0.073N/m (default 0.073 N/m)");
     cmd->add_option("--accuracy", f->accuracy, "Target max relative error of F* and V*")->capture_default_str();
     cmd->add_flag("--blanket", f->blanket,
                   "The paper's blanket domain (r in [1, rmax/rmin], u* from 0 to where the contact bridge's mean filling "
@@ -63,7 +63,7 @@ void add_table_commands(CLI::App& app, Context& ctx, std::function<int()>& actio
           for (double p : units::parse_pressure_list_pa(f->suction, "--suction")) s->add_suctions_pa(p);
         if (!f->blanket && s->suctions_pa_size() == 0)
           throw units::UnitError("--suction is required unless --blanket is given");
-        s->set_gamma_n_per_m(f->gamma.value_or(0.073));
+        s->set_gamma_n_per_m(f->gamma ? units::parse_surface_tension_n_per_m(*f->gamma, "--gamma") : 0.073);
         s->set_rel_accuracy(f->accuracy);
         s->set_blanket(f->blanket);
         auto conn = ctx.connection();

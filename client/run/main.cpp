@@ -74,7 +74,7 @@ struct Common {
   // Wet (capillary bridges): a --suction or a --theta asks for it (experiments/fluid_choice.h).
   std::string suction;
   std::optional<double> theta_deg;
-  double gamma_n_per_m = 0.073;
+  std::string gamma;  // with unit; empty: 0.073 N/m
   std::string menisci;  // empty: not named (wet: contacts_then_stretched, the paper's)
   double table_accuracy = 1e-4;
   double timestep_safety = 0.5;
@@ -144,7 +144,7 @@ void add_common(CLI::App* c, Common& o) {
   add_law(c, o);
   c->add_option("--suction", o.suction, "matric suction with unit (Pa, kPa, MPa), e.g. 20kPa: a wet test");
   c->add_option("--theta", o.theta_deg, "liquid contact angle, deg (a wet test: needs --suction)");
-  c->add_option("--gamma", o.gamma_n_per_m, "surface tension, N/m (wet)");
+  c->add_option("--gamma", o.gamma, "surface tension with unit (N/m, mN/m), e.g. 0.073N/m (wet; default 0.073 N/m)");
   c->add_option("--menisci", o.menisci,
                 "meniscus mode: contacts_then_stretched (the paper's; default with --suction or --theta), "
                 "contacts_only, all_admissible, or dry (default without them; refused with them)")
@@ -267,6 +267,10 @@ std::unique_ptr<ex::VtkRecorder> vtk_recorder(const VtkFlags& v, bool strain, ex
 }
 
 
+double gamma_n_per_m(const Common& o) {
+  return o.gamma.empty() ? 0.073 : pendular::units::parse_surface_tension_n_per_m(o.gamma, "--gamma");
+}
+
 ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
   ex::IsotropicSpec s;
   s.sample.particles = o.particles;
@@ -301,7 +305,7 @@ ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
     s.fluid.enabled = true;  // a --theta without --suction: core refuses the suction of 0
     s.fluid.suction_pa = suction_pa;
     s.fluid.contact_angle_deg = o.theta_deg.value_or(0.0);
-    s.fluid.surface_tension_n_per_m = o.gamma_n_per_m;
+    s.fluid.surface_tension_n_per_m = gamma_n_per_m(o);
     s.fluid.menisci = mode;
     s.fluid.table_accuracy = o.table_accuracy;
   }
@@ -390,7 +394,7 @@ int run_swcc_cmd(const Common& o, const std::string& pressure, const std::string
   spec.threads = o.threads;
   spec.fluid.enabled = true;
   spec.fluid.contact_angle_deg = o.theta_deg.value_or(0.0);
-  spec.fluid.surface_tension_n_per_m = o.gamma_n_per_m;
+  spec.fluid.surface_tension_n_per_m = gamma_n_per_m(o);
   // A suction path is wet: contacts_then_stretched unless --menisci names another (dry is refused).
   spec.fluid.menisci = meniscus_mode(o.menisci, spec.suctions_pa.empty() ? 0.0 : spec.suctions_pa.front(), o.theta_deg);
   check_or_exit2(spec, "--pressure");
@@ -474,7 +478,7 @@ int main(int argc, char** argv) {
                                            "at most 64 distinct)")
       ->required();
   swcc->add_option("--theta", swcc_o.theta_deg, "liquid contact angle, deg");
-  swcc->add_option("--gamma", swcc_o.gamma_n_per_m, "surface tension, N/m");
+  swcc->add_option("--gamma", swcc_o.gamma, "surface tension with unit (N/m, mN/m), e.g. 0.073N/m (default 0.073 N/m)");
   swcc->add_option("--menisci", swcc_o.menisci,
                    "contacts_only (pseudo-wetting), all_admissible (pseudo-drying) or contacts_then_stretched "
                    "(default, the paper's)")

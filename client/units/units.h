@@ -30,6 +30,8 @@ double parse_pressure_pa(const std::string& text, const std::string& flag, doubl
 std::vector<double> parse_pressure_list_pa(const std::string& text, const std::string& flag);
 // A comma-separated list of plain numbers, e.g. "0,20,40".
 std::vector<double> parse_number_list(const std::string& text, const std::string& flag);
+// A surface tension in N/m: unit N/m or mN/m, e.g. 0.073N/m or 72.8mN/m.
+double parse_surface_tension_n_per_m(const std::string& text, const std::string& flag);
 // True when the text ends in a length unit (so it is dimensional).
 bool has_length_unit(const std::string& text);
 

@@ -13,6 +13,7 @@ using pendular::units::parse_number;
 using pendular::units::parse_number_list;
 using pendular::units::parse_pressure_list_pa;
 using pendular::units::parse_pressure_pa;
+using pendular::units::parse_surface_tension_n_per_m;
 using pendular::units::UnitError;
 
 std::string error_of(auto f) {
@@ -75,9 +76,23 @@ TEST(Units, RangesAreCheckedInPascals) {
 }
 
 TEST(Units, PlainNumbersTakeNoUnit) {
-  EXPECT_DOUBLE_EQ(parse_number("0.073", "--gamma"), 0.073);
+  EXPECT_DOUBLE_EQ(parse_number("0.5", "--stiffness-ratio"), 0.5);
   EXPECT_NE(error_of([] { parse_number("20deg", "--theta"); }).find("plain number"), std::string::npos);
   EXPECT_EQ(parse_number_list("0, 20,40", "--theta"), (std::vector<double>{0, 20, 40}));
 }
 
 }  // namespace
+
+TEST(Units, SurfaceTensionNeedsItsUnit) {
+  EXPECT_DOUBLE_EQ(parse_surface_tension_n_per_m("0.073N/m", "--gamma"), 0.073);
+  EXPECT_DOUBLE_EQ(parse_surface_tension_n_per_m("72.8 mN/m", "--gamma"), 72.8e-3);
+  EXPECT_DOUBLE_EQ(parse_surface_tension_n_per_m("0.05n/m", "--gamma"), 0.05);
+  try {
+    parse_surface_tension_n_per_m("0.073", "--gamma");
+    FAIL() << "a bare surface tension was taken";
+  } catch (const UnitError& e) {
+    EXPECT_NE(std::string(e.what()).find("--gamma"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("N/m, mN/m"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_surface_tension_n_per_m("0.073kPa", "--gamma"), UnitError);
+}
