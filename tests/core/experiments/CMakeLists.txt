@@ -30,5 +30,9 @@ if(TARGET pendular-run)
     add_test(NAME sample_cache_cli COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/sample_cache_cli.py
                                           $<TARGET_FILE:pendular-run>)
     set_tests_properties(sample_cache_cli PROPERTIES TIMEOUT 300)
+    # bench/wet/table2.sh on 100 particles (pendular-run in the build's bin/).
+    add_test(NAME table2_script COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/table2_script.sh ${PROJECT_SOURCE_DIR}
+                                        $<TARGET_FILE_DIR:pendular-run>/..)
+    set_tests_properties(table2_script PROPERTIES TIMEOUT 300)
   endif()
 endif()
