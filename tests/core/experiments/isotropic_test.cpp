@@ -89,7 +89,9 @@ TEST(IsotropicCompaction, ProgressMovesUntilTheSampleSettles) {
   std::vector<double> at_target;
   for (const auto& [f, p] : obs.log)
     if (std::abs(p - spec.pressure_pa) <= spec.stress_tolerance * spec.pressure_pa) at_target.push_back(f);
-  if (at_target.size() >= 2) EXPECT_LT(at_target.front(), at_target.back());
+  if (at_target.size() >= 2) {
+    EXPECT_LT(at_target.front(), at_target.back());
+  }
 }
 
 TEST(IsotropicCompaction, ObserverCanCancel) {
