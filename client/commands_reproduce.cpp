@@ -55,19 +55,22 @@ struct Options {
 };
 
 // What the asked items need: which submissions.
+// Table 2 reads the wet campaign's starting states when that campaign runs anyway; asked alone, it
+// gets its eight starts (theta x 20, 300 kPa at sigma3 = 20 kPa) loaded only to kStartStrain.
 struct Needs {
-  bool dry = false, wet = false, contacts_only = false, swcc = false;
+  bool dry = false, wet = false, contacts_only = false, swcc = false, table2_starts = false;
 };
+constexpr double kStartStrain = 0.001;
 Needs needs_of(const std::set<std::string>& items) {
   Needs n;
   for (const auto& i : items) {
     if (i == "phi" || i == "fig10" || i == "fig12" || i == "fig19") n.dry = true;
-    if (i == "table2" || i == "fig10" || i == "fig12" || i == "fig13" || i == "fig14" || i == "fig17" ||
-        i == "fig18" || i == "fig19")
+    if (i == "fig10" || i == "fig12" || i == "fig13" || i == "fig14" || i == "fig17" || i == "fig18" || i == "fig19")
       n.wet = true;
     if (i == "fig12") n.contacts_only = true;
     if (i == "fig9" || i == "fig16") n.swcc = true;
   }
+  n.table2_starts = items.count("table2") && !n.wet;
   return n;
 }
 
@@ -115,12 +118,13 @@ std::string submit_campaign(const Connection& conn, const std::string& name, con
 }
 
 v1::CampaignSpec campaign(const Options& o, const std::string& menisci, const std::vector<double>& thetas,
-                          const std::vector<double>& suctions) {
+                          const std::vector<double>& suctions,
+                          const std::vector<double>& confining = kConfiningPa) {
   v1::CampaignSpec c;
   *c.mutable_base() = triaxial_base(o, menisci);
   for (double t : thetas) c.add_theta_deg(t);
   for (double s : suctions) c.add_suctions_pa(s);
-  for (double s3 : kConfiningPa) c.add_confining_pa(s3);
+  for (double s3 : confining) c.add_confining_pa(s3);
   for (auto seed : o.seeds) c.add_seeds(seed);
   return c;
 }
@@ -301,8 +305,14 @@ int run_reproduce(Context& ctx, const Options& o) {
   if (need.wet) wet = submit_campaign(conn, "wet", campaign(o, "contacts_then_stretched", kThetasDeg, kSuctionsPa));
   if (need.contacts_only) contacts_only = submit_campaign(conn, "contacts-only", campaign(o, "contacts_only", {0}, kSuctionsPa));
   if (need.swcc) swcc = submit_swcc(conn, o);
+  std::string starts;
+  if (need.table2_starts) {
+    v1::CampaignSpec c = campaign(o, "contacts_then_stretched", kThetasDeg, {20e3, 300e3}, {20e3});
+    c.mutable_base()->mutable_triaxial()->set_max_axial_strain(kStartStrain);
+    starts = submit_campaign(conn, "table2-starts", c);
+  }
   std::vector<std::string> campaigns, singles;
-  for (const auto* c : {&dry, &wet, &contacts_only})
+  for (const auto* c : {&dry, &wet, &contacts_only, &starts})
     if (!c->empty()) campaigns.push_back(*c);
   for (const auto& p : swcc) singles.push_back(p.id);
   *ctx.err << "reproduce: campaigns " << (campaigns.empty() ? "none " : "");
@@ -315,13 +325,15 @@ int run_reproduce(Context& ctx, const Options& o) {
   report["seeds"] = o.seeds;
   report["max_axial_strain"] = o.max_strain;
   report["items"] = std::vector<std::string>(items.begin(), items.end());
-  report["campaigns"] = {{"dry", dry}, {"wet", wet}, {"contacts_only", contacts_only}};
+  report["campaigns"] = {{"dry", dry}, {"wet", wet}, {"contacts_only", contacts_only}, {"table2_starts", starts}};
   report["failed_jobs"] = failed;
   std::ostringstream md;
   md << "# Reproduction of Duriez & Wan, \"Contact angle mechanical influence in wet granular soils\"\n\n";
   md << "`pendular reproduce --particles " << o.particles << " --max-strain " << o.max_strain << "` on "
      << o.seeds.size() << " seed(s); campaigns: dry " << (dry.empty() ? "-" : dry) << ", wet "
-     << (wet.empty() ? "-" : wet) << ", contacts-only " << (contacts_only.empty() ? "-" : contacts_only) << ".\n\n";
+     << (wet.empty() ? "-" : wet) << ", contacts-only " << (contacts_only.empty() ? "-" : contacts_only);
+  if (!starts.empty()) md << ", Table 2's starts " << starts << " (loaded to " << kStartStrain << " axial strain)";
+  md << ".\n\n";
   if (!failed.empty()) {
     md << "**" << failed.size() << " job(s) failed**; what depends on them is missing or rests on fewer jobs:\n\n";
     for (const auto& f : failed) md << "- " << f << "\n";
@@ -348,7 +360,7 @@ int run_reproduce(Context& ctx, const Options& o) {
        << fmt("%.2f", phi0) << "°; difference " << fmt("%+.2f", phi0 - kPaperDryPhiDeg) << "°.\n\n";
   }
   if (items.count("table2")) {
-    const auto t2 = table2_of(main_summary);
+    const auto t2 = table2_of(starts.empty() ? main_summary : campaign_summary(conn, starts));
     nlohmann::json j = nlohmann::json::object();
     md << "## Table 2: initial degree of saturation (%) at σ3 = 20 kPa\n\n| u_c | θ | this run | paper | ratio |\n|---:|---:|---:|---:|---:|\n";
     int within = 0, cells = 0;

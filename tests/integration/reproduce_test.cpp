@@ -67,6 +67,17 @@ TEST(Reproduce, WritesTheReportAndARerunReusesItsJobs) {
   EXPECT_EQ(report2["table2"], report["table2"]);
   EXPECT_EQ(report2["phi_dry_deg"], report["phi_dry_deg"]);
 
+  // Table 2 asked alone: its eight starts (theta x 20, 300 kPa at sigma3 = 20 kPa, loaded to 0.1 %),
+  // not the wet campaign; their starting states are the wet campaign's, bit for bit.
+  const std::string dir2 = d.data_dir() + "/study-table2";
+  auto t2 = run({pendular_path(), "--server", d.address(), "reproduce", "--out", dir2, "--particles", "60",
+                 "--max-strain", "0.01", "--only", "table2"});
+  ASSERT_EQ(t2.exit_code, 0) << t2.err;
+  EXPECT_EQ(jobs_in_store(d), jobs + 8);
+  const auto report3 = nlohmann::json::parse(read(dir2 + "/report.json"));
+  EXPECT_EQ(report3["table2"], report["table2"]);
+  EXPECT_TRUE(report3["campaigns"]["wet"].get<std::string>().empty());
+
   auto bad = run({pendular_path(), "--server", d.address(), "reproduce", "--out", dir, "--only", "fig99"});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("fig99"), std::string::npos) << bad.err;
