@@ -1,9 +1,10 @@
-// dem_bench [--steps K] [--repeats R] [--threads T] [--kernels automatic|scalar|blocked|all] PACKING...
+// dem_bench [--steps K] [--repeats R] [--threads T] [--kernels automatic|scalar|blocked|all] [--measure] PACKING...
 // For each packing, kernel, law (peer deck, paper) and 1 and 2 threads (or only T): best and median
 // particle-steps/s over R repeats of K timed steps after the decks' 200 warm-up steps, with contacts
 // per particle (the same set-up as pendular-run bench / experiments::run_bench). --kernels picks the
-// dry kernel of the unmeasured steps (SceneSettings::dry_kernel; all give the same bits): "all" runs
-// scalar and blocked side by side, repeats interleaved.
+// pair kernel (SceneSettings::pair_kernel; all give the same bits): "all" runs scalar and blocked
+// side by side, repeats interleaved. --measure: every timed step measures (stresses, stiffness,
+// energies), as the protocols' steps do; without it, unmeasured steps as the peer decks'.
 // dem_bench --bandwidth: single-thread STREAM-style triad, DRAM-sized and cache-sized arrays.
 #include <algorithm>
 #include <chrono>
@@ -44,13 +45,14 @@ struct Run {
 
 // As experiments::run_bench: dt 3e-8 s, skin 8.7 um, density 2650; peer law kn = 1450 N/m,
 // gamma_n/t = 2e6/1e6 1/s, no local damping; paper law with local damping 0.2.
-Run run(const dem::Packing& pk, dem::ContactLaw law, int threads, dem::DryKernel kernel, std::int64_t steps) {
+Run run(const dem::Packing& pk, dem::ContactLaw law, int threads, dem::PairKernel kernel, std::int64_t steps,
+        bool measure) {
   dem::SceneSettings set;
   set.law = law;
   set.threads = threads;
   set.timestep_s = 3e-8;
   set.neighbor.skin_m = 8.7e-6;
-  set.dry_kernel = kernel;
+  set.pair_kernel = kernel;
   if (law == dem::ContactLaw::peer_linear) {
     set.params.kn_n_per_m = 1450.0;
     set.params.gamma_n_per_s = 2e6;
@@ -61,7 +63,11 @@ Run run(const dem::Packing& pk, dem::ContactLaw law, int threads, dem::DryKernel
   scene.run(200);
   const long long r0 = scene.pair_list().rebuild_count;
   const auto t0 = std::chrono::steady_clock::now();
-  scene.run(steps);
+  if (measure) {
+    for (std::int64_t k = 0; k < steps; ++k) scene.step(true);
+  } else {
+    scene.run(steps);
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Run r;
   r.rate = static_cast<double>(scene.particles().size()) * static_cast<double>(steps) / wall;
@@ -71,8 +77,8 @@ Run run(const dem::Packing& pk, dem::ContactLaw law, int threads, dem::DryKernel
   return r;
 }
 
-const char* name(dem::DryKernel k) {
-  return k == dem::DryKernel::scalar ? "scalar" : k == dem::DryKernel::blocked ? "blocked" : "automatic";
+const char* name(dem::PairKernel k) {
+  return k == dem::PairKernel::scalar ? "scalar" : k == dem::PairKernel::blocked ? "blocked" : "automatic";
 }
 
 }  // namespace
@@ -80,9 +86,10 @@ const char* name(dem::DryKernel k) {
 int main(int argc, char** argv) {
   std::int64_t steps = 2000;
   int repeats = 3;
-  std::vector<dem::DryKernel> kernels{dem::DryKernel::automatic};
+  std::vector<dem::PairKernel> kernels{dem::PairKernel::automatic};
   std::vector<int> thread_counts{1, 2};
   std::vector<std::string> files;
+  bool measure = false;
   for (int a = 1; a < argc; ++a) {
     const std::string s = argv[a];
     if (s == "--steps" && a + 1 < argc) {
@@ -94,15 +101,17 @@ int main(int argc, char** argv) {
     } else if (s == "--kernels" && a + 1 < argc) {
       const std::string k = argv[++a];
       if (k == "all") {
-        kernels = {dem::DryKernel::scalar, dem::DryKernel::blocked};
+        kernels = {dem::PairKernel::scalar, dem::PairKernel::blocked};
       } else if (k == "scalar" || k == "blocked" || k == "automatic") {
-        kernels = {k == "scalar" ? dem::DryKernel::scalar
-                   : k == "blocked" ? dem::DryKernel::blocked
-                                    : dem::DryKernel::automatic};
+        kernels = {k == "scalar" ? dem::PairKernel::scalar
+                   : k == "blocked" ? dem::PairKernel::blocked
+                                    : dem::PairKernel::automatic};
       } else {
         std::fprintf(stderr, "error: --kernels: automatic, scalar, blocked or all\n");
         return 2;
       }
+    } else if (s == "--measure") {
+      measure = true;
     } else if (s == "--bandwidth") {
       // Memory-traffic ceiling: single-thread triad, DRAM-sized and cache-sized (the 20k working set
       // is a few MB).
@@ -111,7 +120,8 @@ int main(int argc, char** argv) {
       return 0;
     } else if (s == "--help" || s == "-h") {
       std::printf(
-          "usage: dem_bench [--steps K] [--repeats R] [--threads T] [--kernels automatic|scalar|blocked|all] PACKING.xyzr...\n"
+          "usage: dem_bench [--steps K] [--repeats R] [--threads T] [--kernels automatic|scalar|blocked|all] [--measure] "
+          "PACKING.xyzr...\n"
           "       dem_bench --bandwidth\n");
       return 0;
     } else {
@@ -122,6 +132,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: give at least one packing file; --steps and --repeats must be >= 1\n");
     return 2;
   }
+  std::printf("%s steps, %lld timed after 200 warm-up, best and median of %d\n\n", measure ? "measuring" : "unmeasured", static_cast<long long>(steps), repeats);
   std::printf("| particles | kernel | law | threads | best Mps/s | median Mps/s | contacts/particle | rebuilds |\n");
   std::printf("|---:|---|---|---:|---:|---:|---:|---:|\n");
   for (const auto& f : files) {
@@ -132,7 +143,7 @@ int main(int argc, char** argv) {
         std::vector<Run> last(kernels.size());
         for (int r = 0; r < repeats; ++r) {
           for (std::size_t k = 0; k < kernels.size(); ++k) {
-            last[k] = run(pk, law, threads, kernels[k], steps);
+            last[k] = run(pk, law, threads, kernels[k], steps, measure);
             rates[k].push_back(last[k].rate);
           }
         }

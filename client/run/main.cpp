@@ -410,9 +410,10 @@ int run_bench_cmd(ex::BenchSpec spec, const std::string& law) {
   std::printf(
       "{\"particles\": %zu, \"steps\": %lld, \"threads\": %d, \"law\": \"%s\", \"wall_s\": %.4f, "
       "\"particle_steps_per_s\": %.4g, \"contacts_per_particle\": %.4f, \"pairs_per_particle\": %.3f, "
-      "\"rebuilds\": %lld, \"timestep_s\": %.3e}\n",
+      "\"rebuilds\": %lld, \"timestep_s\": %.3e, \"measured\": %s}\n",
       r.particles, static_cast<long long>(r.steps), spec.threads, law.c_str(), r.wall_s, r.particle_steps_per_s,
-      r.contacts_per_particle, r.pairs_per_particle, static_cast<long long>(r.rebuilds), r.timestep_s);
+      r.contacts_per_particle, r.pairs_per_particle, static_cast<long long>(r.rebuilds), r.timestep_s,
+      spec.measure_every_step ? "true" : "false");
   return 0;
 }
 
@@ -503,6 +504,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   bench->add_option("--dt", bs.timestep_s, "time step, s")->check(CLI::Range(1e-12, 1e-3));
   bench->add_option("--skin", bs.skin_m, "Verlet skin, m")->check(CLI::Range(1e-9, 1e-2));
+  bench->add_flag("--measure", bs.measure_every_step,
+                  "measure every timed step (stresses, stiffness, energies), as the triaxial, isotropic and SWCC "
+                  "protocols do; default: unmeasured steps, as the peer decks'");
   bool no_sort = false;
   bench->add_flag("--no-sort", no_sort, "keep the file's particle order (no spatial sorting)");
   bench->add_option("--chunk-particles", bs.particles_per_chunk,

@@ -66,13 +66,39 @@ inline void store_slot(double* slots, std::uint32_t slot, double fx, double fy, 
 inline V3T<double> v3t(const V3& v) { return {v.x, v.y, v.z}; }
 inline V3 v3(const V3T<double>& v) { return {v.x, v.y, v.z}; }
 
+// The running sums of a measuring step over one chunk's pairs, in pair order. Every path that
+// measures (the scalar rows, the blocked kernel's measure_block) continues these same chains with
+// the same expressions, so the sums are the same bits whichever path ran which rows; the chunk's
+// RowSums receive them once, at the end (add_chain).
+struct MeasureChain {
+  double s[9] = {};  // sum -f (x) d over contacts, row-major (Love-Weber, contact force)
+  double k[3] = {};  // sum kn d_a^4 / |d|^2 (the servo's affine stiffness)
+  double fsum = 0.0, energy = 0.0;
+  std::int64_t contacts = 0;
+  double c[9] = {};  // the same moment of the capillary forces (wet)
+  std::int64_t menisci = 0;
+};
+
+inline void add_chain(RowSums& sums, const MeasureChain& a, bool wet) {
+  for (int c = 0; c < 9; ++c) sums.moment[c] += a.s[c];
+  for (int c = 0; c < 3; ++c) sums.stiffness[c] += a.k[c];
+  sums.force_sum += a.fsum;
+  sums.energy += a.energy;
+  sums.contacts += a.contacts;
+  if (wet) {
+    for (int c = 0; c < 9; ++c) sums.capillary_moment[c] += a.c[c];
+    sums.menisci += a.menisci;
+  }
+}
+
 // The scalar rows: the geometry (law/geometry.h) and the law (law/law.h) with T = double, the same
 // templates the SIMD lanes run; a branch on the contact test. kWet: the capillary law on top of Law
 // (in.capillary non-null, mode != dry); kWet = false is the dry kernel: every wet statement is behind
 // `if constexpr (kWet)`.
 template <class Law, bool kMeasure, bool kWet>
 [[gnu::always_inline]] inline void rows(const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
-                                         std::size_t ihi, std::size_t own_hi, RowSums& sums) {
+                                         std::size_t ihi, std::size_t own_hi, RowSums& sums,
+                                         MeasureChain* chain = nullptr) {
   constexpr bool kRolling = Law::RollingModel::kActive;
   const double *x = in.x, *y = in.y, *z = in.z, *vx = in.vx, *vy = in.vy, *vz = in.vz;
   const double *wx = in.wx, *wy = in.wy, *wz = in.wz, *rad = in.radius, *im = in.inv_mass;
@@ -86,14 +112,19 @@ template <class Law, bool kMeasure, bool kWet>
   const LawParams prm = in.params;
   const double dt = in.dt_s;
   double *fx = out.fx, *fy = out.fy, *fz = out.fz, *tx = out.tx, *ty = out.ty, *tz = out.tz;
-  double s00 = 0, s01 = 0, s02 = 0, s10 = 0, s11 = 0, s12 = 0, s20 = 0, s21 = 0, s22 = 0;
-  double k0 = 0, k1 = 0, k2 = 0, fsum = 0, energy = 0;
-  std::int64_t contacts = 0;
+  // kMeasure: the chain's sums continued (a local copy, kept in registers, stored back at the end).
+  MeasureChain a;
+  if constexpr (kMeasure) a = *chain;
+  double &s00 = a.s[0], &s01 = a.s[1], &s02 = a.s[2], &s10 = a.s[3], &s11 = a.s[4], &s12 = a.s[5], &s20 = a.s[6],
+         &s21 = a.s[7], &s22 = a.s[8];
+  double &k0 = a.k[0], &k1 = a.k[1], &k2 = a.k[2], &fsum = a.fsum, &energy = a.energy;
+  std::int64_t& contacts = a.contacts;
   [[maybe_unused]] const capillary::CapillaryParams* cap = in.capillary;
   [[maybe_unused]] capillary::Meniscus* menisc = in.meniscus;
   [[maybe_unused]] BridgeCache* bcache = in.bridge;
-  [[maybe_unused]] double c00 = 0, c01 = 0, c02 = 0, c10 = 0, c11 = 0, c12 = 0, c20 = 0, c21 = 0, c22 = 0;
-  [[maybe_unused]] std::int64_t menisci = 0;
+  [[maybe_unused]] double &c00 = a.c[0], &c01 = a.c[1], &c02 = a.c[2], &c10 = a.c[3], &c11 = a.c[4], &c12 = a.c[5],
+                          &c20 = a.c[6], &c21 = a.c[7], &c22 = a.c[8];
+  [[maybe_unused]] std::int64_t& menisci = a.menisci;
   // all_admissible looks every listed pair up; the history modes only pairs holding a meniscus.
   [[maybe_unused]] const bool lookup_apart = kWet && cap->mode == capillary::MeniscusMode::all_admissible;
   // Apart pairs are looked up only by the modes that keep (or form) menisci at a distance.
@@ -211,23 +242,7 @@ template <class Law, bool kMeasure, bool kWet>
       tx[i] += ri * txi; ty[i] += ri * tyi; tz[i] += ri * tzi;
     }
   }
-  if constexpr (kMeasure) {
-    const double m[9] = {s00, s01, s02, s10, s11, s12, s20, s21, s22};
-    for (int c = 0; c < 9; ++c) sums.moment[c] += m[c];
-    sums.stiffness[0] += k0;
-    sums.stiffness[1] += k1;
-    sums.stiffness[2] += k2;
-    sums.force_sum += fsum;
-    sums.energy += energy;
-    sums.contacts += contacts;
-    if constexpr (kWet) {
-      const double c[9] = {c00, c01, c02, c10, c11, c12, c20, c21, c22};
-      for (int k = 0; k < 9; ++k) sums.capillary_moment[k] += c[k];
-      sums.menisci += menisci;
-    }
-  } else {
-    (void)sums;
-  }
+  if constexpr (kMeasure) *chain = a;
 }
 
 // Wet, unmeasured: the capillary law for the pairs pass 1 left (b.slow: a contact whose bridge is
@@ -235,6 +250,8 @@ template <class Law, bool kMeasure, bool kWet>
 // buffered one (as the scalar kernel's f + fc; a pair apart: 0 + fc), in row order (so the first
 // out-of-table pair is the scalar kernel's). The common case, a contact with its cached bridge,
 // was done in pass 1; a pair apart without a meniscus has no force.
+// kMeasure: each slow pair's capillary terms also go to b.terms (measure_block adds them).
+template <bool kMeasure>
 [[gnu::always_inline]] inline void capillary_pass(const ForceInputs& in, std::uint32_t q0, PairBuffer& b,
                                                   RowSums& sums) {
   const capillary::CapillaryParams& cap = *in.capillary;
@@ -250,14 +267,47 @@ template <class Law, bool kMeasure, bool kWet>
     const double ri = rad[i], rj = rad[j], rs = ri + rj;
     const bool in_contact = !(r2 >= rs * rs);
     V3 fc;
-    if (capillary_force(cap, bridges_apart, i, j, ri, rj, std::sqrt(r2), rs, d, in_contact, in.meniscus[q],
-                        in.bridge[q], sums, fc)) {
+    const bool has = capillary_force(cap, bridges_apart, i, j, ri, rj, std::sqrt(r2), rs, d, in_contact,
+                                     in.meniscus[q], in.bridge[q], sums, fc);
+    if (has) {
       const std::uint32_t k = q - q0;
       b.fx[k] = b.fx[k] + fc.x;
       b.fy[k] = b.fy[k] + fc.y;
       b.fz[k] = b.fz[k] + fc.z;
     }
+    if constexpr (kMeasure) {
+      if (has) {  // else pass 1's zeros stand (a pair it left had no cached bridge)
+        const std::uint32_t k = q - q0;
+        MeasureTerms& m = *b.terms;
+        const double t[9] = {fc.x * d.x, fc.x * d.y, fc.x * d.z, fc.y * d.x, fc.y * d.y,
+                             fc.y * d.z, fc.z * d.x, fc.z * d.y, fc.z * d.z};
+        for (int c = 0; c < 9; ++c) m.capillary[c][k] = t[c];
+        m.meniscus[k] = 1.0;
+      }
+    }
   }
+}
+
+// A measuring step's sums over a block's pairs [q0, q0 + n), after pass 1 and the capillary pass:
+// the chunk's chains continued in pair order with the terms they left (MeasureTerms: the scalar
+// rows' expressions, zero for a pair without one), so that a measured blocked step gives the scalar
+// rows' sums bit for bit. A zero term leaves a sum unchanged: x - 0 and x + 0 are x for every x a
+// sum here can hold (the sums start at +0, and none reaches -0: a difference of equal values is +0).
+template <bool kWet>
+[[gnu::noinline]] void measure_block(const MeasureTerms& m, std::uint32_t n, MeasureChain& chain) {
+  MeasureChain a = chain;
+  for (std::uint32_t k = 0; k < n; ++k) {
+    for (int c = 0; c < 9; ++c) a.s[c] -= m.moment[c][k];
+    for (int c = 0; c < 3; ++c) a.k[c] += m.stiffness[c][k];
+    a.fsum += m.force[k];
+    a.energy += m.energy[k];
+    a.contacts += static_cast<std::int64_t>(m.contact[k]);
+    if constexpr (kWet) {
+      for (int c = 0; c < 9; ++c) a.c[c] -= m.capillary[c][k];
+      a.menisci += static_cast<std::int64_t>(m.meniscus[k]);
+    }
+  }
+  chain = a;
 }
 
 // The rare partner in a later chunk (pass 2): pair q's share of buffered pair k, to its halo slot.
@@ -345,14 +395,19 @@ void integrate_fused(FusedIntegration& fi, std::size_t& d, std::size_t lo, std::
   }
 }
 
-template <class Law, bool kWet>
+// kMeasure: the measuring sums too (measure_block after each block, the long rows' scalar rows
+// continuing the same chain).
+template <class Law, bool kWet, bool kMeasure>
 [[gnu::always_inline]] inline void rows_blocked(const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
                                                  std::size_t ihi, std::size_t own_hi, RowSums& sums,
-                                                 FusedIntegration* fused) {
+                                                 FusedIntegration* fused, MeasureChain* chain) {
   constexpr bool kRolling = Law::RollingModel::kActive;
   const std::uint32_t* first = in.first;
-  const PairPassFn pass = (kWet ? in.kernels->wet : in.kernels->dry)[in.law];
+  const PairPassFn pass = (kMeasure ? (kWet ? in.kernels->wet_measure : in.kernels->dry_measure)
+                                     : (kWet ? in.kernels->wet : in.kernels->dry))[in.law];
   PairBuffer b;
+  [[maybe_unused]] MeasureTerms terms;
+  if constexpr (kMeasure) b.terms = &terms;
   std::size_t d = 0;  // cursor in fused->deferred
   std::size_t i = ilo;
   while (i < ihi) {
@@ -360,12 +415,13 @@ template <class Law, bool kWet>
     std::size_t iend = i;
     while (iend < ihi && first[iend + 1] - q0 <= kBlock) ++iend;
     if (iend == i) {  // one row longer than a block: the scalar rows
-      rows<Law, false, kWet>(in, out, i, i + 1, own_hi, sums);
+      rows<Law, kMeasure, kWet>(in, out, i, i + 1, own_hi, sums, chain);
       iend = i + 1;
     } else {
       b.nslow = 0;
       pass(in, q0, first[iend], b);
-      if constexpr (kWet) capillary_pass(in, q0, b, sums);
+      if constexpr (kWet) capillary_pass<kMeasure>(in, q0, b, sums);
+      if constexpr (kMeasure) measure_block<kWet>(terms, first[iend] - q0, *chain);
       scatter_block<kRolling>(b, in, out, i, iend, q0, own_hi);
     }
     if (fused != nullptr) integrate_fused(*fused, d, i, iend);
@@ -376,33 +432,47 @@ template <class Law, bool kWet>
 
 }  // namespace
 
-// Dry unmeasured steps: the blocked kernel (small chunks: the scalar rows); measuring steps: the
-// scalar rows; wet unmeasured steps: the blocked kernel.
+// The blocked kernel, measuring or not, unless the scene asks for the scalar rows
+// (PairKernel::scalar) or a dry chunk is small (automatic: fewer pairs than the table's
+// blocked_min_pairs); every choice gives the same bits, measured sums included.
 void accumulate_rows(bool measure, const ForceInputs& in, const ForceOutputs& out, std::size_t ilo, std::size_t ihi,
                      std::size_t own_hi, RowSums& sums, FusedIntegration* fused) {
   if (fused != nullptr) fused->done = false;
   const ContactLaw c = static_cast<ContactLaw>(in.law / kRollingModelCount);
   const RollingModel r = static_cast<RollingModel>(in.law % kRollingModelCount);
+  MeasureChain chain;
 #if PENDULAR_DEM_WET
   if (in.capillary != nullptr) {
+    const bool blocked = in.pair_kernel != PairKernel::scalar;
     with_law(c, r, [&]<class Law, int>() {
-      measure ? rows<Law, true, true>(in, out, ilo, ihi, own_hi, sums)
-              : rows_blocked<Law, true>(in, out, ilo, ihi, own_hi, sums, nullptr);
+      if (blocked) {
+        measure ? rows_blocked<Law, true, true>(in, out, ilo, ihi, own_hi, sums, nullptr, &chain)
+                : rows_blocked<Law, true, false>(in, out, ilo, ihi, own_hi, sums, nullptr, nullptr);
+      } else {
+        measure ? rows<Law, true, true>(in, out, ilo, ihi, own_hi, sums, &chain)
+                : rows<Law, false, true>(in, out, ilo, ihi, own_hi, sums);
+      }
     });
+    if (measure) add_chain(sums, chain, true);
     return;
   }
 #endif
   // A small dry chunk (a few thousand pairs) stays in the inner caches and its contact pattern is
   // learnt by the branch predictor: there the scalar rows are faster (measured, see docs/dem.md);
   // both give the same bits.
-  const bool blocked = !measure && (in.dry_kernel == DryKernel::blocked ||
-                                    (in.dry_kernel == DryKernel::automatic &&
-                                     in.first[ihi] - in.first[ilo] >= in.kernels->blocked_min_pairs));
+  const bool blocked = in.pair_kernel == PairKernel::blocked ||
+                       (in.pair_kernel == PairKernel::automatic &&
+                        in.first[ihi] - in.first[ilo] >= in.kernels->blocked_min_pairs);
   with_law(c, r, [&]<class Law, int>() {
-    blocked ? rows_blocked<Law, false>(in, out, ilo, ihi, own_hi, sums, fused)
-    : measure ? rows<Law, true, false>(in, out, ilo, ihi, own_hi, sums)
+    if (blocked) {
+      measure ? rows_blocked<Law, false, true>(in, out, ilo, ihi, own_hi, sums, fused, &chain)
+              : rows_blocked<Law, false, false>(in, out, ilo, ihi, own_hi, sums, fused, nullptr);
+    } else {
+      measure ? rows<Law, true, false>(in, out, ilo, ihi, own_hi, sums, &chain)
               : rows<Law, false, false>(in, out, ilo, ihi, own_hi, sums);
+    }
   });
+  if (measure) add_chain(sums, chain, false);
 }
 
 }  // namespace pendular::dem::detail

@@ -8,12 +8,12 @@
 
 namespace pendular::dem::detail {
 namespace {
-template <class Law, bool kWet>
+template <class Law, bool kWet, bool kMeasure>
 void pass(const ForceInputs& in, std::uint32_t q0, std::uint32_t q1, PairBuffer& b) {
   std::uint32_t q = q0;
-  for (; q + 4 <= q1; q += 4) pair_lanes<Law, D4, kWet>(in, q, q - q0, b);
-  for (; q + 2 <= q1; q += 2) pair_lanes<Law, D2, kWet>(in, q, q - q0, b);
-  for (; q < q1; ++q) pair_lanes<Law, double, kWet>(in, q, q - q0, b);
+  for (; q + 4 <= q1; q += 4) pair_lanes<Law, D4, kWet, false, kMeasure>(in, q, q - q0, b);
+  for (; q + 2 <= q1; q += 2) pair_lanes<Law, D2, kWet, false, kMeasure>(in, q, q - q0, b);
+  for (; q < q1; ++q) pair_lanes<Law, double, kWet, false, kMeasure>(in, q, q - q0, b);
 }
 }  // namespace
 // Also the AVX-512 table's integration (that unit includes no Eigen: see its comment).

@@ -13,13 +13,13 @@ namespace pendular::dem::detail {
 void integrate_avx2(Particles& P, const PairList& pl, const StepConsts& k, std::size_t lo, std::size_t hi,
                     bool measure, double* kin, double& max_u2, double& force_sum);
 namespace {
-template <class Law, bool kWet>
+template <class Law, bool kWet, bool kMeasure>
 void pass(const ForceInputs& in, std::uint32_t q0, std::uint32_t q1, PairBuffer& b) {
   std::uint32_t q = q0;
-  for (; q + 8 <= q1; q += 8) pair_lanes<Law, D8, kWet, true>(in, q, q - q0, b);
-  for (; q + 4 <= q1; q += 4) pair_lanes<Law, D4, kWet, true>(in, q, q - q0, b);
-  for (; q + 2 <= q1; q += 2) pair_lanes<Law, D2, kWet>(in, q, q - q0, b);
-  for (; q < q1; ++q) pair_lanes<Law, double, kWet>(in, q, q - q0, b);
+  for (; q + 8 <= q1; q += 8) pair_lanes<Law, D8, kWet, true, kMeasure>(in, q, q - q0, b);
+  for (; q + 4 <= q1; q += 4) pair_lanes<Law, D4, kWet, true, kMeasure>(in, q, q - q0, b);
+  for (; q + 2 <= q1; q += 2) pair_lanes<Law, D2, kWet, false, kMeasure>(in, q, q - q0, b);
+  for (; q < q1; ++q) pair_lanes<Law, double, kWet, false, kMeasure>(in, q, q - q0, b);
 }
 }  // namespace
 }  // namespace pendular::dem::detail

@@ -13,10 +13,11 @@
 
 namespace pendular::dem {
 
-// Which pair kernel dry steps without measurement use (all give the same bits; measuring and wet
-// steps choose their own): automatic = the blocked, vectorised kernel on chunks of at least
-// KernelTable::blocked_min_pairs pairs, else the scalar rows (faster on small lists).
-enum class DryKernel { automatic, scalar, blocked };
+// Which pair kernel a step uses, measuring or not, dry or wet (all give the same bits, measured
+// sums included): automatic = the blocked, vectorised kernel for wet steps and for dry chunks of at
+// least KernelTable::blocked_min_pairs pairs, else the scalar rows (faster on small dry lists);
+// scalar and blocked force one (tests, benchmarks).
+enum class PairKernel { automatic, scalar, blocked };
 
 }  // namespace pendular::dem
 
@@ -59,7 +60,7 @@ struct ForceInputs {
   capillary::Meniscus* meniscus = nullptr;  // parallel to packed (PairList::meniscus); wet only
   BridgeCache* bridge = nullptr;            // parallel to packed (PairList::bridge); wet only
   bool lookup_apart = false;                // wet: mode all_admissible (every pair apart is looked up)
-  DryKernel dry_kernel = DryKernel::automatic;
+  PairKernel pair_kernel = PairKernel::automatic;
   // Parallel to packed: the pair's halo slot (halo.h), or kNoSlot when its partner is in the row's chunk.
   const std::uint32_t* slot_of = nullptr;
   double* slots = nullptr;  // kSlotDoubles per slot, written by the rows that own them
@@ -100,6 +101,22 @@ struct PairBuffer {
   alignas(64) double mx[kBlock];  // rolling laws only
   alignas(64) double my[kBlock];
   alignas(64) double mz[kBlock];
+  // A measuring step's per-pair terms (MeasureTerms), or nullptr on an unmeasured step.
+  struct MeasureTerms* terms = nullptr;
+};
+
+// A measuring step's per-pair terms of one block, by slot (the scalar rows' expressions, computed by
+// the lanes of pass 1 and, for the pairs it leaves, the capillary pass; zero for a pair without
+// one): force_kernel.cpp's measure_block adds them to the chunk's running sums in pair order, so
+// that the sums are the scalar rows' bit for bit.
+struct MeasureTerms {
+  alignas(64) double moment[9][kBlock];      // f_a d_b of a contact (contact force on 1, branch 1 -> 2)
+  alignas(64) double stiffness[3][kBlock];   // kn d_a^4 / |d|^2
+  alignas(64) double force[kBlock];          // |f|
+  alignas(64) double energy[kBlock];         // the springs' elastic energy
+  alignas(64) double contact[kBlock];        // 1 for a contact, else 0
+  alignas(64) double capillary[9][kBlock];   // fc_a d_b of a pair holding a bridge (wet)
+  alignas(64) double meniscus[kBlock];       // 1 for a pair holding a bridge, else 0 (wet)
 };
 
 // Constants of one integration step.

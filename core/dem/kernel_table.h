@@ -32,6 +32,9 @@ struct KernelTable {
   Simd simd;
   PairPassFn dry[kKernelLaws];  // indexed by law_index(contact law, rolling model)
   PairPassFn wet[kKernelLaws];
+  // The same passes for measuring steps: they also write the pairs' terms of the sums (b.terms).
+  PairPassFn dry_measure[kKernelLaws];
+  PairPassFn wet_measure[kKernelLaws];
   IntegrateFn integrate;
   // Whether the set's pass reads the kinematics records (ForceInputs::kin) rather than the arrays.
   bool reads_kinematics_records;

@@ -113,6 +113,16 @@ template <class T>
   }
 }
 
+// W consecutive doubles at p from the lanes of v (one store).
+template <class T>
+inline void store_lane(double* p, T v) {
+  if constexpr (std::is_same_v<T, double>) {
+    *p = v;
+  } else {
+    std::memcpy(p, &v, sizeof(T));
+  }
+}
+
 // Pairs [q, q + width) of the block, k = q - q0 their buffer slot: the geometry
 // (law/geometry.h) and the law (law/law.h) over lanes, the very templates the scalar rows run
 // with T = double; the contact test is a select (a pair apart is computed, then zeroed).
@@ -120,10 +130,12 @@ template <class T>
 // force here too, as the scalar kernel's f + (force_n / dist) d; every pair that needs the full
 // capillary law (a contact not cached yet, a pair apart holding a meniscus, or any pair apart in
 // all_admissible) is appended to b.slow for the capillary pass, without a branch.
+// kMeasure: the pairs' terms of the measuring sums to b.terms as well (MeasureTerms: the scalar
+// rows' expressions, selected to zero for a pair apart).
 // kKin: the particles come from the kinematics records (in.kin; the AVX-512 lanes), else from
 // the arrays, one scalar load per lane and field (the AVX2 and SSE2 lanes, where the records did
 // not pay for their upkeep: measured, docs/dem.md).
-template <class Law, class T, bool kWet = false, bool kKin = false>
+template <class Law, class T, bool kWet = false, bool kKin = false, bool kMeasure = false>
 [[gnu::always_inline]] inline void pair_lanes(const ForceInputs& in, std::uint32_t q, std::uint32_t k, PairBuffer& b) {
   using L = Lanes<T>;
   constexpr int W = L::kWidth;
@@ -216,6 +228,13 @@ template <class Law, class T, bool kWet = false, bool kKin = false>
     }
     const auto cached = contact & (cf >= 0.0);
     const T s = L::select(cached, cf / dist, L::zero());
+    if constexpr (kMeasure) {  // the cached bridge's terms (zero for the others: the capillary pass fills the slow ones)
+      const V3T<T> fc = s * d;
+      MeasureTerms& m = *b.terms;
+      const T t[9] = {fc.x * d.x, fc.x * d.y, fc.x * d.z, fc.y * d.x, fc.y * d.y, fc.y * d.z, fc.z * d.x, fc.z * d.y, fc.z * d.z};
+      for (int c = 0; c < 9; ++c) store_lane<T>(m.capillary[c] + k, t[c]);
+      store_lane<T>(m.meniscus + k, L::select(cached, L::zero() + 1.0, L::zero()));
+    }
     fo = fo + s * d;
     const auto apart = L::mnot(contact);
     const auto slow = (contact & (cf < 0.0)) | (apart & (present | L::mask_all(in.lookup_apart)));
@@ -223,6 +242,22 @@ template <class Law, class T, bool kWet = false, bool kKin = false>
       b.slow[b.nslow] = q + static_cast<std::uint32_t>(m);
       b.nslow += static_cast<std::uint32_t>(L::bit(slow, m));
     }
+  }
+  if constexpr (kMeasure) {
+    // The contact's terms, as the scalar rows form them (force_kernel.cpp's rows<Law, true, kWet>):
+    // f (x) d, kn d_a^4 / r2, |f|, the springs' energy with the updated springs.
+    MeasureTerms& m = *b.terms;
+    const V3T<T> f = select<T>(contact, po.force_on_1, zero);
+    const T t[9] = {f.x * d.x, f.x * d.y, f.x * d.z, f.y * d.x, f.y * d.y, f.y * d.z, f.z * d.x, f.z * d.y, f.z * d.z};
+    for (int c = 0; c < 9; ++c) store_lane<T>(m.moment[c] + k, t[c]);
+    const T kn = Law::servo_stiffness(in.params, ri, rj, g.overlap);
+    const T inv_r2 = 1.0 / r2;
+    store_lane<T>(m.stiffness[0] + k, L::select(contact, kn * d.x * d.x * d.x * d.x * inv_r2, L::zero()));
+    store_lane<T>(m.stiffness[1] + k, L::select(contact, kn * d.y * d.y * d.y * d.y * inv_r2, L::zero()));
+    store_lane<T>(m.stiffness[2] + k, L::select(contact, kn * d.z * d.z * d.z * d.z * inv_r2, L::zero()));
+    store_lane<T>(m.force + k, L::sqrt(dot(f, f)));
+    store_lane<T>(m.energy + k, L::select(contact, Law::elastic_energy(in.params, ri, rj, g.overlap, fs, fr), L::zero()));
+    store_lane<T>(m.contact + k, L::select(contact, L::zero() + 1.0, L::zero()));
   }
   store_springs<T>(st + 3 * q, fs);
   [[maybe_unused]] V3T<T> mo = zero;

@@ -276,21 +276,21 @@ struct Scene::StepWork {
   std::vector<double> max_u2, force_sum;
 };
 
-detail::ForceInputs Scene::force_inputs(bool measure) {
+detail::ForceInputs Scene::force_inputs() {
   Particles& P = particles_;
   detail::ForceInputs in;
   in.x = P.x.data(); in.y = P.y.data(); in.z = P.z.data();
   in.vx = P.vx.data(); in.vy = P.vy.data(); in.vz = P.vz.data();
   in.wx = P.wx.data(); in.wy = P.wy.data(); in.wz = P.wz.data();
   in.radius = P.radius.data(); in.inv_mass = P.inv_mass.data();
-  // The lanes that read the kinematics copy (AVX-512; unmeasured steps: dry above the table's
-  // blocked_min_pairs, wet always) get it refreshed; the others and the scalar rows (measuring
-  // steps) do not read it, and a scene that runs only them keeps none (a protocol that measures
-  // every step).
-  const bool kin_wanted = kernels_->reads_kinematics_records && !measure &&
-                          (capillary() != nullptr || settings_.dry_kernel == DryKernel::blocked ||
-                           (settings_.dry_kernel == DryKernel::automatic &&
-                            pairs_.pairs.size() >= kernels_->blocked_min_pairs));
+  // The lanes that read the kinematics copy (AVX-512; blocked steps, measuring or not: dry above the
+  // table's blocked_min_pairs, wet always, unless PairKernel::scalar) get it refreshed; the scalar
+  // rows do not read it, and a scene that runs only them keeps none.
+  const bool kin_wanted = kernels_->reads_kinematics_records &&
+                          (capillary() != nullptr ? settings_.pair_kernel != PairKernel::scalar
+                                                  : settings_.pair_kernel == PairKernel::blocked ||
+                                                        (settings_.pair_kernel == PairKernel::automatic &&
+                                                         pairs_.pairs.size() >= kernels_->blocked_min_pairs));
   if (!kin_wanted) {
     kin_valid_ = false;
   } else if (!kin_valid_) {
@@ -324,7 +324,7 @@ detail::ForceInputs Scene::force_inputs(bool measure) {
   in.meniscus = in.capillary != nullptr ? pairs_.meniscus.data() : nullptr;
   in.bridge = in.capillary != nullptr ? pairs_.bridge.data() : nullptr;
   in.lookup_apart = in.capillary != nullptr && in.capillary->mode == capillary::MeniscusMode::all_admissible;
-  in.dry_kernel = settings_.dry_kernel;
+  in.pair_kernel = settings_.pair_kernel;
   in.law = detail::law_index(settings_.law, settings_.rolling);
   in.kernels = kernels_;
   in.slot_of = chunks_.slot_of.data();
@@ -456,7 +456,7 @@ void Scene::step(bool measure) {
   const int nt = settings_.threads;
   StepWork w;
   w.measure = measure;
-  w.in = force_inputs(measure);
+  w.in = force_inputs();
   w.kin = w.in.kin != nullptr ? kin_ : nullptr;  // the same copy, writable for the integration
   w.consts = step_consts();
   Particles& P = particles_;

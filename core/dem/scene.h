@@ -42,7 +42,7 @@ struct SceneSettings {
   double timestep_safety = 0.5;
   NeighborSettings neighbor;    // skin_m 0: the scene uses 0.4 times the smallest radius
   int threads = 1;
-  DryKernel dry_kernel = DryKernel::automatic;
+  PairKernel pair_kernel = PairKernel::automatic;
   // The SIMD lanes of the blocked kernels and the integration (every choice gives the same bits;
   // tests run each). automatic: the widest the CPU has. A set the CPU lacks is refused at
   // construction (std::invalid_argument naming it).
@@ -176,7 +176,7 @@ class Scene {
   void make_deferred(int threads);
   // The step's parts (scene.cpp): inputs, the per-thread pair phase, the reduction.
   struct StepWork;
-  detail::ForceInputs force_inputs(bool measure);
+  detail::ForceInputs force_inputs();
   detail::StepConsts step_consts() const;
   void pair_phase(StepWork& w, int thread, int threads);
   double reduce(const StepWork& w);  // throws for an out-of-table pair; returns the max displacement^2

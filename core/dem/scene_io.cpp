@@ -68,7 +68,7 @@ void put_settings(bytes::Writer& w, const SceneSettings& s) {
   w.flag(n.range_for_menisci_only);
   w.flag(n.reduced_mass);
   w.flag(n.rolling);
-  w.u32(static_cast<std::uint32_t>(s.dry_kernel));
+  w.u32(static_cast<std::uint32_t>(s.pair_kernel));
   w.u64(s.particles_per_chunk);
   w.flag(s.capillary.has_value());
   if (s.capillary) {
@@ -99,7 +99,7 @@ SceneSettings get_settings(bytes::Reader& r) {
   n.range_for_menisci_only = r.flag();
   n.reduced_mass = r.flag();
   n.rolling = r.flag();
-  s.dry_kernel = get_enum<DryKernel>(r, 3);
+  s.pair_kernel = get_enum<PairKernel>(r, 3);
   s.particles_per_chunk = static_cast<std::size_t>(r.u64());
   if (r.flag()) {
     capillary::CapillaryParams c;

@@ -46,7 +46,11 @@ BenchResult run_bench(const BenchSpec& spec, Observer& observer) {
   const std::int64_t chunk = 500;
   for (std::int64_t done = 0; done < spec.steps;) {
     const std::int64_t k = std::min(chunk, spec.steps - done);
-    scene.run(k);
+    if (spec.measure_every_step) {
+      for (std::int64_t s = 0; s < k; ++s) scene.step(true);
+    } else {
+      scene.run(k);
+    }
     done += k;
     Progress pr;
     pr.phase = "bench";

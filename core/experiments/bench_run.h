@@ -27,6 +27,9 @@ struct BenchSpec {
   std::size_t particles_per_chunk = dem::kParticlesPerChunk;
   // Rolling resistance (dem/law/rolling.h) on top of the law; 0: none.
   double rolling_friction = 0.0;
+  // Measure every timed step (stresses, stiffness, energies), as the protocols' steps do; false:
+  // unmeasured steps, as the peer decks' (no output between their thermo lines).
+  bool measure_every_step = false;
 };
 
 struct BenchResult {

@@ -81,15 +81,17 @@ struct Law {
   }
 
   // Measuring-step quantities of a contact: the normal tangent stiffness (the stress servo's
-  // gain) and the elastic energy of the normal, shear and rolling springs.
-  static double servo_stiffness(const LawParams& p, double r1, double r2, double overlap) {
+  // gain) and the elastic energy of the normal, shear and rolling springs. Over T as the rest: the
+  // scalar rows and the measuring lanes compute the same expressions.
+  template <class T>
+  static T servo_stiffness(const LawParams& p, T r1, T r2, T overlap) {
     return Normal::tangent_stiffness(Normal::eval(p, r1, r2, reduced_radius(r1, r2), overlap), overlap);
   }
-  static double elastic_energy(const LawParams& p, double r1, double r2, double overlap, const V3T<double>& fs,
-                               const V3T<double>& fr) {
-    const NormalState<double> n = Normal::eval(p, r1, r2, reduced_radius(r1, r2), overlap);
-    double e = Normal::energy(n, overlap) + 0.5 * dot(fs, fs) / Tangential::stiffness(p, n, r1, r2, overlap);
-    if constexpr (Rolling::kActive) e += 0.5 * dot(fr, fr) / (p.rolling_stiffness_ratio * n.kn);
+  template <class T>
+  static T elastic_energy(const LawParams& p, T r1, T r2, T overlap, const V3T<T>& fs, const V3T<T>& fr) {
+    const NormalState<T> n = Normal::eval(p, r1, r2, reduced_radius(r1, r2), overlap);
+    T e = Normal::energy(n, overlap) + 0.5 * dot(fs, fs) / Tangential::stiffness(p, n, r1, r2, overlap);
+    if constexpr (Rolling::kActive) e = e + 0.5 * dot(fr, fr) / (p.rolling_stiffness_ratio * n.kn);
     return e;
   }
 };

@@ -8,6 +8,7 @@
 #include "dem/measurements.h"
 #include "dem/scene.h"
 #include "dem/simd.h"
+#include "test_util.h"
 
 namespace pendular::dem {
 namespace {
@@ -47,9 +48,10 @@ TEST(Scene, BitwiseDeterministicForAGivenThreadCount) {
   EXPECT_EQ(a.particles().id, b.particles().id);
 }
 
-// The unmeasured dry step runs the blocked, vectorised kernel; the measuring step the scalar one.
-// Same law arithmetic: the trajectories agree bit for bit, with a sheared, compressed cell,
-// rebuilds, both laws and 1 or 2 threads.
+// The blocked, vectorised kernel (a) against the scalar rows (b, measuring every step): the same law
+// arithmetic, so the trajectories agree bit for bit, with a sheared, compressed cell, rebuilds,
+// every law and 1 or 2 threads; a's measuring steps (one in seven; the others unmeasured, which
+// fuse the integration) give b's sums bit for bit.
 void expect_blocked_kernel_matches_scalar(ContactLaw law, int threads, Simd simd, int steps = 2500,
                                           RollingModel rolling = RollingModel::none) {
   const auto make = [&] {
@@ -57,7 +59,7 @@ void expect_blocked_kernel_matches_scalar(ContactLaw law, int threads, Simd simd
     s.settings().law = law;
     s.settings().rolling = rolling;
     s.settings().params.rolling_friction = 0.1;
-    s.settings().dry_kernel = DryKernel::blocked;  // the cloud's list is below the automatic threshold
+    s.settings().pair_kernel = PairKernel::blocked;  // the cloud's list is below the automatic threshold
     if (law == ContactLaw::peer_linear) {
       s.settings().params.kn_n_per_m = 1450.0;
       s.settings().params.gamma_n_per_s = 2e6;
@@ -70,12 +72,21 @@ void expect_blocked_kernel_matches_scalar(ContactLaw law, int threads, Simd simd
     return s;
   };
   Scene a = make(), b = make();
+  b.settings().pair_kernel = PairKernel::scalar;
   ASSERT_EQ(a.simd(), simd);
+  int compared = 0;
   for (int k = 0; k < steps; ++k) {
-    a.step(false);
+    const bool measure = k % 7 == 3;
+    a.step(measure);
     b.step(true);
+    if (measure && b.last_measure().contacts > 0) {
+      testing::expect_same_measure(a.last_measure(), b.last_measure(), "step " + std::to_string(k));
+      ++compared;
+      if (::testing::Test::HasFailure()) return;
+    }
   }
   ASSERT_GT(b.last_measure().contacts, 0);
+  EXPECT_GT(compared, 100);
   EXPECT_GT(a.pair_list().rebuild_count, 2);
   // The laws with a dashpot computed per step load the pairs' reduced masses; a rolling dashpot on a
   // stiffness set by the radii is a per-pair constant instead, and rolling and Hertz read R*
@@ -94,16 +105,16 @@ void expect_blocked_kernel_matches_scalar(ContactLaw law, int threads, Simd simd
   EXPECT_EQ(a.particles().tz, b.particles().tz);
 }
 
-TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelPaperLaw) {
+TEST_P(SceneLanes, BlockedKernelMatchesScalarRowsPaperLaw) {
   expect_blocked_kernel_matches_scalar(ContactLaw::linear, 1, GetParam());
 }
-TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelPeerLaw) {
+TEST_P(SceneLanes, BlockedKernelMatchesScalarRowsPeerLaw) {
   expect_blocked_kernel_matches_scalar(ContactLaw::peer_linear, 1, GetParam());
 }
-TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelHertzMindlin) {
+TEST_P(SceneLanes, BlockedKernelMatchesScalarRowsHertzMindlin) {
   expect_blocked_kernel_matches_scalar(ContactLaw::hertz_mindlin, 1, GetParam());
 }
-TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelRollingResistance) {
+TEST_P(SceneLanes, BlockedKernelMatchesScalarRowsRollingResistance) {
   expect_blocked_kernel_matches_scalar(ContactLaw::linear, 1, GetParam(), 2500, RollingModel::sds);
   expect_blocked_kernel_matches_scalar(ContactLaw::hertz_mindlin, 1, GetParam(), 2500, RollingModel::sds);
 }
@@ -131,7 +142,7 @@ TEST(Scene, PairConstantsFollowTheLawParameters) {
   }
 }
 
-TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelTwoThreads) {
+TEST_P(SceneLanes, BlockedKernelMatchesScalarRowsTwoThreads) {
   expect_blocked_kernel_matches_scalar(ContactLaw::linear, 2, GetParam(), 2000);
   expect_blocked_kernel_matches_scalar(ContactLaw::peer_linear, 2, GetParam(), 2000);
   expect_blocked_kernel_matches_scalar(ContactLaw::hertz_mindlin, 2, GetParam(), 2000, RollingModel::sds);
@@ -141,8 +152,8 @@ TEST_P(SceneLanes, UnmeasuredStepMatchesMeasuredKernelTwoThreads) {
 // made through particles() between steps must reach it (the scalar kernel reads the arrays).
 TEST_P(SceneLanes, ParticleChangesBetweenStepsReachTheBlockedKernel) {
   Scene a = compressed_cloud(1, 5, GetParam()), b = compressed_cloud(1);
-  a.settings().dry_kernel = DryKernel::blocked;
-  b.settings().dry_kernel = DryKernel::scalar;
+  a.settings().pair_kernel = PairKernel::blocked;
+  b.settings().pair_kernel = PairKernel::scalar;
   for (int k = 0; k < 2500; ++k) {  // into contact
     a.step(false);
     b.step(false);
@@ -171,10 +182,56 @@ TEST_P(SceneLanes, ParticleChangesBetweenStepsReachTheBlockedKernel) {
   EXPECT_EQ(a.particles().wz, b.particles().wz);
 }
 
+// A row longer than a block (kBlock pairs) runs the scalar rows inside the blocked kernel: its
+// measuring sums continue the block's chain in pair order, so a measured blocked step still gives
+// the scalar rows' sums bit for bit. A wide Verlet skin makes rows that long.
+TEST_P(SceneLanes, MeasuredBlockedStepWithRowsLongerThanABlock) {
+  CloudSpec spec;
+  spec.particles = 1200;
+  spec.solid_fraction = 0.44;
+  spec.seed = 11;
+  const Packing pk = make_loose_cloud(spec, ParticleSizeDistribution::paper_default());
+  const auto make = [&](PairKernel kernel, Simd simd) {
+    SceneSettings set;
+    set.simd = simd;
+    set.pair_kernel = kernel;
+    set.neighbor.skin_m = 0.2e-3;
+    Packing p = pk;
+    Scene s(std::move(p.particles), p.cell, set);
+    s.cell().set_velocity_gradient(-500.0 * Eigen::Matrix3d::Identity());
+    return s;
+  };
+  Scene a = make(PairKernel::blocked, GetParam()), b = make(PairKernel::scalar, Simd::automatic);
+  a.step(true);
+  b.step(true);
+  const std::vector<std::uint32_t>& first = a.pair_list().first;
+  std::uint32_t longest = 0, short_rows = 0;
+  for (std::size_t i = 0; i + 1 < first.size(); ++i) {
+    longest = std::max(longest, first[i + 1] - first[i]);
+    short_rows += first[i + 1] - first[i] <= detail::kBlock ? 1u : 0u;
+  }
+  ASSERT_GT(longest, detail::kBlock) << "no row longer than a block: widen the skin";
+  ASSERT_GT(short_rows, 0u);
+  int compared = 0;
+  for (int k = 0; k < 400; ++k) {
+    const bool measure = k % 5 == 0;
+    a.step(measure);
+    b.step(true);
+    if (measure && b.last_measure().contacts > 0) {
+      testing::expect_same_measure(a.last_measure(), b.last_measure(), "step " + std::to_string(k));
+      ++compared;
+      if (HasFailure()) return;
+    }
+  }
+  EXPECT_GT(compared, 10);
+  EXPECT_EQ(a.particles().x, b.particles().x);
+  EXPECT_EQ(a.particles().wz, b.particles().wz);
+}
+
 TEST_P(SceneLanes, ScalarAndBlockedDryKernelsAgree) {
   Scene a = compressed_cloud(1), b = compressed_cloud(1, 5, GetParam());
-  a.settings().dry_kernel = DryKernel::scalar;
-  b.settings().dry_kernel = DryKernel::blocked;
+  a.settings().pair_kernel = PairKernel::scalar;
+  b.settings().pair_kernel = PairKernel::blocked;
   for (int k = 0; k < 2500; ++k) {
     a.step(false);
     b.step(false);
@@ -208,14 +265,14 @@ TEST(Scene, LanesTheCpuLacksAreRefused) {
 // 1, 2, 3 and 5 threads (5 > the 4 chunks) follow the same trajectory bit for bit, and measure the
 // same stresses, energies and unbalanced forces, with blocked (fused) and scalar dry steps,
 // rebuilds and a sheared cell.
-void expect_same_bits_on_any_thread_count(ContactLaw law, DryKernel kernel,
+void expect_same_bits_on_any_thread_count(ContactLaw law, PairKernel kernel,
                                          RollingModel rolling = RollingModel::none) {
   const auto make = [&](int threads) {
     Scene s = compressed_cloud(threads);
     s.settings().law = law;
     s.settings().rolling = rolling;
     s.settings().params.rolling_friction = 0.1;
-    s.settings().dry_kernel = kernel;
+    s.settings().pair_kernel = kernel;
     s.settings().particles_per_chunk = 64;  // 300 particles: 4 chunks
     Eigen::Matrix3d l = -500.0 * Eigen::Matrix3d::Identity();
     l(0, 1) = 300.0;
@@ -250,14 +307,14 @@ void expect_same_bits_on_any_thread_count(ContactLaw law, DryKernel kernel,
 }
 
 TEST(Scene, SameBitsOnAnyThreadCountBlockedKernel) {
-  expect_same_bits_on_any_thread_count(ContactLaw::linear, DryKernel::blocked);
-  expect_same_bits_on_any_thread_count(ContactLaw::peer_linear, DryKernel::blocked);
+  expect_same_bits_on_any_thread_count(ContactLaw::linear, PairKernel::blocked);
+  expect_same_bits_on_any_thread_count(ContactLaw::peer_linear, PairKernel::blocked);
 }
 TEST(Scene, SameBitsOnAnyThreadCountScalarKernel) {
-  expect_same_bits_on_any_thread_count(ContactLaw::linear, DryKernel::scalar);
+  expect_same_bits_on_any_thread_count(ContactLaw::linear, PairKernel::scalar);
 }
 TEST(Scene, SameBitsOnAnyThreadCountHertzMindlinWithRolling) {
-  expect_same_bits_on_any_thread_count(ContactLaw::hertz_mindlin, DryKernel::blocked, RollingModel::sds);
+  expect_same_bits_on_any_thread_count(ContactLaw::hertz_mindlin, PairKernel::blocked, RollingModel::sds);
 }
 
 // With the default decomposition a small scene is one chunk: its second thread has no rows, and

@@ -12,6 +12,7 @@
 #include "dem/simd.h"
 #include "tables/bridge_table.h"
 #include "capillary/capillary_params.h"
+#include "test_util.h"
 
 namespace pendular::dem {
 namespace {
@@ -77,8 +78,9 @@ void expect_same_trajectory(capillary::MeniscusMode mode, int threads) {
   }
 }
 
-// Unmeasured wet steps run the blocked kernel (vectorised contact law, then a capillary pass),
-// measuring steps the scalar one: same trajectory bit for bit.
+// The blocked kernel (a: vectorised contact law, then a capillary pass) against the scalar rows (b,
+// measuring every step): same trajectory bit for bit, and a's measuring steps (one in seven) give
+// b's sums, capillary stress and meniscus count included, bit for bit.
 void expect_blocked_matches_scalar(capillary::MeniscusMode mode, int threads, Simd simd, int steps = 1500,
                                    ContactLaw law = ContactLaw::linear, RollingModel rolling = RollingModel::none) {
   Scene a = cloud(mode, threads, 0.0, simd), b = cloud(mode, threads);
@@ -88,12 +90,21 @@ void expect_blocked_matches_scalar(capillary::MeniscusMode mode, int threads, Si
     s->settings().rolling = rolling;
     s->settings().params.rolling_friction = 0.1;
   }
+  b.settings().pair_kernel = PairKernel::scalar;
+  int compared = 0;
   for (int k = 0; k < steps; ++k) {
-    a.step(false);
+    const bool measure = k % 7 == 3;
+    a.step(measure);
     b.step(true);
+    if (measure && b.last_measure().menisci > 0) {
+      testing::expect_same_measure(a.last_measure(), b.last_measure(), "step " + std::to_string(k));
+      ++compared;
+      if (::testing::Test::HasFailure()) return;
+    }
   }
   a.step(true);
   b.step(true);
+  EXPECT_GT(compared, steps / 14);
   EXPECT_GT(a.last_measure().menisci, 0);
   EXPECT_EQ(a.last_measure().menisci, b.last_measure().menisci);
   EXPECT_EQ(a.particles().x, b.particles().x);
