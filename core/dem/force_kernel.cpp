@@ -430,6 +430,26 @@ template <class Law, bool kWet, bool kMeasure>
   if (fused != nullptr) fused->done = true;
 }
 
+// One chunk's rows with the law the inputs name: the blocked kernel or the scalar rows, measuring
+// or not (the measuring sums go to sums once, at the end).
+template <bool kWet>
+void run_rows(bool blocked, bool measure, const ForceInputs& in, const ForceOutputs& out, std::size_t ilo,
+              std::size_t ihi, std::size_t own_hi, RowSums& sums, FusedIntegration* fused) {
+  const ContactLaw c = static_cast<ContactLaw>(in.law / kRollingModelCount);
+  const RollingModel r = static_cast<RollingModel>(in.law % kRollingModelCount);
+  MeasureChain chain;
+  with_law(c, r, [&]<class Law, int>() {
+    if (blocked) {
+      measure ? rows_blocked<Law, kWet, true>(in, out, ilo, ihi, own_hi, sums, fused, &chain)
+              : rows_blocked<Law, kWet, false>(in, out, ilo, ihi, own_hi, sums, fused, nullptr);
+    } else {
+      measure ? rows<Law, true, kWet>(in, out, ilo, ihi, own_hi, sums, &chain)
+              : rows<Law, false, kWet>(in, out, ilo, ihi, own_hi, sums);
+    }
+  });
+  if (measure) add_chain(sums, chain, kWet);
+}
+
 }  // namespace
 
 // The blocked kernel, measuring or not, unless the scene asks for the scalar rows
@@ -438,22 +458,9 @@ template <class Law, bool kWet, bool kMeasure>
 void accumulate_rows(bool measure, const ForceInputs& in, const ForceOutputs& out, std::size_t ilo, std::size_t ihi,
                      std::size_t own_hi, RowSums& sums, FusedIntegration* fused) {
   if (fused != nullptr) fused->done = false;
-  const ContactLaw c = static_cast<ContactLaw>(in.law / kRollingModelCount);
-  const RollingModel r = static_cast<RollingModel>(in.law % kRollingModelCount);
-  MeasureChain chain;
 #if PENDULAR_DEM_WET
   if (in.capillary != nullptr) {
-    const bool blocked = in.pair_kernel != PairKernel::scalar;
-    with_law(c, r, [&]<class Law, int>() {
-      if (blocked) {
-        measure ? rows_blocked<Law, true, true>(in, out, ilo, ihi, own_hi, sums, nullptr, &chain)
-                : rows_blocked<Law, true, false>(in, out, ilo, ihi, own_hi, sums, nullptr, nullptr);
-      } else {
-        measure ? rows<Law, true, true>(in, out, ilo, ihi, own_hi, sums, &chain)
-                : rows<Law, false, true>(in, out, ilo, ihi, own_hi, sums);
-      }
-    });
-    if (measure) add_chain(sums, chain, true);
+    run_rows<true>(in.pair_kernel != PairKernel::scalar, measure, in, out, ilo, ihi, own_hi, sums, nullptr);
     return;
   }
 #endif
@@ -463,16 +470,7 @@ void accumulate_rows(bool measure, const ForceInputs& in, const ForceOutputs& ou
   const bool blocked = in.pair_kernel == PairKernel::blocked ||
                        (in.pair_kernel == PairKernel::automatic &&
                         in.first[ihi] - in.first[ilo] >= in.kernels->blocked_min_pairs);
-  with_law(c, r, [&]<class Law, int>() {
-    if (blocked) {
-      measure ? rows_blocked<Law, false, true>(in, out, ilo, ihi, own_hi, sums, fused, &chain)
-              : rows_blocked<Law, false, false>(in, out, ilo, ihi, own_hi, sums, fused, nullptr);
-    } else {
-      measure ? rows<Law, true, false>(in, out, ilo, ihi, own_hi, sums, &chain)
-              : rows<Law, false, false>(in, out, ilo, ihi, own_hi, sums);
-    }
-  });
-  if (measure) add_chain(sums, chain, false);
+  run_rows<false>(blocked, measure, in, out, ilo, ihi, own_hi, sums, fused);
 }
 
 }  // namespace pendular::dem::detail

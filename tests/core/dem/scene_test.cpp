@@ -74,17 +74,9 @@ void expect_blocked_kernel_matches_scalar(ContactLaw law, int threads, Simd simd
   Scene a = make(), b = make();
   b.settings().pair_kernel = PairKernel::scalar;
   ASSERT_EQ(a.simd(), simd);
-  int compared = 0;
-  for (int k = 0; k < steps; ++k) {
-    const bool measure = k % 7 == 3;
-    a.step(measure);
-    b.step(true);
-    if (measure && b.last_measure().contacts > 0) {
-      testing::expect_same_measure(a.last_measure(), b.last_measure(), "step " + std::to_string(k));
-      ++compared;
-      if (::testing::Test::HasFailure()) return;
-    }
-  }
+  const int compared =
+      testing::step_comparing_measures(a, b, steps, 7, [](const StepMeasure& m) { return m.contacts > 0; });
+  if (::testing::Test::HasFailure()) return;
   ASSERT_GT(b.last_measure().contacts, 0);
   EXPECT_GT(compared, 100);
   EXPECT_GT(a.pair_list().rebuild_count, 2);
@@ -212,17 +204,9 @@ TEST_P(SceneLanes, MeasuredBlockedStepWithRowsLongerThanABlock) {
   }
   ASSERT_GT(longest, detail::kBlock) << "no row longer than a block: widen the skin";
   ASSERT_GT(short_rows, 0u);
-  int compared = 0;
-  for (int k = 0; k < 400; ++k) {
-    const bool measure = k % 5 == 0;
-    a.step(measure);
-    b.step(true);
-    if (measure && b.last_measure().contacts > 0) {
-      testing::expect_same_measure(a.last_measure(), b.last_measure(), "step " + std::to_string(k));
-      ++compared;
-      if (HasFailure()) return;
-    }
-  }
+  const int compared =
+      testing::step_comparing_measures(a, b, 400, 5, [](const StepMeasure& m) { return m.contacts > 0; });
+  if (HasFailure()) return;
   EXPECT_GT(compared, 10);
   EXPECT_EQ(a.particles().x, b.particles().x);
   EXPECT_EQ(a.particles().wz, b.particles().wz);

@@ -35,4 +35,23 @@ inline void expect_same_measure(const StepMeasure& a, const StepMeasure& b, cons
   EXPECT_EQ(a.menisci, b.menisci) << what;
 }
 
+// Steps a (measuring one step in `every`) and b (measuring every step) side by side; at each of a's
+// measuring steps where useful(b's sums) holds, expects a's sums to be b's bit for bit. Returns how
+// many steps it compared (it stops at the first that differs).
+template <class Useful>
+int step_comparing_measures(Scene& a, Scene& b, int steps, int every, Useful useful) {
+  int compared = 0;
+  for (int k = 0; k < steps; ++k) {
+    const bool measure = k % every == every / 2;
+    a.step(measure);
+    b.step(true);
+    if (measure && useful(b.last_measure())) {
+      expect_same_measure(a.last_measure(), b.last_measure(), "step " + std::to_string(k));
+      ++compared;
+      if (::testing::Test::HasFailure()) break;
+    }
+  }
+  return compared;
+}
+
 }  // namespace pendular::dem::testing

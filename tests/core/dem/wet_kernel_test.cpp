@@ -91,17 +91,9 @@ void expect_blocked_matches_scalar(capillary::MeniscusMode mode, int threads, Si
     s->settings().params.rolling_friction = 0.1;
   }
   b.settings().pair_kernel = PairKernel::scalar;
-  int compared = 0;
-  for (int k = 0; k < steps; ++k) {
-    const bool measure = k % 7 == 3;
-    a.step(measure);
-    b.step(true);
-    if (measure && b.last_measure().menisci > 0) {
-      testing::expect_same_measure(a.last_measure(), b.last_measure(), "step " + std::to_string(k));
-      ++compared;
-      if (::testing::Test::HasFailure()) return;
-    }
-  }
+  const int compared =
+      testing::step_comparing_measures(a, b, steps, 7, [](const StepMeasure& m) { return m.menisci > 0; });
+  if (::testing::Test::HasFailure()) return;
   a.step(true);
   b.step(true);
   EXPECT_GT(compared, steps / 14);
