@@ -406,7 +406,7 @@ template <class Law, bool kWet, bool kMeasure>
   const PairPassFn pass = (kMeasure ? (kWet ? in.kernels->wet_measure : in.kernels->dry_measure)
                                      : (kWet ? in.kernels->wet : in.kernels->dry))[in.law];
   PairBuffer b;
-  [[maybe_unused]] MeasureTerms terms;
+  [[maybe_unused]] std::conditional_t<kMeasure, MeasureTerms, char> terms;  // 50 KiB: measuring steps only
   if constexpr (kMeasure) b.terms = &terms;
   std::size_t d = 0;  // cursor in fused->deferred
   std::size_t i = ilo;
