@@ -132,7 +132,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: give at least one packing file; --steps and --repeats must be >= 1\n");
     return 2;
   }
-  std::printf("%s steps, %lld timed after 200 warm-up, best and median of %d\n\n", measure ? "measuring" : "unmeasured", static_cast<long long>(steps), repeats);
+  std::printf("%s steps, %lld timed after 200 warm-up, best and median of %d\n\n", measure ? "measuring" : "unmeasured",
+              static_cast<long long>(steps), repeats);
   std::printf("| particles | kernel | law | threads | best Mps/s | median Mps/s | contacts/particle | rebuilds |\n");
   std::printf("|---:|---|---|---:|---:|---:|---:|---:|\n");
   for (const auto& f : files) {

@@ -1,4 +1,4 @@
-// Small builders for hand-made scenes.
+// Small builders for hand-made scenes, and comparisons of two scenes' measuring sums.
 #pragma once
 
 #include <gtest/gtest.h>
