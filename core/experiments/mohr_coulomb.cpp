@@ -31,6 +31,9 @@ double kp_of(double friction_deg) {
   return (1 + s) / (1 - s);
 }
 
+// The inverse of kp_of, in radians: sin(phi) = (Kp - 1) / (Kp + 1), for Kp > 1.
+double friction_rad_of(double kp) { return std::asin((kp - 1) / (kp + 1)); }
+
 }  // namespace
 
 MohrCoulombFit fit_mohr_coulomb(const std::vector<Peak>& peaks) {
@@ -62,7 +65,7 @@ MohrCoulombFit fit_mohr_coulomb(const std::vector<Peak>& peaks) {
     out.why = "Kp <= 1: sigma1 does not grow faster than sigma3 (no friction)";
     return out;
   }
-  const double phi = std::asin((kp - 1) / (kp + 1));
+  const double phi = friction_rad_of(kp);
   const double c = b / (2 * std::sqrt(kp));
   out.friction_deg = phi * kDeg;
   out.cohesion_pa = c;
@@ -94,7 +97,7 @@ std::optional<double> cohesionless_friction_deg(const std::vector<Peak>& peaks) 
   if (!(s33 > 0)) return std::nullopt;
   const double kp = s31 / s33;
   if (!(kp > 1)) return std::nullopt;
-  return std::asin((kp - 1) / (kp + 1)) * kDeg;
+  return friction_rad_of(kp) * kDeg;
 }
 
 CohesionEstimate cohesion_at_friction(const std::vector<Peak>& peaks, double friction_deg) {

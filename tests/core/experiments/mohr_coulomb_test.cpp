@@ -176,8 +176,6 @@ TEST(MohrCoulomb, CohesionAddedAtTheDryFrictionAngle) {
   EXPECT_EQ(*own3.stderr_pa, *dry3.cohesion_stderr_pa);
 }
 
-}  // namespace
-
 // The cohesionless fit recovers phi from peaks on a line through the origin (one peak suffices),
 // and, for peaks on a line with c != 0, gives the least-squares Kp through the origin, computed
 // here from its definition; no usable peak, or Kp <= 1, is no angle.
@@ -201,3 +199,5 @@ TEST(MohrCoulomb, CohesionlessFit) {
   EXPECT_FALSE(cohesionless_friction_deg({{10e3, 9e3}}));              // Kp < 1
   EXPECT_FALSE(cohesionless_friction_deg({{NAN, 1e3}}));
 }
+
+}  // namespace
