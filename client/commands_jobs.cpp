@@ -105,7 +105,7 @@ struct SpecFlags {
   std::string file;
   std::optional<int> particles, threads;
   std::optional<std::uint64_t> seed;
-  std::optional<std::string> pressure, confining, suction;
+  std::optional<std::string> pressure, confining, suction, young;
   std::optional<double> max_strain, inertial_number, theta, friction, compaction_friction, record_interval,
       vtk_interval;
   std::optional<std::string> menisci, wetting, preparation;
@@ -119,6 +119,9 @@ struct SpecFlags {
     c->add_option("--seed", seed, "RNG seed of the sample (default 1)");
     c->add_option("--threads", threads, "OpenMP threads for this job (default 1)");
     c->add_option("--friction", friction, "Contact friction angle φ in degrees (default 30)");
+    c->add_option("--young", young,
+                  "The contact law's Y with unit (Pa, kPa, MPa, GPa), e.g. 50MPa (default: Table 1, 50MPa; "
+                  "linear: kn = 2 Y R1 R2 / (R1 + R2))");
     CLI::Option* prep =
         c->add_option("--preparation", preparation,
                       "The sample: paper (default: calibrated to the paper's dry friction angle, 30.1°), dense or "
@@ -172,6 +175,12 @@ struct SpecFlags {
     if (seed) s.mutable_scene()->set_seed(*seed);
     if (threads) s.set_threads(*threads);
     if (friction) s.mutable_scene()->mutable_material()->set_friction_deg(*friction);
+    if (young) {
+      // 0 in the spec means "the default": a stated 0 must not quietly become 50 MPa.
+      const double y = units::parse_modulus_pa(*young, "--young");
+      if (!(y > 0)) throw units::UnitError("--young: " + *young + " is not a stiffness; give a modulus > 0, e.g. 50MPa");
+      s.mutable_scene()->mutable_material()->set_young_pa(y);
+    }
     // Flags override the file: a preset drops the file's friction, a friction makes it custom.
     if (preparation) {
       s.mutable_preparation()->set_preset(*preparation);

@@ -86,18 +86,21 @@ struct Common {
   double dmax_over_dmin = 0.0;
   // The contact law (dem/law/): linear (the paper's) or hertz_mindlin; rolling resistance.
   std::string contact_law = "linear";
+  std::string young;  // with unit; empty: Table 1's 50 MPa
   double poisson_ratio = 0.25;
   double rolling_friction = 0.0;
   double rolling_stiffness_ratio = 0.5;
   double rolling_damping_ratio = 0.3;
 };
 
-// --contact-law, --poisson-ratio and the rolling resistance's three parameters.
+// --contact-law, --young, --poisson-ratio and the rolling resistance's three parameters.
 void add_law(CLI::App* c, Common& o) {
   c->add_option("--contact-law", o.contact_law,
                 "linear (the paper's: kn = 2 Y R1 R2 / (R1 + R2), ks = P kn) or hertz_mindlin (Y is the spheres' E)")
       ->check(CLI::IsMember({"linear", "hertz_mindlin"}))
       ->capture_default_str();
+  c->add_option("--young", o.young,
+                "the contact law's Y with unit (Pa, kPa, MPa, GPa), e.g. 50MPa (default: Table 1, 50MPa)");
   c->add_option("--poisson-ratio", o.poisson_ratio, "the spheres' Poisson ratio (hertz_mindlin)")->capture_default_str();
   c->add_option("--rolling-friction", o.rolling_friction,
                 "rolling resistance mu_r: the rolling moment is capped at mu_r R* fn (0: none)")
@@ -209,6 +212,7 @@ std::string flag_of(const std::string& field, const char* pressure_flag) {
       {"material.density_kg_m3", "the material density (pendular-run: 2650 kg/m^3)"},
       {"sample.psd_curve", "the size distribution (Table 1)"},
       {"material.friction_deg", "--friction"},
+      {"material.young_pa", "--young"},
       {"material.timestep_safety", "--timestep-safety"},
       {"material.poisson_ratio", "--poisson-ratio"},
       {"material.rolling_friction", "--rolling-friction"},
@@ -287,6 +291,7 @@ ex::IsotropicSpec isotropic_spec(const Common& o, double pressure_pa) {
   s.sample.psd_curve = psd_curve(o.dmax_over_dmin);
   s.material.friction_deg = o.friction_deg;
   s.material.contact_law = pendular::dem::parse_contact_law(o.contact_law).value_or(pendular::dem::ContactLaw::linear);
+  if (!o.young.empty()) s.material.young_pa = pendular::units::parse_modulus_pa(o.young, "--young");
   s.material.poisson_ratio = o.poisson_ratio;
   s.material.rolling_friction = o.rolling_friction;
   s.material.rolling_stiffness_ratio = o.rolling_stiffness_ratio;

@@ -15,6 +15,8 @@ struct Unit {
   bool listed = true;  // named in error messages (one spelling of each unit)
 };
 constexpr Unit kPressure[] = {{"Pa", 1.0}, {"kPa", 1e3}, {"MPa", 1e6}};
+// A modulus also takes GPa (a grain's E); a pressure does not (no stress of this tool is that large).
+constexpr Unit kModulus[] = {{"Pa", 1.0}, {"kPa", 1e3}, {"MPa", 1e6}, {"GPa", 1e9}};
 constexpr Unit kTension[] = {{"N/m", 1.0}, {"mN/m", 1e-3}};
 // "µm" twice: the micro sign (U+00B5) and the Greek mu (U+03BC) look the same.
 constexpr Unit kLength[] = {{"m", 1.0}, {"mm", 1e-3}, {"um", 1e-6}, {"\u00b5m", 1e-6}, {"\u03bcm", 1e-6, false}, {"nm", 1e-9}};
@@ -111,6 +113,10 @@ double parse_length_m(const std::string& text, const std::string& flag) {
 
 double parse_pressure_pa(const std::string& text, const std::string& flag) {
   return with_unit(text, flag, kPressure, "a pressure", "20kPa");
+}
+
+double parse_modulus_pa(const std::string& text, const std::string& flag) {
+  return with_unit(text, flag, kModulus, "a modulus", "50MPa");
 }
 
 double parse_surface_tension_n_per_m(const std::string& text, const std::string& flag) {

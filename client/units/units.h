@@ -26,6 +26,8 @@ double parse_length_m(const std::string& text, const std::string& flag);
 double parse_pressure_pa(const std::string& text, const std::string& flag);
 // The same, and within [min_pa, max_pa] (else UnitError naming the range).
 double parse_pressure_pa(const std::string& text, const std::string& flag, double min_pa, double max_pa);
+// An elastic modulus in pascals (a contact's Y, a sphere's E): unit Pa, kPa, MPa, GPa.
+double parse_modulus_pa(const std::string& text, const std::string& flag);
 // A comma-separated list of pressures, e.g. "20kPa,300kPa"; an entry is named "<flag>[i]" in errors.
 std::vector<double> parse_pressure_list_pa(const std::string& text, const std::string& flag);
 // A comma-separated list of plain numbers, e.g. "0,20,40".

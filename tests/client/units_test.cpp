@@ -9,6 +9,7 @@
 namespace {
 
 using pendular::units::parse_length_m;
+using pendular::units::parse_modulus_pa;
 using pendular::units::parse_number;
 using pendular::units::parse_number_list;
 using pendular::units::parse_pressure_list_pa;
@@ -35,6 +36,17 @@ TEST(Units, PressuresInEveryUnitAndCase) {
   EXPECT_DOUBLE_EQ(parse_pressure_pa("0.5mpa", "--suction"), 0.5e6);
   EXPECT_DOUBLE_EQ(parse_pressure_pa("-5kPa", "--suction"), -5e3);  // the sign is the validator's to judge
   EXPECT_DOUBLE_EQ(parse_pressure_pa("2e1kPa", "--suction"), 20e3);
+}
+
+// A modulus takes GPa besides the pressure units (a pressure does not: see the errors below).
+TEST(Units, ModuliInEveryUnitAndCase) {
+  EXPECT_DOUBLE_EQ(parse_modulus_pa("50MPa", "--young"), 50e6);
+  EXPECT_DOUBLE_EQ(parse_modulus_pa("0.1GPa", "--young"), 1e8);
+  EXPECT_DOUBLE_EQ(parse_modulus_pa("70 gpa", "--young"), 70e9);
+  EXPECT_DOUBLE_EQ(parse_modulus_pa("5e4kPa", "--young"), 50e6);
+  EXPECT_DOUBLE_EQ(parse_modulus_pa("1000Pa", "--young"), 1e3);
+  EXPECT_EQ(error_of([] { parse_modulus_pa("50", "--young"); }), "--young: 50 has no unit; give one of Pa, kPa, MPa, GPa");
+  EXPECT_NE(error_of([] { parse_modulus_pa("50 psi", "--young"); }).find("unknown unit 'psi'"), std::string::npos);
 }
 
 TEST(Units, LengthsInEveryUnitAndCase) {

@@ -170,6 +170,8 @@ TEST(Defaults, BareNumbersAreRefusedByBothPrograms) {
   } daemon_cases[] = {
       {{"submit", "triaxial", "--suction", "20"}, "--suction: 20 has no unit; give one of Pa, kPa, MPa"},
       {{"submit", "triaxial", "--confining", "20000"}, "--confining: 20000 has no unit; give one of Pa, kPa, MPa"},
+      {{"submit", "triaxial", "--young", "50"}, "--young: 50 has no unit; give one of Pa, kPa, MPa, GPa"},
+      {{"submit", "isotropic", "--young", "0"}, "--young: 0 is not a stiffness"},
       {{"submit", "campaign", "--suction", "0,20"}, "--suction[1]: 20 has no unit"},
       {{"bridge", "at", "--r1", "1", "--r2", "1mm", "--suction", "20kPa", "--theta", "20", "--distance", "0um"},
        "--r1: 1 has no unit; give one of m, mm, um, µm, nm"},
@@ -184,6 +186,7 @@ TEST(Defaults, BareNumbersAreRefusedByBothPrograms) {
   }
   for (const auto& args : std::vector<std::vector<std::string>>{
            {"triaxial", "--confining", "20"}, {"triaxial", "--suction", "20"}, {"isotropic", "--pressure", "10000"},
+           {"isotropic", "--young", "50"},
            {"swcc", "--suctions", "1kPa,2", "--menisci", "contacts_only"}}) {
     std::vector<std::string> argv = {pendular_run_path()};
     argv.insert(argv.end(), args.begin(), args.end());
@@ -206,6 +209,22 @@ TEST(Defaults, UnitsAreCaseInsensitiveInBothPrograms) {
   auto r = run({pendular_run_path(), "triaxial", "--particles", "100", "--max-strain", "0.002", "--confining", "50KPA"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("\"triaxial\""), std::string::npos) << r.out.substr(0, 600);  // (the scale: units_tests)
+}
+
+// --young sets the contact law's Y in both programs, with a unit; outside core's range it is exit 2
+// naming the flag.
+TEST(Defaults, YoungsModulusIsAFlagOfBothPrograms) {
+  Daemon d;
+  auto sub = cli(d, {"-o", "json", "submit", "triaxial", "--particles", "100", "--max-strain", "0.002", "--young",
+                     "0.1GPa"});
+  ASSERT_EQ(sub.exit_code, 0) << sub.err;
+  v1::SubmitExperimentResponse id;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(sub.out, &id).ok()) << sub.out;
+  EXPECT_EQ(job(d, id.id()).spec().scene().material().young_pa(), 1e8);
+  auto r = run({pendular_run_path(), "isotropic", "--particles", "100", "--pressure", "10kPa", "--young", "1Pa"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--young"), std::string::npos) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
 }
 
 // Jobs you can read: `jobs` lists newest first with each job's kind, liquid and sigma3; `status`
