@@ -244,12 +244,52 @@ std::string fmt(const char* f, double x) {
   return b;
 }
 
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-
 std::string pa_key(double pa) {
   char b[32];
   std::snprintf(b, sizeof b, "%.0f", pa);
   return b;
+}
+
+nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+// The free fits' φ of the wet rows against the paper's statement that every one equals the dry
+// 30.1 ± 0.3° (Section 3.4): a table by θ and u_c, its range and how many are within that band.
+// report.json: phi_wet_deg {"θ": {"u_c in Pa": φ or null}}.
+void wet_friction_section(const v1::CampaignSummary& s, nlohmann::json& report, std::ostream& md) {
+  std::map<double, std::map<double, double>> phi;  // u_c -> θ -> φ
+  nlohmann::json j = nlohmann::json::object();
+  std::vector<double> fitted;
+  for (const auto& r : s.rows()) {
+    if (!(r.suction_pa() > 0)) continue;
+    const double v = r.has_friction_deg() ? r.friction_deg() : std::nan("");
+    phi[r.suction_pa()][r.theta_deg()] = v;
+    j[fmt("%g", r.theta_deg())][pa_key(r.suction_pa())] = num(v);
+    if (std::isfinite(v)) fitted.push_back(v);
+  }
+  report["phi_wet_deg"] = j;
+  md << "## Friction angle of the wet fits\n\nThe paper: φ is unaffected by the liquid, every fit giving 30.1 ± 0.3°. "
+        "Here, the free fit (φ and c) of each θ and u_c over σ3 = 10 and 20 kPa, deg:\n\n| u_c |";
+  for (double t : kThetasDeg) md << " θ = " << t << "° |";
+  md << "\n|---:|";
+  for (std::size_t i = 0; i < kThetasDeg.size(); ++i) md << "---:|";
+  md << "\n";
+  for (const auto& [u, row] : phi) {
+    md << "| " << u / 1e3 << " kPa |";
+    for (double t : kThetasDeg) {
+      const auto x = row.find(t);
+      md << " " << fmt("%.2f", x == row.end() ? std::nan("") : x->second) << " |";
+    }
+    md << "\n";
+  }
+  const auto [lo, hi] = std::minmax_element(fitted.begin(), fitted.end());
+  const auto within = std::count_if(fitted.begin(), fitted.end(), [](double v) { return std::abs(v - kPaperDryPhiDeg) <= 0.3; });
+  md << "\n" << fitted.size() << " fits";
+  if (!fitted.empty())
+    md << ", φ from " << fmt("%.2f", *lo) << "° to " << fmt("%.2f", *hi) << "°, mean " << fmt("%.2f", mean(fitted)) << "°; "
+       << within << " within 30.1 ± 0.3°";
+  md << ". The dry free fit for comparison: " << fmt("%.2f", s.has_dry_friction_deg() ? s.dry_friction_deg() : std::nan(""))
+     << "° (at Table 1's Y a free fit over 10 and 20 kPa lies about 1° above the c = 0 angle: docs/calibration.md, "
+        "\"Why the free fit's c is negative\").\n\n";
 }
 
 // The figure in both formats; a figure that cannot be drawn is reported, not fatal.
@@ -410,6 +450,7 @@ int run_reproduce(Context& ctx, const Options& o) {
     report["cohesion_falls_with_theta_rows"] = falling;
     md << "\nThe paper: the apparent cohesion decreases as θ increases, at every suction. Here: " << falling << " of "
        << rows << " suctions.\n\n";
+    wet_friction_section(main_summary, report, md);
   }
 
   std::vector<std::string> figures, problems;

@@ -53,8 +53,18 @@ TEST(Reproduce, WritesTheReportAndARerunReusesItsJobs) {
     }
   // Sr falls with theta at each suction (more wetting, more liquid), as in the paper's Table 2.
   EXPECT_GT(report["table2"]["20000"]["0"].get<double>(), report["table2"]["20000"]["60"].get<double>());
+  // The wet fits' phi, by theta and suction: a number where the fit exists (both sigma3 ran), in (0, 90).
+  int wet_phis = 0;
+  for (const char* theta : {"0", "20", "40", "60"})
+    for (const auto& [suction, phi] : report["phi_wet_deg"][theta].items()) {
+      if (phi.is_null()) continue;
+      ++wet_phis;
+      EXPECT_GT(phi.get<double>(), 0.0) << theta << " " << suction;
+      EXPECT_LT(phi.get<double>(), 90.0) << theta << " " << suction;
+    }
+  EXPECT_GT(wet_phis, 0) << report["phi_wet_deg"].dump();
   const std::string md = read(dir + "/report.md");
-  for (const char* part : {"Dry friction angle", "30.1", "Table 2", "3.76", "Figures"})
+  for (const char* part : {"Dry friction angle", "30.1", "Table 2", "3.76", "Friction angle of the wet fits", "Figures"})
     EXPECT_NE(md.find(part), std::string::npos) << part;
   for (const char* ext : {".png", ".svg"})
     EXPECT_GT(std::filesystem::file_size(dir + "/fig13_theta_20kPa" + ext), 1000u) << ext;
