@@ -60,6 +60,16 @@ RunResult cli(const Daemon& d, std::vector<std::string> args) {
 
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
+// `pendular -o json submit ARGS…`, which must succeed: the new job's id ("" after a failed check).
+std::string submitted(const Daemon& d, std::vector<std::string> args) {
+  args.insert(args.begin(), {"-o", "json", "submit"});
+  auto r = cli(d, args);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  v1::SubmitExperimentResponse id;
+  EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &id).ok()) << r.out;
+  return id.id();
+}
+
 // A suction without a mode is the paper's wet test, in the job as run and in its result.
 TEST(Defaults, ASuctionWithoutAModeRunsWetThroughTheDaemon) {
   Daemon d;
@@ -200,12 +210,9 @@ TEST(Defaults, BareNumbersAreRefusedByBothPrograms) {
 // The same spellings of a unit are accepted by both: 50kpa is 50 kPa in the CLI and in pendular-run.
 TEST(Defaults, UnitsAreCaseInsensitiveInBothPrograms) {
   Daemon d;
-  auto sub = cli(d, {"-o", "json", "submit", "triaxial", "--particles", "100", "--max-strain", "0.002", "--confining",
-                     "50kpa"});
-  ASSERT_EQ(sub.exit_code, 0) << sub.err;
-  v1::SubmitExperimentResponse id;
-  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(sub.out, &id).ok()) << sub.out;
-  EXPECT_EQ(job(d, id.id()).spec().triaxial().confining_pa(), 50e3);
+  const std::string id = submitted(d, {"triaxial", "--particles", "100", "--max-strain", "0.002", "--confining", "50kpa"});
+  ASSERT_FALSE(id.empty());
+  EXPECT_EQ(job(d, id).spec().triaxial().confining_pa(), 50e3);
   auto r = run({pendular_run_path(), "triaxial", "--particles", "100", "--max-strain", "0.002", "--confining", "50KPA"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("\"triaxial\""), std::string::npos) << r.out.substr(0, 600);  // (the scale: units_tests)
@@ -215,12 +222,9 @@ TEST(Defaults, UnitsAreCaseInsensitiveInBothPrograms) {
 // naming the flag.
 TEST(Defaults, YoungsModulusIsAFlagOfBothPrograms) {
   Daemon d;
-  auto sub = cli(d, {"-o", "json", "submit", "triaxial", "--particles", "100", "--max-strain", "0.002", "--young",
-                     "0.1GPa"});
-  ASSERT_EQ(sub.exit_code, 0) << sub.err;
-  v1::SubmitExperimentResponse id;
-  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(sub.out, &id).ok()) << sub.out;
-  EXPECT_EQ(job(d, id.id()).spec().scene().material().young_pa(), 1e8);
+  const std::string id = submitted(d, {"triaxial", "--particles", "100", "--max-strain", "0.002", "--young", "0.1GPa"});
+  ASSERT_FALSE(id.empty());
+  EXPECT_EQ(job(d, id).spec().scene().material().young_pa(), 1e8);
   auto r = run({pendular_run_path(), "isotropic", "--particles", "100", "--pressure", "10kPa", "--young", "1Pa"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("--young"), std::string::npos) << r.err;
@@ -233,13 +237,9 @@ TEST(Defaults, YoungsModulusIsAFlagOfBothPrograms) {
 TEST(Defaults, JobsSayWhatEachJobIs) {
   Daemon d;
   auto submit = [&](std::vector<std::string> args) {
-    args.insert(args.begin(), {"-o", "json", "submit"});
-    auto r = cli(d, args);
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    v1::SubmitExperimentResponse id;
-    EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &id).ok()) << r.out;
-    EXPECT_EQ(wait_done(d, id.id()), "succeeded") << job(d, id.id()).error();
-    return id.id();
+    const std::string id = submitted(d, std::move(args));
+    EXPECT_EQ(wait_done(d, id), "succeeded") << job(d, id).error();
+    return id;
   };
   const std::string dry = submit({"triaxial", "--particles", "100", "--max-strain", "0.003"});
   const std::string wet = submit({"triaxial", "--particles", "100", "--max-strain", "0.003", "--suction", "20kPa",
