@@ -252,6 +252,16 @@ std::string pa_key(double pa) {
 
 nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
+// The header of a table by u_c (rows) and θ (columns, kThetasDeg), with an optional last column.
+void theta_table_header(std::ostream& md, const char* last_column = nullptr) {
+  md << "| u_c |";
+  for (double t : kThetasDeg) md << " θ = " << t << "° |";
+  if (last_column) md << " " << last_column << " |";
+  md << "\n|---:|";
+  for (std::size_t i = 0; i < kThetasDeg.size() + (last_column ? 1 : 0); ++i) md << "---:|";
+  md << "\n";
+}
+
 // The free fits' φ of the wet rows against the paper's statement that every one equals the dry
 // 30.1 ± 0.3° (Section 3.4): a table by θ and u_c, its range and how many are within that band.
 // report.json: phi_wet_deg {"θ": {"u_c in Pa": φ or null}}.
@@ -268,11 +278,8 @@ void wet_friction_section(const v1::CampaignSummary& s, nlohmann::json& report, 
   }
   report["phi_wet_deg"] = j;
   md << "## Friction angle of the wet fits\n\nThe paper: φ is unaffected by the liquid, every fit giving 30.1 ± 0.3°. "
-        "Here, the free fit (φ and c) of each θ and u_c over σ3 = 10 and 20 kPa, deg:\n\n| u_c |";
-  for (double t : kThetasDeg) md << " θ = " << t << "° |";
-  md << "\n|---:|";
-  for (std::size_t i = 0; i < kThetasDeg.size(); ++i) md << "---:|";
-  md << "\n";
+        "Here, the free fit (φ and c) of each θ and u_c over σ3 = 10 and 20 kPa, deg:\n\n";
+  theta_table_header(md);
   for (const auto& [u, row] : phi) {
     md << "| " << u / 1e3 << " kPa |";
     for (double t : kThetasDeg) {
@@ -425,11 +432,8 @@ int run_reproduce(Context& ctx, const Options& o) {
       for (const auto& [u, v] : row) j[fmt("%g", t)][pa_key(u)] = num(v);
     report["cohesion_pa"] = j;
     md << "## Apparent cohesion c (kPa) by θ and u_c (Fig. 10)\n\nc at the dry friction angle where the dry fit exists"
-          " (the paper's reading), else the free fit's c.\n\n| u_c |";
-    for (double t : kThetasDeg) md << " θ = " << t << "° |";
-    md << " falls with θ |\n|---:|";
-    for (std::size_t i = 0; i <= kThetasDeg.size(); ++i) md << "---:|";
-    md << "\n";
+          " (the paper's reading), else the free fit's c.\n\n";
+    theta_table_header(md, "falls with θ");
     int falling = 0, rows = 0;
     for (double u : kSuctionsPa) {
       md << "| " << u / 1e3 << " kPa |";
