@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include <unistd.h>
 
@@ -132,8 +133,12 @@ v1::CampaignSpec campaign(const Options& o, const std::string& menisci, const st
 struct SwccPath {
   std::string label, id;
   double theta_deg;
+  bool wetting;
 };
 
+// Section 3.2's two paths at p = 10 kPa: the pseudo-primary wetting path holds menisci at contacts
+// only (suction falling from 1 MPa), the pseudo-primary drying path a meniscus at every admissible
+// distance (suction rising from 1 kPa). Their gap is Fig. 9's hysteresis; Fig. 16 is the drying one.
 std::vector<SwccPath> submit_swcc(const Connection& conn, const Options& o) {
   std::vector<SwccPath> paths;
   for (double theta : kThetasDeg)
@@ -141,7 +146,7 @@ std::vector<SwccPath> submit_swcc(const Connection& conn, const Options& o) {
       v1::ExperimentSpec s;
       s.mutable_scene()->set_particles(o.particles);
       s.mutable_scene()->set_seed(o.seeds.front());
-      s.mutable_fluid()->set_menisci("contacts_then_stretched");
+      s.mutable_fluid()->set_menisci(wetting ? "contacts_only" : "all_admissible");
       s.mutable_fluid()->set_theta_deg(theta);
       auto* p = s.mutable_swcc();
       p->set_pressure_pa(kSwccPressurePa);
@@ -155,8 +160,8 @@ std::vector<SwccPath> submit_swcc(const Connection& conn, const Options& o) {
       auto ctx = conn.context();
       check(stub(conn)->SubmitExperiment(ctx.get(), req, &resp), conn);
       char label[64];
-      std::snprintf(label, sizeof label, "θ = %g°, %s", theta, wetting ? "wetting" : "drying");
-      paths.push_back({label, resp.id(), theta});
+      std::snprintf(label, sizeof label, "θ = %g°, %s", theta, wetting ? "wetting (contacts only)" : "drying (all admissible)");
+      paths.push_back({label, resp.id(), theta, wetting});
     }
   return paths;
 }
@@ -297,6 +302,244 @@ void wet_friction_section(const v1::CampaignSummary& s, nlohmann::json& report, 
   md << ". The dry free fit for comparison: " << fmt("%.2f", s.has_dry_friction_deg() ? s.dry_friction_deg() : std::nan(""))
      << "° (at Table 1's Y a free fit over 10 and 20 kPa lies about 1° above the c = 0 angle: docs/calibration.md, "
         "\"Why the free fit's c is negative\").\n\n";
+}
+
+// ---- Figs. 9 and 16: the suction paths, point by point ----
+
+struct SwccPoint {
+  double suction_pa, sr_percent, p_cap_pa, p_chi_pa, p_gamma_pa, overlap;
+};
+struct SwccCurve {
+  const SwccPath* path;
+  std::vector<SwccPoint> points;  // in the path's order
+};
+
+std::vector<SwccPoint> swcc_points(const std::vector<v1::SeriesRow>& series) {
+  std::vector<SwccPoint> out;
+  for (const auto& r : series)
+    if (r.suction_pa() > 0)
+      out.push_back({r.suction_pa(), r.saturation() * 100, r.p_cap_pa(), r.p_chi_pa(), r.p_gamma_pa(),
+                     r.overlapping_menisci_fraction()});
+  return out;
+}
+
+const SwccPoint* point_at(const std::vector<SwccCurve>& curves, double theta, bool wetting, double suction) {
+  for (const auto& c : curves)
+    if (c.path->theta_deg == theta && c.path->wetting == wetting)
+      for (const auto& p : c.points)
+        if (std::abs(p.suction_pa - suction) <= 1e-9 * suction) return &p;
+  return nullptr;
+}
+
+// |value| of a drying curve at a degree of saturation within its range, linear in log S_r between
+// its two nearest points; NaN outside the range (no extrapolation).
+double at_saturation(const std::vector<SwccPoint>& pts, double sr, double SwccPoint::*field) {
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const double a = pts[i - 1].sr_percent, b = pts[i].sr_percent;
+    if (!(a > 0 && b > 0) || sr < std::min(a, b) || sr > std::max(a, b)) continue;
+    const double w = a == b ? 0 : (std::log(sr) - std::log(a)) / (std::log(b) - std::log(a));
+    return std::abs((1 - w) * (pts[i - 1].*field) + w * (pts[i].*field));
+  }
+  return std::nan("");
+}
+
+// The paper's statements on Fig. 9 (Section 3.2): S_r falls with suction; a larger θ holds less
+// water; the pseudo-drying path holds more than the pseudo-wetting one, a "limited hysteresis".
+// On Fig. 16 (Section 4.2, the drying paths): at equal S_r, |p_cap| and |p_χ| fall as θ rises while
+// |p_γ| rises; S_r changes p_cap little. Each is counted here point by point.
+// report.json: swcc {"θ": {"wetting"|"drying": {"u_c in Pa": {sr_percent, p_cap_pa, p_chi_pa,
+// p_gamma_pa, overlapping_menisci_fraction}}}}.
+void swcc_section(const std::vector<SwccCurve>& curves, nlohmann::json& report, std::ostream& md) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& c : curves)
+    for (const auto& p : c.points)
+      j[fmt("%g", c.path->theta_deg)][c.path->wetting ? "wetting" : "drying"][pa_key(p.suction_pa)] = {
+          {"sr_percent", num(p.sr_percent)}, {"p_cap_pa", num(p.p_cap_pa)}, {"p_chi_pa", num(p.p_chi_pa)},
+          {"p_gamma_pa", num(p.p_gamma_pa)}, {"overlapping_menisci_fraction", num(p.overlap)}};
+  report["swcc"] = j;
+
+  md << "## Figs. 9 and 16: suction paths at p = " << kSwccPressurePa / 1e3 << " kPa\n\n"
+     << "Pseudo-wetting: menisci at contacts only, suction falling from 1 MPa; pseudo-drying: a meniscus at every "
+        "admissible distance, suction rising from 1 kPa (Section 3.2). S_r (%), wetting / drying; † where some "
+        "particles' wetted caps overlap (the overlap fraction is above 0: the pendular model no longer holds):\n\n";
+  theta_table_header(md);
+  int hyst_pos = 0, hyst_n = 0, theta_falls = 0, theta_rows = 0;
+  double ratio_lo = INFINITY, ratio_hi = -INFINITY;
+  for (double u : kSuctionsPa) {
+    md << "| " << u / 1e3 << " kPa |";
+    std::vector<double> wet_col, dry_col;
+    for (double t : kThetasDeg) {
+      const auto* w = point_at(curves, t, true, u);
+      const auto* d = point_at(curves, t, false, u);
+      auto cell = [](const SwccPoint* p) {
+        return p ? fmt("%.3g", p->sr_percent) + (p->overlap > 0 ? "†" : "") : std::string("n/a");
+      };
+      md << " " << cell(w) << " / " << cell(d) << " |";
+      wet_col.push_back(w ? w->sr_percent : std::nan(""));
+      dry_col.push_back(d ? d->sr_percent : std::nan(""));
+      if (w && d) {
+        ++hyst_n;
+        hyst_pos += d->sr_percent >= w->sr_percent;
+        if (w->sr_percent > 0 && w->overlap == 0 && d->overlap == 0) {
+          ratio_lo = std::min(ratio_lo, d->sr_percent / w->sr_percent);
+          ratio_hi = std::max(ratio_hi, d->sr_percent / w->sr_percent);
+        }
+      }
+    }
+    md << "\n";
+    for (const auto* col : {&wet_col, &dry_col}) {
+      bool falls = std::all_of(col->begin(), col->end(), [](double v) { return std::isfinite(v); });
+      for (std::size_t i = 1; falls && i < col->size(); ++i) falls = (*col)[i] < (*col)[i - 1];
+      ++theta_rows;
+      theta_falls += falls;
+    }
+  }
+  int paths_falling = 0;
+  for (const auto& c : curves) {
+    std::vector<SwccPoint> by_u = c.points;
+    std::sort(by_u.begin(), by_u.end(), [](auto& a, auto& b) { return a.suction_pa < b.suction_pa; });
+    bool falls = by_u.size() > 1;
+    for (std::size_t i = 1; falls && i < by_u.size(); ++i) falls = by_u[i].sr_percent < by_u[i - 1].sr_percent;
+    paths_falling += falls;
+  }
+  md << "\nS_r falls as u_c rises on " << paths_falling << " of " << curves.size() << " paths. A larger θ holds less "
+     << "water at " << theta_falls << " of " << theta_rows << " (path, u_c) rows. Drying holds at least as much as "
+     << "wetting at " << hyst_pos << " of " << hyst_n << " (θ, u_c) points";
+  if (std::isfinite(ratio_lo))
+    md << "; where no caps overlap on either path, drying / wetting is " << fmt("%.3f", ratio_lo) << "–"
+       << fmt("%.3f", ratio_hi);
+  md << ". The paper: S_r falls with suction, less water for a larger θ (significantly beyond 20°), and a limited "
+        "hysteresis between the two paths.\n\n";
+
+  // Fig. 16: the drying paths' Eq. 18 split, kPa.
+  std::vector<const SwccCurve*> drying;
+  for (double t : kThetasDeg)
+    for (const auto& c : curves)
+      if (c.path->theta_deg == t && !c.path->wetting) drying.push_back(&c);
+  if (drying.empty()) return;
+  md << "Fig. 16, the drying paths: p_cap = p_χ + p_γ (Eq. 18), kPa, as p_cap (p_χ, p_γ):\n\n";
+  theta_table_header(md);
+  for (double u : kSuctionsPa) {
+    md << "| " << u / 1e3 << " kPa |";
+    for (double t : kThetasDeg) {
+      const auto* d = point_at(curves, t, false, u);
+      md << " " << (d ? fmt("%.3f", d->p_cap_pa / 1e3) + " (" + fmt("%.3f", d->p_chi_pa / 1e3) + ", " +
+                            fmt("%.3f", d->p_gamma_pa / 1e3) + ")"
+                      : std::string("n/a"))
+         << " |";
+    }
+    md << "\n";
+  }
+  // At equal S_r: each point of a drying path against the next smaller θ's path interpolated there.
+  int n = 0, cap_falls = 0, chi_falls = 0, gamma_rises = 0;
+  for (std::size_t k = 1; k < drying.size(); ++k)
+    for (const auto& p : drying[k]->points) {
+      const double cap = at_saturation(drying[k - 1]->points, p.sr_percent, &SwccPoint::p_cap_pa);
+      if (!std::isfinite(cap)) continue;
+      ++n;
+      cap_falls += std::abs(p.p_cap_pa) < cap;
+      chi_falls += std::abs(p.p_chi_pa) < at_saturation(drying[k - 1]->points, p.sr_percent, &SwccPoint::p_chi_pa);
+      gamma_rises += std::abs(p.p_gamma_pa) > at_saturation(drying[k - 1]->points, p.sr_percent, &SwccPoint::p_gamma_pa);
+    }
+  md << "\nAt equal S_r (each drying point against the next smaller θ's path, interpolated in log S_r within its "
+        "range): |p_cap| is lower at the larger θ at "
+     << cap_falls << " of " << n << " points, |p_χ| lower at " << chi_falls << ", |p_γ| higher at " << gamma_rises
+     << ". The paper: p_cap and p_χ fall in absolute value as θ rises, at every S_r, p_γ rises.\n\n";
+  md << "Over each drying path, the range of p_cap against that of p_χ (kPa; the paper: S_r has a minor influence on "
+        "p_cap, its two parts changing in opposite directions):\n\n| θ | p_cap | p_χ | p_γ |\n|---:|---:|---:|---:|\n";
+  for (const auto* c : drying) {
+    auto range = [&](double SwccPoint::*f) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (const auto& p : c->points) lo = std::min(lo, p.*f / 1e3), hi = std::max(hi, p.*f / 1e3);
+      return fmt("%.3f", lo) + " to " + fmt("%.3f", hi);
+    };
+    md << "| " << c->path->theta_deg << "° | " << range(&SwccPoint::p_cap_pa) << " | " << range(&SwccPoint::p_chi_pa)
+       << " | " << range(&SwccPoint::p_gamma_pa) << " |\n";
+  }
+  md << "\n";
+}
+
+// Fig. 12 point by point: c at θ = 0 with the stretched menisci kept and at contacts only. The
+// paper: contacts only gives lower cohesions, which fall monotonically as the water content rises
+// (rise with u_c), while the stretched model's c globally rises with the water content.
+// report.json: fig12 {"u_c in Pa": {"stretched_pa", "contacts_only_pa"}}.
+void fig12_section(const std::map<double, double>& stretched, const std::map<double, double>& contacts_only,
+                   nlohmann::json& report, std::ostream& md) {
+  nlohmann::json j = nlohmann::json::object();
+  md << "## Fig. 12: stretched menisci kept, or menisci at contacts only (θ = 0°)\n\n"
+        "Apparent cohesion c (kPa), as in the table of Fig. 10:\n\n"
+        "| u_c | cont. + dist. | cont. only | ratio |\n|---:|---:|---:|---:|\n";
+  int below = 0, pairs = 0;
+  std::vector<double> co;
+  for (double u : kSuctionsPa) {
+    const double a = stretched.count(u) ? stretched.at(u) : std::nan("");
+    const double b = contacts_only.count(u) ? contacts_only.at(u) : std::nan("");
+    j[pa_key(u)] = {{"stretched_pa", num(a)}, {"contacts_only_pa", num(b)}};
+    if (std::isfinite(a) && std::isfinite(b)) {
+      ++pairs;
+      below += b < a;
+    }
+    co.push_back(b);
+    md << "| " << u / 1e3 << " kPa | " << fmt("%.2f", a / 1e3) << " | " << fmt("%.2f", b / 1e3) << " | "
+       << fmt("%.2f", b / a) << " |\n";
+  }
+  report["fig12"] = j;
+  int rising = 0, steps = 0;
+  for (std::size_t i = 1; i < co.size(); ++i)
+    if (std::isfinite(co[i]) && std::isfinite(co[i - 1])) {
+      ++steps;
+      rising += co[i] > co[i - 1];
+    }
+  md << "\nContacts only below the stretched model at " << below << " of " << pairs
+     << " suctions; its c rises with u_c (falls as the water content rises) at " << rising << " of " << steps
+     << " steps between neighbouring suctions. The paper: lower cohesions at contacts only, decreasing "
+        "monotonically with the water content.\n\n";
+}
+
+// Where the study's time went: per submission, its succeeded jobs' wall times (each job's own
+// wall_s, as `pendular results` prints it) summed, their share, the shortest and longest job.
+// With several workers jobs overlap, so the sum is job-seconds, not the study's wall time.
+// report.json: time_by_submission {"name": {jobs, job_seconds, min_s, max_s}}.
+struct Submission {
+  std::string name, key;  // key: as in report.json's "campaigns"
+  std::vector<std::string> job_ids;
+};
+void time_section(const Connection& conn, const std::vector<Submission>& subs, nlohmann::json& report,
+                  std::ostream& md) {
+  struct Sum {
+    int jobs = 0;
+    double total = 0, lo = INFINITY, hi = 0;
+  };
+  std::vector<Sum> sums;
+  double all = 0;
+  for (const auto& s : subs) {
+    Sum t;
+    for (const auto& id : s.job_ids) {
+      if (get_job(conn, id).state() != "succeeded") continue;
+      const double w = job_summary(conn, id).wall_s();
+      ++t.jobs;
+      t.total += w;
+      t.lo = std::min(t.lo, w);
+      t.hi = std::max(t.hi, w);
+    }
+    all += t.total;
+    sums.push_back(t);
+  }
+  nlohmann::json j = nlohmann::json::object();
+  md << "## Where the time goes\n\nEach succeeded job's own wall time, summed per submission (job-seconds: with "
+        "several workers, jobs run side by side, so the study's wall time is shorter than the sum):\n\n"
+        "| submission | jobs | job-seconds | share | shortest job | longest job |\n|---|---:|---:|---:|---:|---:|\n";
+  for (std::size_t i = 0; i < subs.size(); ++i) {
+    const Sum& t = sums[i];
+    if (subs[i].job_ids.empty()) continue;
+    j[subs[i].key] = {{"jobs", t.jobs}, {"job_seconds", t.total}, {"min_s", num(t.jobs ? t.lo : std::nan(""))},
+                       {"max_s", num(t.jobs ? t.hi : std::nan(""))}};
+    md << "| " << subs[i].name << " | " << t.jobs << " | " << fmt("%.0f", t.total) << " s | "
+       << fmt("%.1f", all > 0 ? 100 * t.total / all : std::nan("")) << " % | "
+       << fmt("%.0f", t.jobs ? t.lo : std::nan("")) << " s | " << fmt("%.0f", t.jobs ? t.hi : std::nan("")) << " s |\n";
+  }
+  report["time_by_submission"] = j;
+  md << "\nIn all " << fmt("%.0f", all) << " job-seconds (" << fmt("%.2f", all / 3600) << " h).\n\n";
 }
 
 // The figure in both formats; a figure that cannot be drawn is reported, not fatal.
@@ -457,6 +700,24 @@ int run_reproduce(Context& ctx, const Options& o) {
     wet_friction_section(main_summary, report, md);
   }
 
+  {
+    std::vector<Submission> subs;
+    for (const auto& [name, key, id] : std::vector<std::tuple<std::string, std::string, std::string>>{
+             {"dry campaign", "dry", dry},
+             {"wet campaign", "wet", wet},
+             {"contacts-only campaign", "contacts_only", contacts_only},
+             {"Table 2's starts", "table2_starts", starts}}) {
+      Submission sub{name, key, {}};
+      if (!id.empty())
+        for (const auto& j : campaign_jobs(conn, id)) sub.job_ids.push_back(j.id());
+      subs.push_back(sub);
+    }
+    Submission paths{"suction paths", "swcc", {}};
+    for (const auto& p : swcc) paths.job_ids.push_back(p.id);
+    subs.push_back(paths);
+    time_section(conn, subs, report, md);
+  }
+
   std::vector<std::string> figures, problems;
   const std::string& dir = o.out;
   if (items.count("fig10")) both_formats(dir, "fig10_strength", [&](const std::string& f) { plot_campaign(main_summary, f); }, figures, problems);
@@ -470,6 +731,7 @@ int run_reproduce(Context& ctx, const Options& o) {
     nlohmann::json j = nlohmann::json::object();
     for (const auto& [u, v] : sb) j[pa_key(u)] = num(v);
     report["cohesion_contacts_only_theta0_pa"] = j;
+    fig12_section(sa, sb, report, md);
   }
   // Figs. 13, 14 (q, εv against εa by θ) and 17, 18 (capillary stresses): sigma3 = 20 kPa, the first seed.
   auto jobs_at = [&](double suction) {
@@ -504,11 +766,14 @@ int run_reproduce(Context& ctx, const Options& o) {
   if (items.count("fig9") || items.count("fig16")) {
     std::vector<std::string> labels;
     std::vector<std::vector<v1::SeriesRow>> series;
+    std::vector<SwccCurve> curves;
     for (const auto& p : swcc) {
       if (get_job(conn, p.id).state() != "succeeded") continue;
       labels.push_back(p.label);
       series.push_back(job_series(conn, p.id));
+      curves.push_back({&p, swcc_points(series.back())});
     }
+    swcc_section(curves, report, md);
     both_formats(dir, "fig09_fig16_swcc", [&](const std::string& f) {
       if (series.empty()) throw CliError(kFailure, "no succeeded suction path");
       plot_swcc_jobs(labels, series, f);

@@ -36,6 +36,16 @@ std::vector<v1::SeriesRow> job_series(const Connection& conn, const std::string&
   return rows;
 }
 
+v1::ResultSummary job_summary(const Connection& conn, const std::string& id) {
+  v1::GetResultsRequest req;
+  req.set_id(id);
+  req.set_page_size(1);
+  v1::GetResultsResponse resp;
+  auto c = conn.context();
+  check(stub(conn)->GetResults(c.get(), req, &resp), conn);
+  return resp.summary();
+}
+
 std::vector<v1::Job> campaign_jobs(const Connection& conn, const std::string& campaign_id) {
   std::vector<v1::Job> all;
   std::string token;
