@@ -71,7 +71,7 @@ void plot_campaign_capillary(const std::string& campaign_id, double suction_pa, 
 
 void plot_swcc_jobs(const std::vector<std::string>& labels, const std::vector<std::vector<pendular::v1::SeriesRow>>& series,
                     const std::string& out) {
-  const std::string head = gnuplot::header(out, 1800, 460);
+  const std::string head = gnuplot::header(out, 1800, 600);
   gnuplot::TempDir tmp;
   const std::string data = tmp.path + "/swcc.dat";
   {
@@ -98,10 +98,13 @@ void plot_swcc_jobs(const std::vector<std::string>& labels, const std::vector<st
   std::string s = head;
   s += "set multiplot layout 1,4 title 'Suction paths at constant p: S_r against u_c (Fig. 9) and capillary stresses "
        "(Eq. 18, Fig. 16)'\n";
-  s += "set grid\nset key bottom left font ',8'\n";
+  // One legend for the four panels, below them all, outside the data: every panel keeps the same
+  // bottom margin, and only the first draws its key, at screen coordinates under the row.
+  s += "set grid\nset tmargin at screen 0.90\nset bmargin at screen 0.34\n";
+  s += "set key at screen 0.5, 0.16 center center horizontal maxcols 4 maxrows 2 font ',10'\n";
   s += "set logscale x\nset xlabel 'suction u_c (kPa)'\nset ylabel 'degree of saturation S_r (%)'\nset logscale y\n" +
        panel(1, 2);
-  s += "unset logscale y\nset xlabel 'degree of saturation S_r (%)'\n";
+  s += "unset key\nunset logscale y\nset xlabel 'degree of saturation S_r (%)'\n";
   s += "set ylabel 'p_{cap} (kPa)'\n" + panel(2, 3);
   s += "set ylabel 'p_{/Symbol c} (kPa)'\n" + panel(2, 4);
   s += "set ylabel 'p_{/Symbol g} (kPa)'\n" + panel(2, 5);
