@@ -65,7 +65,8 @@ inline PairStar pair_star(const CapillaryParams& p, double r1_m, double r2_m, do
 // (r, u*) the table does not cover
 // returns out_of_domain with the state untouched (force 0 must not be applied silently). A pair
 // that needs no lookup (apart, no meniscus, history mode) is not checked: check_radii() at scene
-// setup covers every pair at once. Accuracy: the table's (BridgeValues::error_bound on F*).
+// setup covers every pair at once. Accuracy: the table's (BridgeValues::error_bound on F*); the
+// force is lookup_force's, equal to lookup()'s F* to rounding (~1e-15 relative).
 inline CapillaryResult capillary_pair(const CapillaryParams& p, double r1_m, double r2_m, double gap_m,
                                       bool in_contact, Meniscus& state) noexcept {
   CapillaryResult res;
@@ -90,7 +91,7 @@ inline CapillaryResult capillary_pair(const CapillaryParams& p, double r1_m, dou
     return res;
   }
   const PairStar s = pair_star(p, r1_m, r2_m, in_contact ? 0.0 : gap_m);
-  const tables::BridgeValues v = p.table->lookup(s.r, s.ustar, s.dstar);
+  const tables::BridgeTable::Force v = p.table->lookup_force(s.r, s.ustar, s.dstar);
   if (v.status == tables::LookupStatus::out_of_domain) {
     res.status = CapillaryStatus::out_of_domain;
     return res;
@@ -103,18 +104,10 @@ inline CapillaryResult capillary_pair(const CapillaryParams& p, double r1_m, dou
   }
   if (!state.present) res.event = MeniscusEvent::formed;
   state.present = true;
-  state.vstar = static_cast<float>(v.vstar);
   state.fstar = static_cast<float>(v.fstar);
-  state.delta1_rad = static_cast<float>(v.delta1_rad);
-  state.delta2_rad = static_cast<float>(v.delta2_rad);
   res.status = CapillaryStatus::bridge;
   res.force_n = bridge::force_n(v.fstar, s.r2_m, p.gamma_n_per_m);
   return res;
-}
-
-// Liquid volume of a present meniscus, m^3 (0 if none). Domain: r2_m the pair's larger radius.
-inline double liquid_volume_m3(const Meniscus& m, double r2_m) noexcept {
-  return m.present ? bridge::volume_m3(static_cast<double>(m.vstar), r2_m) : 0.0;
 }
 
 // The error text for an out_of_domain pair: names the pair (radii, optional particle ids), its

@@ -4,14 +4,15 @@
 
 namespace pendular::capillary {
 
-// Per-pair persistent state (lives in dem::PairState, carried across neighbour rebuilds).
-// Floats: the values are diagnostics / record-step inputs good to the table's ~1e-4, and the
-// pair state is streamed every step. Angles: delta1 on the SMALLER sphere, delta2 on the larger
-// (equal radii: delta1 is on the pair's first particle).
+// Per-pair persistent state (lives in dem::PairState, carried across neighbour rebuilds): whether
+// the pair holds a meniscus (the history contacts_then_stretched needs) and its F* at the last
+// call. Nothing else: the step needs only the force, so it asks the table for F* alone
+// (BridgeTable::lookup_force, a sixth of the full interpolation), and the record steps that need
+// the volume and the filling angles look them up at the geometry they measure
+// (wet::measure_wet). Float: a diagnostic good to the table's ~1e-4; the state is streamed every step.
 struct Meniscus {
   bool present = false;
-  float vstar = 0, fstar = 0;            // V_l / R2^3, F / (2 pi gamma R2) at the last call
-  float delta1_rad = 0, delta2_rad = 0;  // filling angles at the last call
+  float fstar = 0;  // F / (2 pi gamma R2) at the last call
 };
 
 }  // namespace pendular::capillary

@@ -143,10 +143,7 @@ void write_scene_state(bytes::Writer& w, const SceneState& s) {
   w.u64(l.meniscus.size());
   for (const capillary::Meniscus& m : l.meniscus) {
     w.flag(m.present);
-    w.f32(m.vstar);
     w.f32(m.fstar);
-    w.f32(m.delta1_rad);
-    w.f32(m.delta2_rad);
   }
   w.u64(l.bridge.size());
   for (const BridgeCache& b : l.bridge) {
@@ -194,13 +191,10 @@ bool read_scene_state(bytes::Reader& r, SceneState* out, std::string* why) {
   for (PairState& q : l.state) q.shear_force_n = get_v3(r);
   l.rolling.resize(r.count(24));
   for (RollingState& q : l.rolling) q.spring_n = get_v3(r);
-  l.meniscus.resize(r.count(17));
+  l.meniscus.resize(r.count(5));
   for (capillary::Meniscus& m : l.meniscus) {
     m.present = r.flag();
-    m.vstar = r.f32();
     m.fstar = r.f32();
-    m.delta1_rad = r.f32();
-    m.delta2_rad = r.f32();
   }
   l.bridge.resize(r.count(16));
   for (BridgeCache& b : l.bridge) {

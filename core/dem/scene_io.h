@@ -16,7 +16,8 @@
 namespace pendular::dem {
 
 // Bump when the layout changes; a blob of another format is refused, never guessed at.
-inline constexpr std::uint32_t kSceneStateFormat = 1;
+// 2: a meniscus is its presence and F* (format 1 also held V* and the filling angles).
+inline constexpr std::uint32_t kSceneStateFormat = 2;
 
 std::vector<std::uint8_t> serialize_scene_state(const SceneState& s);
 // Appends the same bytes (without magic, format or checksum) to a larger blob's writer, and reads

@@ -11,7 +11,8 @@ namespace {
 
 constexpr char kMagic[8] = {'P', 'N', 'D', 'L', 'P', 'R', 'E', 'P'};
 // The blob's layout (not the preparation's: that is kPreparationVersion, inside the key).
-constexpr std::uint32_t kPreparedSampleFormat = 1;
+// 2: the embedded scene state's format 2 (dem/scene_io.h).
+constexpr std::uint32_t kPreparedSampleFormat = 2;
 
 void put(dem::bytes::Writer& w, const Eigen::Matrix3d& m) {
   for (int r = 0; r < 3; ++r)

@@ -9,7 +9,6 @@
 
 #include <Eigen/Core>
 
-#include "capillary/capillary_pair.h"
 
 namespace pendular::wet {
 
@@ -21,14 +20,13 @@ struct MeniscusCaps {
   double delta_i_rad = 0, delta_j_rad = 0;
 };
 
-// The caps of a present meniscus between particles i (radius ri_m) and j (rj_m), l_ij_m from i's
-// centre to j's: Meniscus keeps delta1 on the SMALLER sphere, so this maps it onto i or j (equal
-// radii: delta1 on i, the pair's first particle, as capillary_pair stores it).
+// The caps of a meniscus between particles i (radius ri_m) and j (rj_m), l_ij_m from i's centre to
+// j's, with the table's filling angles (BridgeValues: delta1 on the SMALLER sphere, delta2 on the
+// larger): this maps them onto i or j (equal radii: delta1 on i, the pair's first particle).
 inline MeniscusCaps caps_of(std::uint32_t i, std::uint32_t j, double ri_m, double rj_m,
-                            const Eigen::Vector3d& l_ij_m, const capillary::Meniscus& m) noexcept {
-  const double d_small = m.delta1_rad, d_large = m.delta2_rad;
+                            const Eigen::Vector3d& l_ij_m, double delta1_rad, double delta2_rad) noexcept {
   const bool i_small = ri_m <= rj_m;
-  return MeniscusCaps{i, j, l_ij_m, i_small ? d_small : d_large, i_small ? d_large : d_small};
+  return MeniscusCaps{i, j, l_ij_m, i_small ? delta1_rad : delta2_rad, i_small ? delta2_rad : delta1_rad};
 }
 
 // Fraction of the particle_count particles that carry at least one pair of overlapping caps: two

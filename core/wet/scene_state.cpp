@@ -37,9 +37,13 @@ WetSceneState measure_wet(const dem::Scene& scene) {
                         tables::LookupStatus::no_admissible_bridge;
       continue;
     }
-    if (stress.add_pair(ri, rj, l) == tables::LookupStatus::out_of_domain)
+    // The full lookup at the geometry measured (the step keeps only F*): Eq. 17's terms, the
+    // volume and the filling angles of the caps, all of this one configuration.
+    const capillary::PairStar ps = capillary::pair_star(*cap, ri, rj, l.norm() - ri - rj);
+    const tables::BridgeValues v = cap->table->lookup(ps.r, ps.ustar, ps.dstar);
+    if (v.status == tables::LookupStatus::out_of_domain)
       throw std::runtime_error(capillary::pair_domain_error(*cap, ri, rj, P.id[p.i], P.id[p.j]));
-    caps.push_back(caps_of(p.i, p.j, ri, rj, l, m));
+    if (stress.add(ri, rj, l, v)) caps.push_back(caps_of(p.i, p.j, ri, rj, l, v.delta1_rad, v.delta2_rad));
   }
   WetSceneState out;
   out.pairs_without_bridge = without_bridge;

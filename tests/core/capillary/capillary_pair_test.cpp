@@ -48,7 +48,7 @@ TEST(CapillaryPair, TwoSphereForceMatchesDirectSolve) {
       EXPECT_LE(rel(res.force_n, f_ref_n), bound)
           << "R1 " << pr.r1_m << " R2 " << pr.r2_m << " d*/d*_rupt " << frac;
       worst = std::max(worst, rel(res.force_n, f_ref_n) / bound);
-      EXPECT_LE(rel(m.vstar, ref.bridge.vstar), bound + 1e-6);  // + float storage
+      EXPECT_LE(rel(m.fstar, ref.bridge.fstar), bound + 1e-6);  // + float storage
       EXPECT_TRUE(m.present);
       ++checked;
     }
@@ -65,7 +65,7 @@ TEST(CapillaryPair, OverlapTakesTheContactValue) {
   const double fb = capillary_pair(p, 0.02e-3, 0.03e-3, -1e-7, true, b).force_n;
   EXPECT_GT(fa, 0);
   EXPECT_EQ(fa, fb);
-  EXPECT_EQ(a.vstar, b.vstar);
+  EXPECT_EQ(a.fstar, b.fstar);
 }
 
 // One pair through approach -> contact -> separation -> beyond rupture -> back within rupture
@@ -110,14 +110,18 @@ TEST(CapillaryPair, LifeCyclePerMode) {
       EXPECT_EQ(res.status == CapillaryStatus::bridge, c.present[k]);
       EXPECT_EQ(res.event, c.events[k]);
       if (c.present[k]) {
-        // The force is the table's at this distance, whatever the history.
+        // The force is the table's at this distance, whatever the history: lookup_force's F*
+        // (the step's own question), and the full lookup's to rounding.
         const double d = std::max(path[k].gap_m, 0.0) / r2;
+        const auto f = scene_table().lookup_force(r2 / r1, kSuction * r2 / kGamma, d);
+        EXPECT_EQ(res.force_n, bridge::force_n(f.fstar, r2, kGamma));
         const auto v = scene_table().lookup(r2 / r1, kSuction * r2 / kGamma, d);
-        EXPECT_DOUBLE_EQ(res.force_n, 2 * std::numbers::pi * kGamma * r2 * v.fstar);
+        EXPECT_NEAR(res.force_n, 2 * std::numbers::pi * kGamma * r2 * v.fstar, 1e-14 * res.force_n);  // 10x the ~1e-15 contract
+        EXPECT_EQ(m.fstar, static_cast<float>(f.fstar));
         EXPECT_GT(res.force_n, 0);
       } else {
         EXPECT_EQ(res.force_n, 0.0);
-        EXPECT_EQ(m.vstar, 0.0f);
+        EXPECT_EQ(m.fstar, 0.0f);
       }
     }
   }
@@ -125,16 +129,15 @@ TEST(CapillaryPair, LifeCyclePerMode) {
 
 TEST(CapillaryPair, StretchedBridgeIsWeakerThanAtContact) {
   // Contact bridges at constant suction carry the largest force of the stable branch (Fig. 4):
-  // a stretched meniscus must pull less, and its volume must differ from the contact one.
+  // a stretched meniscus must pull less, and the state's F* follows it.
   const CapillaryParams p = test::params();
   Meniscus m;
   const double f0 = capillary_pair(p, 0.02e-3, 0.02e-3, 0.0, true, m).force_n;
-  const float v0 = m.vstar;
+  const float fstar0 = m.fstar;
   const double f1 = capillary_pair(p, 0.02e-3, 0.02e-3, 0.5e-6, false, m).force_n;
   EXPECT_LT(f1, f0);
-  EXPECT_NE(m.vstar, v0);
-  EXPECT_GT(liquid_volume_m3(m, 0.02e-3), 0);
-  EXPECT_DOUBLE_EQ(liquid_volume_m3(m, 0.02e-3), double(m.vstar) * 8e-15);
+  EXPECT_LT(m.fstar, fstar0);
+  EXPECT_TRUE(m.present);
 }
 
 TEST(CapillaryPair, OutOfDomainPairIsAnErrorNamingThePair) {
@@ -202,11 +205,11 @@ TEST(CapillaryPair, NoAdmissibleBridgeHoldsNoMeniscus) {
     EXPECT_EQ(res.event, MeniscusEvent::none);
     // A state left from before (another suction, say) is cleared, and says so.
     m.present = true;
-    m.vstar = 1;
+    m.fstar = 1;
     res = capillary_pair(p, r1, r2, -1e-9, true, m);
     EXPECT_EQ(res.status, CapillaryStatus::no_admissible_bridge);
     EXPECT_FALSE(m.present);
-    EXPECT_EQ(m.vstar, 0.0f);
+    EXPECT_EQ(m.fstar, 0.0f);
     EXPECT_EQ(res.event, MeniscusEvent::ruptured);
   }
   const double dr = bridge::rupture(r2 / r1, kTheta, ustar).dstar_rupture;

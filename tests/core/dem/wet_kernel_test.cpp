@@ -73,8 +73,6 @@ void expect_same_trajectory(capillary::MeniscusMode mode, int threads) {
     const capillary::Meniscus &ma = a.pair_list().meniscus[q], &mb = b.pair_list().meniscus[q];
     ASSERT_EQ(ma.present, mb.present) << q;
     ASSERT_EQ(ma.fstar, mb.fstar) << q;
-    ASSERT_EQ(ma.vstar, mb.vstar) << q;
-    ASSERT_EQ(ma.delta1_rad, mb.delta1_rad) << q;
   }
 }
 

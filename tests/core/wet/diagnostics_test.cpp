@@ -31,12 +31,14 @@ TEST(Saturation, HandBuiltCell) {
 // S_r = V_l / (64 R^3 - 8 pi R^3 / 3).
 TEST(Saturation, TwoSpheresOneMeniscus) {
   const double r_m = 0.02e-3;
-  Meniscus m;
-  ASSERT_EQ(capillary_pair(capillary::test::params(), r_m, r_m, 0.0, true, m).status, CapillaryStatus::bridge);
-  const double vl = liquid_volume_m3(m, r_m);
+  const CapillaryParams p = capillary::test::params();
+  const PairStar s = pair_star(p, r_m, r_m, 0.0);
+  const tables::BridgeValues v = p.table->lookup(s.r, s.ustar, s.dstar);
+  ASSERT_EQ(v.status, tables::LookupStatus::bridge);
+  const double vl = bridge::volume_m3(v.vstar, r_m);
   const double cell = std::pow(4 * r_m, 3), solid = 2 * 4.0 / 3.0 * std::numbers::pi * std::pow(r_m, 3);
   const double sr = saturation(vl, cell, solid);
-  EXPECT_DOUBLE_EQ(sr, double(m.vstar) / (64 - 8 * std::numbers::pi / 3));
+  EXPECT_DOUBLE_EQ(sr, v.vstar / (64 - 8 * std::numbers::pi / 3));
   EXPECT_GT(sr, 0);
   EXPECT_LT(sr, 0.01);  // a pendular amount of liquid
 }
@@ -76,17 +78,19 @@ TEST(MenisciOverlap, HandBuiltConfigurations) {
 // caps_of puts the small sphere's (larger) filling angle on whichever of i, j is smaller.
 TEST(MenisciOverlap, CapsOfMapsFillingAnglesOntoParticles) {
   const CapillaryParams p = capillary::test::params();
-  Meniscus m;
-  ASSERT_EQ(capillary_pair(p, 0.03e-3, 0.015e-3, 0.0, true, m).status, CapillaryStatus::bridge);
-  ASSERT_GT(m.delta1_rad, m.delta2_rad);  // the small sphere is wetted over a wider angle
+  const PairStar s = pair_star(p, 0.03e-3, 0.015e-3, 0.0);
+  const tables::BridgeValues v = p.table->lookup(s.r, s.ustar, s.dstar);
+  ASSERT_EQ(v.status, tables::LookupStatus::bridge);
+  ASSERT_GT(v.delta1_rad, v.delta2_rad);  // the small sphere is wetted over a wider angle
   const Eigen::Vector3d l(4.5e-5, 0, 0);
-  const MeniscusCaps c = caps_of(7, 9, 0.03e-3, 0.015e-3, l, m);  // i is the LARGE sphere
+  const MeniscusCaps c = caps_of(7, 9, 0.03e-3, 0.015e-3, l, v.delta1_rad, v.delta2_rad);  // i is the LARGE sphere
   EXPECT_EQ(c.i, 7u);
   EXPECT_EQ(c.j, 9u);
-  EXPECT_EQ(c.delta_i_rad, double(m.delta2_rad));
-  EXPECT_EQ(c.delta_j_rad, double(m.delta1_rad));
-  const MeniscusCaps d = caps_of(9, 7, 0.015e-3, 0.03e-3, -l, m);
-  EXPECT_EQ(d.delta_i_rad, double(m.delta1_rad));
+  EXPECT_EQ(c.delta_i_rad, v.delta2_rad);
+  EXPECT_EQ(c.delta_j_rad, v.delta1_rad);
+  const MeniscusCaps d = caps_of(9, 7, 0.015e-3, 0.03e-3, -l, v.delta1_rad, v.delta2_rad);
+  EXPECT_EQ(d.delta_i_rad, v.delta1_rad);
+  EXPECT_EQ(d.delta_j_rad, v.delta2_rad);
 }
 
 TEST(MenisciOverlap, RejectsBadInput) {
