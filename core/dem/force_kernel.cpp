@@ -293,21 +293,32 @@ template <bool kMeasure>
 // rows' expressions, zero for a pair without one), so that a measured blocked step gives the scalar
 // rows' sums bit for bit. A zero term leaves a sum unchanged: x - 0 and x + 0 are x for every x a
 // sum here can hold (the sums start at +0, and none reaches -0: a difference of equal values is +0).
-template <bool kWet>
-[[gnu::noinline]] void measure_block(const MeasureTerms& m, std::uint32_t n, MeasureChain& chain) {
+// kShear = false: the moments' diagonal chains only (c = 0, 4, 8), each continued exactly as with
+// kShear, so their sums are the same bits; the off-diagonal chains are left as they were (the
+// step reports them as not measured, ForceInputs::measure_shear).
+template <bool kWet, bool kShear>
+[[gnu::always_inline]] inline void measure_terms(const MeasureTerms& m, std::uint32_t n, MeasureChain& chain) {
+  constexpr int kStride = kShear ? 1 : 4;
   MeasureChain a = chain;
   for (std::uint32_t k = 0; k < n; ++k) {
-    for (int c = 0; c < 9; ++c) a.s[c] -= m.moment[c][k];
+    for (int c = 0; c < 9; c += kStride) a.s[c] -= m.moment[c][k];
     for (int c = 0; c < 3; ++c) a.k[c] += m.stiffness[c][k];
     a.fsum += m.force[k];
     a.energy += m.energy[k];
     a.contacts += static_cast<std::int64_t>(m.contact[k]);
     if constexpr (kWet) {
-      for (int c = 0; c < 9; ++c) a.c[c] -= m.capillary[c][k];
+      for (int c = 0; c < 9; c += kStride) a.c[c] -= m.capillary[c][k];
       a.menisci += static_cast<std::int64_t>(m.meniscus[k]);
     }
   }
   chain = a;
+}
+template <bool kWet>
+[[gnu::noinline]] void measure_block(const MeasureTerms& m, std::uint32_t n, MeasureChain& chain, bool shear) {
+  if (shear)
+    measure_terms<kWet, true>(m, n, chain);
+  else
+    measure_terms<kWet, false>(m, n, chain);
 }
 
 // The rare partner in a later chunk (pass 2): pair q's share of buffered pair k, to its halo slot.
@@ -421,7 +432,7 @@ template <class Law, bool kWet, bool kMeasure>
       b.nslow = 0;
       pass(in, q0, first[iend], b);
       if constexpr (kWet) capillary_pass<kMeasure>(in, q0, b, sums);
-      if constexpr (kMeasure) measure_block<kWet>(terms, first[iend] - q0, *chain);
+      if constexpr (kMeasure) measure_block<kWet>(terms, first[iend] - q0, *chain, in.measure_shear);
       scatter_block<kRolling>(b, in, out, i, iend, q0, own_hi);
     }
     if (fused != nullptr) integrate_fused(*fused, d, i, iend);

@@ -60,6 +60,10 @@ struct ForceInputs {
   capillary::Meniscus* meniscus = nullptr;  // parallel to packed (PairList::meniscus); wet only
   BridgeCache* bridge = nullptr;            // parallel to packed (PairList::bridge); wet only
   bool lookup_apart = false;                // wet: mode all_admissible (every pair apart is looked up)
+  // A measuring step's off-diagonal moments wanted (Measure::full); false (Measure::normal_stresses):
+  // the blocked kernel sums only the diagonal ones (the scalar rows sum all, the step reports the
+  // off-diagonal ones as NaN either way).
+  bool measure_shear = true;
   PairKernel pair_kernel = PairKernel::automatic;
   // Parallel to packed: the pair's halo slot (halo.h), or kNoSlot when its partner is in the row's chunk.
   const std::uint32_t* slot_of = nullptr;

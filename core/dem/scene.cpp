@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -270,6 +271,7 @@ struct Scene::StepWork {
   detail::HaloView halo;
   double* kin = nullptr;
   bool measure = false;
+  bool shear = true;  // with measure: the off-diagonal moments too (Measure::full)
   bool fuse = false;  // dry unmeasured: the blocked kernel integrates (FusedIntegration)
   std::vector<detail::RowSums> sums;
   std::vector<detail::FusedIntegration> fused;
@@ -428,6 +430,14 @@ double Scene::reduce(const StepWork& w) {
       measure_.contact_force_sum_n += r.force_sum;
       measure_.elastic_energy_j += r.energy;
     }
+    // Measure::normal_stresses: the off-diagonal moments were not summed (not by every path).
+    const auto unmeasured_shear = [&](Eigen::Matrix3d& t) {
+      if (w.shear) return;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+          if (a != b) t(a, b) = std::numeric_limits<double>::quiet_NaN();
+    };
+    unmeasured_shear(m);
     measure_.stress.add(ForceType::kContact, m);
     if (w.in.capillary != nullptr) {
       Eigen::Matrix3d mc = Eigen::Matrix3d::Zero();
@@ -435,6 +445,7 @@ double Scene::reduce(const StepWork& w) {
         for (int c = 0; c < 9; ++c) mc(c / 3, c % 3) += r.capillary_moment[c];
         measure_.menisci += r.menisci;
       }
+      unmeasured_shear(mc);
       measure_.stress.add(ForceType::kCapillary, mc);
     }
   }
@@ -448,7 +459,8 @@ double Scene::reduce(const StepWork& w) {
 }
 
 // inputs, partition (the chunks of this list build), the per-thread pair phase, the reduction.
-void Scene::step(bool measure) {
+void Scene::step(Measure m) {
+  const bool measure = m != Measure::none;
   // A rolling model switched on through settings() after construction: its springs exist from the
   // next list build on, so build now.
   if (settings_.rolling != RollingModel::none && pairs_.rolling.size() != pairs_.pairs.size()) rebuild_neighbors();
@@ -456,7 +468,9 @@ void Scene::step(bool measure) {
   const int nt = settings_.threads;
   StepWork w;
   w.measure = measure;
+  w.shear = m == Measure::full;
   w.in = force_inputs();
+  w.in.measure_shear = w.shear;
   w.kin = w.in.kin != nullptr ? kin_ : nullptr;  // the same copy, writable for the integration
   w.consts = step_consts();
   Particles& P = particles_;

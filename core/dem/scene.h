@@ -59,6 +59,13 @@ struct SceneSettings {
 
 struct SceneState;  // dem/scene_state.h
 
+// What a step measures (last_measure()). normal_stresses: every scalar and the affine stiffness,
+// and of the stress moments their diagonal only, which is all that a servo on the cell's axes and
+// the p, q records read; the off-diagonal moments are NaN, so a reader that needs them fails
+// loudly. It saves the blocked kernel 6 of the 9 moment sums per pair (12 of 18 wet); the diagonal
+// is the same bits as a full measurement's, and the trajectory does not depend on the choice.
+enum class Measure : std::uint8_t { none, normal_stresses, full };
+
 // Quantities gathered during a measuring step (configuration at the start of that step).
 struct StepMeasure {
   StressAccumulator stress;                // per force type, N m
@@ -82,11 +89,12 @@ class Scene {
   // The whole state the continuation depends on, copied (dem/scene_state.h).
   SceneState state() const;
 
-  // One step; with measure = true, fills last_measure() for the configuration the forces saw.
+  // One step; unless Measure::none, fills last_measure() for the configuration the forces saw.
   // Wet scenes: a pair whose (r, u*) the bridge table does not cover throws std::runtime_error
   // with capillary::pair_domain_error (naming the particle ids) before the integration: positions,
   // velocities and time are not advanced (forces and pair states are partly updated).
-  void step(bool measure = false);
+  void step(Measure measure);
+  void step(bool measure = false) { step(measure ? Measure::full : Measure::none); }
   void run(std::int64_t steps);
 
   // The mutable view marks the kernel's kinematics copy stale (it is rebuilt at the next step):

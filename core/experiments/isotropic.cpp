@@ -45,7 +45,7 @@ HoldResult hold_isotropic(dem::Scene& scene, double pressure_pa, double max_rate
   const double v0 = scene.cell().volume_m3();
   double ub0 = -1;  // unbalanced force ratio at the first check
   for (std::int64_t k = 1; k <= max_steps; ++k) {
-    scene.step(true);
+    scene.step(dem::Measure::normal_stresses);  // the servo and the checks read the diagonal only
     servo.update(scene);
     r.steps = k;
     if (k % check_interval != 0) continue;

@@ -160,7 +160,7 @@ TriaxialResult load_triaxial(dem::Scene& scene, const TriaxialSpec& spec, Observ
       break;
     }
     if (static_cast<double>(steps) > 4.0 * total_steps_est + 1000.0) break;  // strain rate collapsed: should never happen
-    scene.step(true);
+    scene.step(dem::Measure::normal_stresses);  // the servo and the records read the diagonal only
     ++steps;
   }
   scene.cell().set_velocity_gradient(Eigen::Matrix3d::Zero());

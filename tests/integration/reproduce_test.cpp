@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <vector>
 
 #include "pendular/v1/experiments.grpc.pb.h"
 #include "process.h"
@@ -18,15 +19,17 @@ using pendular::testing::pendular_path;
 using pendular::testing::run;
 namespace v1 = pendular::v1;
 
-int jobs_in_store(const Daemon& d) {
+std::vector<v1::Job> jobs_of(const Daemon& d) {
   auto stub = v1::ExperimentService::NewStub(grpc::CreateChannel(d.address(), grpc::InsecureChannelCredentials()));
   v1::ListJobsRequest req;
   req.set_page_size(1000);
   v1::ListJobsResponse resp;
   grpc::ClientContext c;
   EXPECT_TRUE(stub->ListJobs(&c, req, &resp).ok());
-  return resp.jobs_size();
+  return {resp.jobs().begin(), resp.jobs().end()};
 }
+
+int jobs_in_store(const Daemon& d) { return static_cast<int>(jobs_of(d).size()); }
 
 std::string read(const std::string& path) {
   std::ifstream in(path);
@@ -118,14 +121,8 @@ TEST(Reproduce, SuctionPathsAreThePapersPseudoWettingAndDrying) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(jobs_in_store(d), 8) << "wetting and drying for each of four theta";
 
-  auto stub = v1::ExperimentService::NewStub(grpc::CreateChannel(d.address(), grpc::InsecureChannelCredentials()));
-  v1::ListJobsRequest req;
-  req.set_page_size(100);
-  v1::ListJobsResponse resp;
-  grpc::ClientContext c;
-  ASSERT_TRUE(stub->ListJobs(&c, req, &resp).ok());
   int wetting = 0, drying = 0;
-  for (const auto& j : resp.jobs()) {
+  for (const auto& j : jobs_of(d)) {
     const auto& path = j.spec().swcc().suctions_pa();
     ASSERT_EQ(path.size(), 9) << j.id();
     if (j.spec().fluid().menisci() == "contacts_only") {

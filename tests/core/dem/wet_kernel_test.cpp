@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <optional>
 
@@ -123,6 +124,51 @@ TEST_P(WetLanes, BlockedKernelMatchesScalarHertzMindlinWithRolling) {
 TEST_P(WetLanes, BlockedKernelMatchesScalarOtherModes) {
   expect_blocked_matches_scalar(capillary::MeniscusMode::contacts_only, 1, GetParam());
   expect_blocked_matches_scalar(capillary::MeniscusMode::all_admissible, 1, GetParam());
+}
+
+// Measure::normal_stresses sums only the moments' diagonal: it is the full measurement's diagonal
+// bit for bit, every scalar too, its off-diagonal moments are NaN (not measured), and the trajectory
+// does not depend on which of the two a step took. Dry and wet kernels, blocked and scalar rows.
+void expect_normal_stresses_are_the_full_diagonal(capillary::MeniscusMode mode, Simd simd, PairKernel kernel) {
+  Scene a = cloud(mode, 1, 0.0, simd), b = cloud(mode, 1, 0.0, simd);
+  a.settings().pair_kernel = b.settings().pair_kernel = kernel;
+  int contacts = 0;
+  for (int k = 0; k < 4000; ++k) {
+    a.step(Measure::normal_stresses);
+    b.step(Measure::full);
+    const StepMeasure &ma = a.last_measure(), &mb = b.last_measure();
+    ASSERT_EQ(ma.contacts, mb.contacts) << "step " << k;
+    ASSERT_EQ(ma.menisci, mb.menisci) << "step " << k;
+    ASSERT_EQ(ma.affine_stiffness_n_m, mb.affine_stiffness_n_m) << "step " << k;
+    ASSERT_EQ(ma.contact_force_sum_n, mb.contact_force_sum_n) << "step " << k;
+    ASSERT_EQ(ma.elastic_energy_j, mb.elastic_energy_j) << "step " << k;
+    ASSERT_EQ(ma.net_force_sum_n, mb.net_force_sum_n) << "step " << k;
+    // A dry scene has no capillary moment at all (zero, not a measurement).
+    const std::size_t types = mode == capillary::MeniscusMode::dry ? 1 : kForceTypeCount;
+    for (std::size_t t = 0; t < types; ++t)
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+          const double x = ma.stress.moment_nm[t](r, c), y = mb.stress.moment_nm[t](r, c);
+          if (r == c)
+            ASSERT_EQ(x, y) << "step " << k << " type " << t << " (" << r << ", " << c << ")";
+          else
+            ASSERT_TRUE(std::isnan(x) && std::isfinite(y)) << "step " << k << " type " << t << " (" << r << ", " << c << ")";
+        }
+    contacts = std::max<int>(contacts, static_cast<int>(ma.contacts));
+  }
+  EXPECT_GT(contacts, 10);  // the compaction has made contacts: the moments were not all zero
+  if (mode != capillary::MeniscusMode::dry) EXPECT_GT(a.last_measure().menisci, 0);
+  EXPECT_EQ(a.particles().x, b.particles().x);
+  EXPECT_EQ(a.particles().vy, b.particles().vy);
+  EXPECT_EQ(a.particles().wz, b.particles().wz);
+}
+
+TEST_P(WetLanes, NormalStressMeasureIsTheFullMeasuresDiagonal) {
+  for (auto mode : {capillary::MeniscusMode::dry, capillary::MeniscusMode::contacts_then_stretched})
+    for (auto kernel : {PairKernel::blocked, PairKernel::scalar}) {
+      SCOPED_TRACE(std::string(capillary::to_string(mode)) + (kernel == PairKernel::scalar ? ", scalar rows" : ", blocked"));
+      expect_normal_stresses_are_the_full_diagonal(mode, GetParam(), kernel);
+    }
 }
 
 // Wet steps sum in chunk order too: 1, 2 and 3 threads give the same bits, menisci and capillary
