@@ -129,8 +129,10 @@ TEST_P(WetLanes, BlockedKernelMatchesScalarOtherModes) {
 // Measure::normal_stresses sums only the moments' diagonal: it is the full measurement's diagonal
 // bit for bit, every scalar too, its off-diagonal moments are NaN (not measured), and the trajectory
 // does not depend on which of the two a step took. Dry and wet kernels, blocked and scalar rows.
-void expect_normal_stresses_are_the_full_diagonal(capillary::MeniscusMode mode, Simd simd, PairKernel kernel) {
-  Scene a = cloud(mode, 1, 0.0, simd), b = cloud(mode, 1, 0.0, simd);
+void expect_normal_stresses_are_the_full_diagonal(capillary::MeniscusMode mode, Simd simd, PairKernel kernel,
+                                                  int threads = 1) {
+  Scene a = cloud(mode, threads, 0.0, simd), b = cloud(mode, threads, 0.0, simd);
+  a.settings().particles_per_chunk = b.settings().particles_per_chunk = 64;  // several chunks, several chains
   a.settings().pair_kernel = b.settings().pair_kernel = kernel;
   int contacts = 0;
   for (int k = 0; k < 4000; ++k) {
@@ -169,6 +171,9 @@ TEST_P(WetLanes, NormalStressMeasureIsTheFullMeasuresDiagonal) {
       SCOPED_TRACE(std::string(capillary::to_string(mode)) + (kernel == PairKernel::scalar ? ", scalar rows" : ", blocked"));
       expect_normal_stresses_are_the_full_diagonal(mode, GetParam(), kernel);
     }
+  SCOPED_TRACE("contacts_then_stretched, blocked, 2 threads");
+  expect_normal_stresses_are_the_full_diagonal(capillary::MeniscusMode::contacts_then_stretched, GetParam(),
+                                               PairKernel::blocked, 2);
 }
 
 // Wet steps sum in chunk order too: 1, 2 and 3 threads give the same bits, menisci and capillary
