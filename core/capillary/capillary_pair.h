@@ -67,11 +67,8 @@ inline PairStar pair_star(const CapillaryParams& p, double r1_m, double r2_m, do
 // that needs no lookup (apart, no meniscus, history mode) is not checked: check_radii() at scene
 // setup covers every pair at once. Accuracy: the table's (BridgeValues::error_bound on F*); the
 // force is lookup_force's, equal to lookup()'s F* to rounding (~1e-15 relative).
-// The body, over the table's force lookup at a pair's PairStar (force(s) -> BridgeTable::Force).
-template <class ForceLookup>
-[[gnu::always_inline]] inline CapillaryResult capillary_pair_with(const CapillaryParams& p, double r1_m, double r2_m,
-                                                                  double gap_m, bool in_contact, Meniscus& state,
-                                                                  const ForceLookup& force) noexcept {
+inline CapillaryResult capillary_pair(const CapillaryParams& p, double r1_m, double r2_m, double gap_m,
+                                      bool in_contact, Meniscus& state) noexcept {
   CapillaryResult res;
   bool want_lookup = false;
   switch (p.mode) {
@@ -94,7 +91,7 @@ template <class ForceLookup>
     return res;
   }
   const PairStar s = pair_star(p, r1_m, r2_m, in_contact ? 0.0 : gap_m);
-  const tables::BridgeTable::Force v = force(s);
+  const tables::BridgeTable::Force v = p.table->lookup_force(s.r, s.ustar, s.dstar);
   if (v.status == tables::LookupStatus::out_of_domain) {
     res.status = CapillaryStatus::out_of_domain;
     return res;
@@ -111,20 +108,6 @@ template <class ForceLookup>
   res.status = CapillaryStatus::bridge;
   res.force_n = bridge::force_n(v.fstar, s.r2_m, p.gamma_n_per_m);
   return res;
-}
-
-inline CapillaryResult capillary_pair(const CapillaryParams& p, double r1_m, double r2_m, double gap_m,
-                                      bool in_contact, Meniscus& state) noexcept {
-  return capillary_pair_with(p, r1_m, r2_m, gap_m, in_contact, state,
-                             [&](const PairStar& s) { return p.table->lookup_force(s.r, s.ustar, s.dstar); });
-}
-
-// The same, with the pair's lookup front made once (cell = p.table->pair_cell(r, u*) of this pair:
-// pair_star(p, r1_m, r2_m, 0)'s r and u*): the same result, bit for bit, for less work per call.
-inline CapillaryResult capillary_pair(const CapillaryParams& p, const tables::PairCell& cell, double r1_m,
-                                      double r2_m, double gap_m, bool in_contact, Meniscus& state) noexcept {
-  return capillary_pair_with(p, r1_m, r2_m, gap_m, in_contact, state,
-                             [&](const PairStar& s) { return p.table->lookup_force(cell, s.dstar); });
 }
 
 // The error text for an out_of_domain pair: names the pair (radii, optional particle ids), its

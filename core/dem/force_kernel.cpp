@@ -22,31 +22,23 @@ namespace {
 // known bit for bit: a contact whose meniscus already holds the contact bridge (d* = 0 depends
 // on (r, u*) only, so the lookup would store the same values and return the same force), and a
 // pair apart beyond the table's rupture distance (the lookup would return no_bridge).
-// The pair's LookupCell makes the table's (r, u*) front once per list build; the lookups then
-// start from it (the same bits as lookups from (r, u*), BridgeTable::pair_cell), and its d*_rupt
-// is rupture_distance's.
 // bridges_apart: the mode looks pairs apart up (not contacts_only).
 [[gnu::always_inline]] inline bool capillary_force(const capillary::CapillaryParams& cap, bool bridges_apart, std::size_t i,
                                                    std::uint32_t j, double ri, double rj, double dist, double rs,
                                                    const V3& d, bool in_contact, capillary::Meniscus& m, BridgeCache& bc,
-                                                   LookupCell& lc, RowSums& sums, V3& fc) {
+                                                   RowSums& sums, V3& fc) {
   double force_n = bc.contact_force_n;
   if (!in_contact || force_n < 0.0) {
-    if (!lc.ready) {
-      const capillary::PairStar p0 = capillary::pair_star(cap, ri, rj, 0.0);
-      lc.cell = cap.table->pair_cell(p0.r, p0.ustar);
-      lc.ready = true;
-    }
     if (!in_contact && bridges_apart) {
       const capillary::PairStar ps = capillary::pair_star(cap, ri, rj, dist - rs);
-      if (bc.rupture_dstar < 0.0) bc.rupture_dstar = lc.cell.dstar_rupture;  // rupture_distance(r, u*)
+      if (bc.rupture_dstar < 0.0) bc.rupture_dstar = cap.table->rupture_distance(ps.r, ps.ustar);
       if (bc.rupture_dstar > 0.0 && ps.dstar > bc.rupture_dstar) {  // capillary_pair: no_bridge
         m = capillary::Meniscus{};
         bc.contact_force_n = -1.0;
         return false;
       }
     }
-    const capillary::CapillaryResult cr = capillary::capillary_pair(cap, lc.cell, ri, rj, dist - rs, in_contact, m);
+    const capillary::CapillaryResult cr = capillary::capillary_pair(cap, ri, rj, dist - rs, in_contact, m);
     const bool bridge = cr.status == capillary::CapillaryStatus::bridge;
     bc.contact_force_n = in_contact && bridge ? cr.force_n : -1.0;
     if (!bridge) {
@@ -130,7 +122,6 @@ template <class Law, bool kMeasure, bool kWet>
   [[maybe_unused]] const capillary::CapillaryParams* cap = in.capillary;
   [[maybe_unused]] capillary::Meniscus* menisc = in.meniscus;
   [[maybe_unused]] BridgeCache* bcache = in.bridge;
-  [[maybe_unused]] LookupCell* cells = in.cell;
   [[maybe_unused]] double &c00 = a.c[0], &c01 = a.c[1], &c02 = a.c[2], &c10 = a.c[3], &c11 = a.c[4], &c12 = a.c[5],
                           &c20 = a.c[6], &c21 = a.c[7], &c22 = a.c[8];
   [[maybe_unused]] std::int64_t& menisci = a.menisci;
@@ -141,8 +132,8 @@ template <class Law, bool kMeasure, bool kWet>
   // One pair's capillary force on i (towards j) (capillary_force), with its Love–Weber moment.
   [[maybe_unused]] const auto capillary = [&](std::size_t i, std::uint32_t j, double ri, double rj, double dist,
                                               double rs, const V3& d, bool in_contact, capillary::Meniscus& m,
-                                              BridgeCache& bc, LookupCell& lc, V3& fc) [[gnu::always_inline]] {
-    if (!capillary_force(*cap, bridges_apart, i, j, ri, rj, dist, rs, d, in_contact, m, bc, lc, sums, fc)) return false;
+                                              BridgeCache& bc, V3& fc) [[gnu::always_inline]] {
+    if (!capillary_force(*cap, bridges_apart, i, j, ri, rj, dist, rs, d, in_contact, m, bc, sums, fc)) return false;
     if constexpr (kMeasure) {
       c00 -= fc.x * d.x; c01 -= fc.x * d.y; c02 -= fc.x * d.z;
       c10 -= fc.y * d.x; c11 -= fc.y * d.y; c12 -= fc.y * d.z;
@@ -177,7 +168,7 @@ template <class Law, bool kMeasure, bool kWet>
           capillary::Meniscus& mq = menisc[q];
           if (!mq.present && !lookup_apart) continue;  // capillary_pair would return none
           V3 fc;
-          if (capillary(i, j, ri, rj, std::sqrt(r2), rs, d, false, mq, bcache[q], cells[q], fc)) {
+          if (capillary(i, j, ri, rj, std::sqrt(r2), rs, d, false, mq, bcache[q], fc)) {
             fxi += fc.x; fyi += fc.y; fzi += fc.z;
             if (j < own_hi) {
               fx[j] -= fc.x; fy[j] -= fc.y; fz[j] -= fc.z;
@@ -207,7 +198,7 @@ template <class Law, bool kMeasure, bool kWet>
       V3 ftot = f;  // contact plus (wet) capillary force on i
       if constexpr (kWet) {
         V3 fc;
-        if (capillary(i, j, ri, rj, dist, rs, d, true, menisc[q], bcache[q], cells[q], fc)) ftot = f + fc;
+        if (capillary(i, j, ri, rj, dist, rs, d, true, menisc[q], bcache[q], fc)) ftot = f + fc;
       }
       fxi += ftot.x; fyi += ftot.y; fzi += ftot.z;
       txi += nft.x; tyi += nft.y; tzi += nft.z;
@@ -277,7 +268,7 @@ template <bool kMeasure>
     const bool in_contact = !(r2 >= rs * rs);
     V3 fc;
     const bool has = capillary_force(cap, bridges_apart, i, j, ri, rj, std::sqrt(r2), rs, d, in_contact,
-                                     in.meniscus[q], in.bridge[q], in.cell[q], sums, fc);
+                                     in.meniscus[q], in.bridge[q], sums, fc);
     if (has) {
       const std::uint32_t k = q - q0;
       b.fx[k] = b.fx[k] + fc.x;

@@ -59,7 +59,6 @@ struct ForceInputs {
   const capillary::CapillaryParams* capillary = nullptr;
   capillary::Meniscus* meniscus = nullptr;  // parallel to packed (PairList::meniscus); wet only
   BridgeCache* bridge = nullptr;            // parallel to packed (PairList::bridge); wet only
-  LookupCell* cell = nullptr;               // parallel to packed (PairList::cell); wet only
   bool lookup_apart = false;                // wet: mode all_admissible (every pair apart is looked up)
   // A measuring step's off-diagonal moments wanted (Measure::full); false (Measure::normal_stresses):
   // the blocked kernel sums only the diagonal ones (the scalar rows sum all, the step reports the

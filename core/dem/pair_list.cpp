@@ -283,11 +283,9 @@ void carry_state(PairList& pl, const Carried& old, const Wrapped& w, const Numbe
   if (s.menisci) {
     meniscus.assign(pairs.size(), capillary::Meniscus{});
     bridge.assign(pairs.size(), BridgeCache{});
-    pl.cell.assign(pairs.size(), LookupCell{});
   } else {
     meniscus.clear();
     bridge.clear();
-    pl.cell.clear();
   }
   const bool carry_menisci = s.menisci && old.menisci;
   const bool carry_rolling = s.rolling && old.has_rolling;
@@ -360,7 +358,6 @@ void PairList::restore(PairListState st, const Particles& p, const NeighborSetti
   rolling = std::move(st.rolling);
   meniscus = std::move(st.meniscus);
   bridge = std::move(st.bridge);
-  cell.assign(bridge.size(), LookupCell{});
   ref_x = std::move(st.ref_x);
   ref_y = std::move(st.ref_y);
   ref_z = std::move(st.ref_z);

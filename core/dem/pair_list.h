@@ -72,9 +72,6 @@ class PairList {
   std::vector<capillary::Meniscus> meniscus;
   // Parallel to meniscus (same size), the wet kernel's per-pair lookup cache; reset at rebuild.
   std::vector<BridgeCache> bridge;
-  // Parallel to meniscus, each pair's lookup front (LookupCell); reset at rebuild and restore, not
-  // part of PairListState (it is rebuilt from the radii and the table, bit for bit).
-  std::vector<LookupCell> cell;
   // CSR view: pairs of particle i (as first particle) are [first[i], first[i+1]), sorted by j.
   std::vector<std::uint32_t> first;
   // Hot-loop copy of pairs: j in the low 27 bits, image code in the high 5 (4 bytes per pair).

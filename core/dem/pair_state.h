@@ -6,7 +6,6 @@
 
 #include "dem/vec3.h"
 #include "capillary/meniscus.h"
-#include "tables/pair_cell.h"
 
 namespace pendular::dem {
 
@@ -37,15 +36,6 @@ struct BridgeCache {
   // d*_rupt(r, u*) as BridgeTable::rupture_distance returns it (bit-identical to the lookup's
   // rupture test); -1 not yet asked; 0 not covered (the lookup then reports the error).
   double rupture_dstar = -1.0;
-};
-
-// The pair's (r, u*) front of the table's force lookup (tables::PairCell), made at its first lookup
-// after a list build. Derived data, as BridgeCache is, but never stored: reset at every rebuild,
-// restore and forget_lookup_caches. lookup_force(cell, d*) gives lookup_force(r, u*, d*)'s bits, so
-// the cell only spares work.
-struct LookupCell {
-  tables::PairCell cell;
-  bool ready = false;
 };
 
 inline bool carries_state(const PairState& s, const capillary::Meniscus* m, const RollingState* r = nullptr) {

@@ -120,10 +120,7 @@ double Scene::critical_timestep_s() const {
   });
 }
 
-void Scene::forget_lookup_caches() {
-  std::fill(pairs_.bridge.begin(), pairs_.bridge.end(), BridgeCache{});
-  std::fill(pairs_.cell.begin(), pairs_.cell.end(), LookupCell{});
-}
+void Scene::forget_lookup_caches() { std::fill(pairs_.bridge.begin(), pairs_.bridge.end(), BridgeCache{}); }
 
 void Scene::rebuild_neighbors() {
   // Laws with pair damping or a rolling dashpot read the pairs' reduced masses.
@@ -328,7 +325,6 @@ detail::ForceInputs Scene::force_inputs() {
   in.capillary = capillary();
   in.meniscus = in.capillary != nullptr ? pairs_.meniscus.data() : nullptr;
   in.bridge = in.capillary != nullptr ? pairs_.bridge.data() : nullptr;
-  in.cell = in.capillary != nullptr ? pairs_.cell.data() : nullptr;
   in.lookup_apart = in.capillary != nullptr && in.capillary->mode == capillary::MeniscusMode::all_admissible;
   in.pair_kernel = settings_.pair_kernel;
   in.law = detail::law_index(settings_.law, settings_.rolling);
@@ -469,10 +465,6 @@ void Scene::step(Measure m) {
   // next list build on, so build now.
   if (settings_.rolling != RollingModel::none && pairs_.rolling.size() != pairs_.pairs.size()) rebuild_neighbors();
   if (chunks_.build != pairs_.rebuild_count) make_chunks();
-  if (!lookup_caches_valid_) {
-    forget_lookup_caches();
-    lookup_caches_valid_ = true;
-  }
   const int nt = settings_.threads;
   StepWork w;
   w.measure = measure;

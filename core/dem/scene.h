@@ -97,13 +97,10 @@ class Scene {
   void step(bool measure = false) { step(measure ? Measure::full : Measure::none); }
   void run(std::int64_t steps);
 
-  // The mutable view marks the kernel's kinematics copy stale (it is rebuilt at the next step) and
-  // the wet lookup caches too (a pair's (r, u*) may have changed with a radius: the next step
-  // forgets them, which changes no bit): change particles through a fresh call, not through a
-  // reference kept across steps.
+  // The mutable view marks the kernel's kinematics copy stale (it is rebuilt at the next step):
+  // change particles through a fresh call, not through a reference kept across steps.
   Particles& particles() {
     kin_valid_ = false;
-    lookup_caches_valid_ = false;
     return particles_;
   }
   const Particles& particles() const { return particles_; }
@@ -197,7 +194,6 @@ class Scene {
   std::vector<double> kin_storage_;
   double* kin_ = nullptr;
   bool kin_valid_ = false;
-  bool lookup_caches_valid_ = true;  // false after a mutable particles() call: forgotten at the next step
   void refresh_kin();
 };
 

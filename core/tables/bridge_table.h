@@ -26,7 +26,6 @@
 #include <string>
 #include <vector>
 
-#include "tables/pair_cell.h"
 #include "tables/spec.h"
 
 namespace pendular::tables {
@@ -118,15 +117,6 @@ class BridgeTable {
     double dstar_rupture = 0;
   };
   Force lookup_force(double r, double ustar, double dstar) const noexcept;
-
-  // lookup_force split where its d* dependence begins (tables/pair_cell.h). A DEM pair's (r, u*)
-  // is fixed between its list builds, so it keeps its cell and asks lookup_force(cell, d*) each
-  // step: the very bits of lookup_force(r, u*, d*), without redoing the front (the domain test,
-  // the two axis maps, the cell search and the rupture interpolation). pair_cell's
-  // dstar_rupture is rupture_distance(r, u*)'s bits (0 where not covered).
-  using PairCell = tables::PairCell;
-  PairCell pair_cell(double r, double ustar) const noexcept;
-  Force lookup_force(const PairCell& cell, double dstar) const noexcept;
 
   // True if (r, u*) is covered (r, u* as in lookup; relative tolerance 1e-9 on the boundaries).
   bool in_domain(double r, double ustar) const noexcept;

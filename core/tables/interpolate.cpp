@@ -262,18 +262,4 @@ BridgeTable::Force BridgeTable::lookup_force(double r, double ustar, double dsta
   return k.force(*t, r, ustar, dstar);
 }
 
-BridgeTable::PairCell BridgeTable::pair_cell(double r, double ustar) const noexcept {
-  const detail::TableData* t = data_.get();
-  if (!t) return {};
-  static const detail::LookupKernels& k = detail::lookup_kernels();
-  return k.pair_cell(*t, r, ustar);
-}
-
-BridgeTable::Force BridgeTable::lookup_force(const PairCell& cell, double dstar) const noexcept {
-  const detail::TableData* t = data_.get();
-  if (!t) return {};
-  static const detail::LookupKernels& k = detail::lookup_kernels();
-  return k.force_at(*t, cell, dstar);
-}
-
 }  // namespace pendular::tables

@@ -7,7 +7,6 @@ namespace {
 PENDULAR_TABLE_KERNELS(avx2, sum6_avx2, sum1_avx2)
 }  // namespace
 
-const LookupKernels kLookupAvx2Fma{"avx2_fma",        &lookup_avx2,   &force_avx2, &pair_cell_avx2,
-                                   &force_at_avx2,    &rupture_avx2,  &outputs_avx2};
+const LookupKernels kLookupAvx2Fma{"avx2_fma", &lookup_avx2, &force_avx2, &rupture_avx2, &outputs_avx2};
 
 }  // namespace pendular::tables::detail

@@ -13,9 +13,6 @@ struct LookupKernels {
   const char* name;
   BridgeValues (*lookup)(const TableData& t, double r, double ustar, double dstar) noexcept;
   BridgeTable::Force (*force)(const TableData& t, double r, double ustar, double dstar) noexcept;
-  // force, split at its d* dependence (BridgeTable::PairCell): the same bits.
-  BridgeTable::PairCell (*pair_cell)(const TableData& t, double r, double ustar) noexcept;
-  BridgeTable::Force (*force_at)(const TableData& t, const BridgeTable::PairCell& c, double dstar) noexcept;
   bool (*rupture)(const TableData& t, double r, double ustar, double* dstar_rupture) noexcept;
   // All outputs at grid coordinates (gx, gy) and s in [0, 1]; false outside the built cells.
   bool (*outputs)(const TableData& t, double gx, double gy, double s, NodeValues& out) noexcept;

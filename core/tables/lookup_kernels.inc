@@ -320,47 +320,6 @@ inline BridgeValues to_values_of(const TableData& t, const double* o, double dst
   return f;
 
 
-// PENDULAR_FORCE_BODY in two halves (BridgeTable::PairCell): the (r, u*) front kept, then from
-// the s-cell on, the same expressions in the same order.
-#define PENDULAR_PAIR_CELL_BODY                                                        \
-  BridgeTable::PairCell pc;                                                            \
-  if (!domain_contains(t, r, ustar, kDomainTol)) return pc;                            \
-  Corners c;                                                                           \
-  std::size_t cols[4];                                                                 \
-  const std::uint8_t cls = cell_xy(t, t.ax_r.grid(r), t.ax_u.grid(ustar), c, cols);    \
-  if (cls == kCellNone) return pc;                                                     \
-  pc.inv_dstar_rupture = inv_rupture(t, cols, c);                                      \
-  pc.dstar_rupture = 1.0 / pc.inv_dstar_rupture;                                       \
-  std::memcpy(pc.bx, c.bx.b, sizeof pc.bx);                                            \
-  std::memcpy(pc.by, c.by.b, sizeof pc.by);                                            \
-  pc.column = cols[0];                                                                 \
-  pc.cls = cls;                                                                        \
-  return pc;
-
-#define PENDULAR_FORCE_AT_BODY(SUM1)                                                   \
-  BridgeTable::Force f;                                                                \
-  if (pc.cls == kCellNone || std::isnan(dstar)) return f;                              \
-  f.dstar_rupture = pc.dstar_rupture;                                                  \
-  if (dstar > pc.dstar_rupture) {                                                      \
-    f.status = LookupStatus::no_bridge;                                                \
-    return f;                                                                          \
-  }                                                                                    \
-  Corners c;                                                                           \
-  std::memcpy(c.bx.b, pc.bx, sizeof pc.bx);                                            \
-  std::memcpy(c.by.b, pc.by, sizeof pc.by);                                            \
-  const std::size_t nu = static_cast<std::size_t>(t.ax_u.n);                          \
-  const std::size_t cols[4] = {pc.column, pc.column + 1, pc.column + nu, pc.column + nu + 1}; \
-  cell_s(t, std::sqrt(std::max(0.0, 1.0 - std::max(dstar, 0.0) * pc.inv_dstar_rupture)), cols, c); \
-  if (pc.cls != kCellAdmissible) [[unlikely]] {                                        \
-    if (pc.cls == kCellMasked || !(SUM1(c, kDelta1) <= t.delta1_max)) {                \
-      f.status = LookupStatus::no_admissible_bridge;                                   \
-      return f;                                                                        \
-    }                                                                                  \
-  }                                                                                    \
-  f.status = LookupStatus::bridge;                                                     \
-  f.fstar = fv_of_interpolated(t, SUM1(c, kF));                                        \
-  return f;
-
 // One kernel set's entry points, from its corner sums (SUM6: all outputs, SUM1: one).
 #define PENDULAR_TABLE_KERNELS(name, SUM6, SUM1)                                                 \
   BridgeValues lookup_##name(const TableData& t, double r, double ustar, double dstar) noexcept { \
@@ -368,12 +327,6 @@ inline BridgeValues to_values_of(const TableData& t, const double* o, double dst
   }                                                                                             \
   BridgeTable::Force force_##name(const TableData& t, double r, double ustar, double dstar) noexcept { \
     PENDULAR_FORCE_BODY(SUM1)                                                                   \
-  }                                                                                             \
-  BridgeTable::PairCell pair_cell_##name(const TableData& t, double r, double ustar) noexcept { \
-    PENDULAR_PAIR_CELL_BODY                                                                     \
-  }                                                                                             \
-  BridgeTable::Force force_at_##name(const TableData& t, const BridgeTable::PairCell& pc, double dstar) noexcept { \
-    PENDULAR_FORCE_AT_BODY(SUM1)                                                                \
   }                                                                                             \
   /* the same compiled front as the lookup, so a bit-identical d*_rupt */                       \
   bool rupture_##name(const TableData& t, double r, double ustar, double* dr) noexcept {        \

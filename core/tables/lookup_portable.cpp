@@ -6,8 +6,8 @@ namespace {
 PENDULAR_TABLE_KERNELS(generic, sum6_generic, sum1_generic)
 }  // namespace
 
-const LookupKernels kLookupPortable{"portable",        &lookup_generic,  &force_generic, &pair_cell_generic,
-                                    &force_at_generic, &rupture_generic, &outputs_generic};
+const LookupKernels kLookupPortable{"portable", &lookup_generic, &force_generic, &rupture_generic,
+                                    &outputs_generic};
 
 const LookupKernels& lookup_kernels() noexcept {
 #if defined(__x86_64__) && defined(__GNUC__)

@@ -4,59 +4,19 @@
 // its accuracy target against core/bridge's solver.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cmath>
-#include <cstring>
 #include <numbers>
 #include <random>
-#include <vector>
 
 #include "bridge/branch.h"
 #include "fixtures.h"
 #include "tables/column.h"
-#include "tables/lookup_kernels.h"
 #include "tables/table_data.h"
 
 namespace pendular::tables {
 namespace {
 
 double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
-
-bool same_bits(const BridgeTable::Force& a, const BridgeTable::Force& b) {
-  return a.status == b.status && std::memcmp(&a.fstar, &b.fstar, sizeof(double)) == 0 &&
-         std::memcmp(&a.dstar_rupture, &b.dstar_rupture, sizeof(double)) == 0;
-}
-
-// BridgeTable::PairCell splits lookup_force at its d* dependence: lookup_force(pair_cell(r, u*), d*)
-// is lookup_force(r, u*, d*) bit for bit, for both kernel sets, over random (r, u*) (some outside
-// the domain) and d* from overlap to beyond rupture and NaN, in admissible, mixed and masked cells.
-// Returns how many answered bridge, no_bridge, no_admissible_bridge and out_of_domain.
-std::array<int, 4> expect_pair_cells_match(const BridgeTable& t, unsigned seed) {
-  std::array<int, 4> seen{};
-  const detail::TableData& d = *t.data();
-  std::vector<const detail::LookupKernels*> sets = {&detail::kLookupPortable};
-  if (detail::lookup_uses_avx2()) sets.push_back(&detail::kLookupAvx2Fma);
-  std::mt19937_64 g(seed);
-  std::uniform_real_distribution<double> U(0, 1);
-  for (int n = 0; n < 400; ++n) {
-    const double r = 1 + (t.r_max() * 1.05 - 1) * U(g);
-    const double u = t.ustar_min() * 0.95 + (t.ustar_max() * 1.05 - t.ustar_min() * 0.95) * U(g);
-    const double dr = t.rupture_distance(r, u);
-    for (const auto* k : sets) {
-      const BridgeTable::PairCell cell = k->pair_cell(d, r, u);
-      for (double f : {-0.05, 0.0, 0.2, 0.7, 0.999, 1.0, 1.001, 2.0}) {
-        const double ds = f * (dr > 0 ? dr : 0.1);
-        const BridgeTable::Force whole = k->force(d, r, u, ds), split = k->force_at(d, cell, ds);
-        EXPECT_TRUE(same_bits(whole, split)) << k->name << " r " << r << " u* " << u << " d* " << ds;
-        ++seen[static_cast<int>(whole.status)];
-      }
-      EXPECT_TRUE(same_bits(k->force(d, r, u, std::nan("")), k->force_at(d, cell, std::nan(""))));
-    }
-    // The public pair: the process's kernel set.
-    EXPECT_TRUE(same_bits(t.lookup_force(r, u, 0.5 * dr), t.lookup_force(t.pair_cell(r, u), 0.5 * dr)));
-  }
-  return seen;
-}
 
 TableSpec scene(double theta, double rmin, double rmax, double suction, double acc) {
   TableSpec s;
@@ -266,18 +226,6 @@ TEST(TableGrading, BlanketMeetsItsTarget) {
   const SpotCheck c = spot_check(*w, 150, 5, 1e-2);
   EXPECT_GT(c.no_admissible, 0);
   EXPECT_LE(c.max_err, 1e-3);
-}
-
-TEST(BridgeTableGradings, PairCellForceIsLookupForceBitForBit) {
-  // A table where reachable (r, u*) have no admissible bridge (masked and mixed cells), and the
-  // paper's narrow grading.
-  const auto wide = BridgeTable::build(scene(20, 1e-6, 20e-6, 1e3, 1e-4), 2);
-  ASSERT_TRUE(wide);
-  ASSERT_GT(wide->stats().mixed_cells + wide->stats().masked_cells, 0);
-  const auto a = expect_pair_cells_match(*wide, 4);
-  const auto b = expect_pair_cells_match(test::scene_table(), 5);
-  for (int s = 0; s < 4; ++s) EXPECT_GT(a[s] + b[s], 0) << "status " << s << " never met";
-  EXPECT_GT(a[static_cast<int>(LookupStatus::no_admissible_bridge)], 0);
 }
 
 }  // namespace
