@@ -232,7 +232,7 @@ template <class Law, class T, bool kWet = false, bool kKin = false, bool kMeasur
       const V3T<T> fc = s * d;
       MeasureTerms& m = *b.terms;
       const T t[9] = {fc.x * d.x, fc.x * d.y, fc.x * d.z, fc.y * d.x, fc.y * d.y, fc.y * d.z, fc.z * d.x, fc.z * d.y, fc.z * d.z};
-      for (int c = 0; c < 9; ++c) store_lane<T>(m.capillary[c] + k, t[c]);
+      for (int e = 0; e < 9; ++e) store_lane<T>(m.capillary[e] + k, t[e]);  // e, not c: c is the PairConsts
       store_lane<T>(m.meniscus + k, L::select(cached, L::zero() + 1.0, L::zero()));
     }
     fo = fo + s * d;
@@ -249,7 +249,7 @@ template <class Law, class T, bool kWet = false, bool kKin = false, bool kMeasur
     MeasureTerms& m = *b.terms;
     const V3T<T> f = select<T>(contact, po.force_on_1, zero);
     const T t[9] = {f.x * d.x, f.x * d.y, f.x * d.z, f.y * d.x, f.y * d.y, f.y * d.z, f.z * d.x, f.z * d.y, f.z * d.z};
-    for (int c = 0; c < 9; ++c) store_lane<T>(m.moment[c] + k, t[c]);
+    for (int e = 0; e < 9; ++e) store_lane<T>(m.moment[e] + k, t[e]);
     const T kn = Law::servo_stiffness(in.params, ri, rj, g.overlap);
     const T inv_r2 = 1.0 / r2;
     store_lane<T>(m.stiffness[0] + k, L::select(contact, kn * d.x * d.x * d.x * d.x * inv_r2, L::zero()));
