@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 #include <tuple>
+#include <utility>
 
 #include <unistd.h>
 
@@ -502,7 +503,7 @@ void fig12_section(const std::map<double, double>& stretched, const std::map<dou
 // report.json: time_by_submission {"name": {jobs, job_seconds, min_s, max_s}}.
 struct Submission {
   std::string name, key;  // key: as in report.json's "campaigns"
-  std::vector<std::string> job_ids;
+  std::vector<v1::Job> jobs;  // as listed after the wait (their states are final)
 };
 void time_section(const Connection& conn, const std::vector<Submission>& subs, nlohmann::json& report,
                   std::ostream& md) {
@@ -514,9 +515,9 @@ void time_section(const Connection& conn, const std::vector<Submission>& subs, n
   double all = 0;
   for (const auto& s : subs) {
     Sum t;
-    for (const auto& id : s.job_ids) {
-      if (get_job(conn, id).state() != "succeeded") continue;
-      const double w = job_summary(conn, id).wall_s();
+    for (const auto& job : s.jobs) {
+      if (job.state() != "succeeded") continue;
+      const double w = job_summary(conn, job.id()).wall_s();
       ++t.jobs;
       t.total += w;
       t.lo = std::min(t.lo, w);
@@ -531,7 +532,7 @@ void time_section(const Connection& conn, const std::vector<Submission>& subs, n
         "| submission | jobs | job-seconds | share | shortest job | longest job |\n|---|---:|---:|---:|---:|---:|\n";
   for (std::size_t i = 0; i < subs.size(); ++i) {
     const Sum& t = sums[i];
-    if (subs[i].job_ids.empty()) continue;
+    if (subs[i].jobs.empty()) continue;
     j[subs[i].key] = {{"jobs", t.jobs}, {"job_seconds", t.total}, {"min_s", num(t.jobs ? t.lo : std::nan(""))},
                        {"max_s", num(t.jobs ? t.hi : std::nan(""))}};
     md << "| " << subs[i].name << " | " << t.jobs << " | " << fmt("%.0f", t.total) << " s | "
@@ -708,12 +709,11 @@ int run_reproduce(Context& ctx, const Options& o) {
              {"contacts-only campaign", "contacts_only", contacts_only},
              {"Table 2's starts", "table2_starts", starts}}) {
       Submission sub{name, key, {}};
-      if (!id.empty())
-        for (const auto& j : campaign_jobs(conn, id)) sub.job_ids.push_back(j.id());
-      subs.push_back(sub);
+      if (!id.empty()) sub.jobs = campaign_jobs(conn, id);
+      subs.push_back(std::move(sub));
     }
     Submission paths{"suction paths", "swcc", {}};
-    for (const auto& p : swcc) paths.job_ids.push_back(p.id);
+    for (const auto& p : swcc) paths.jobs.push_back(get_job(conn, p.id));
     subs.push_back(paths);
     time_section(conn, subs, report, md);
   }

@@ -271,7 +271,6 @@ struct Scene::StepWork {
   detail::HaloView halo;
   double* kin = nullptr;
   bool measure = false;
-  bool shear = true;  // with measure: the off-diagonal moments too (Measure::full)
   bool fuse = false;  // dry unmeasured: the blocked kernel integrates (FusedIntegration)
   std::vector<detail::RowSums> sums;
   std::vector<detail::FusedIntegration> fused;
@@ -432,7 +431,7 @@ double Scene::reduce(const StepWork& w) {
     }
     // Measure::normal_stresses: the off-diagonal moments were not summed (not by every path).
     const auto unmeasured_shear = [&](Eigen::Matrix3d& t) {
-      if (w.shear) return;
+      if (w.in.measure_shear) return;
       for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b)
           if (a != b) t(a, b) = std::numeric_limits<double>::quiet_NaN();
@@ -468,9 +467,8 @@ void Scene::step(Measure m) {
   const int nt = settings_.threads;
   StepWork w;
   w.measure = measure;
-  w.shear = m == Measure::full;
   w.in = force_inputs();
-  w.in.measure_shear = w.shear;
+  w.in.measure_shear = m == Measure::full;
   w.kin = w.in.kin != nullptr ? kin_ : nullptr;  // the same copy, writable for the integration
   w.consts = step_consts();
   Particles& P = particles_;
