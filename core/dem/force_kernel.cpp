@@ -148,7 +148,6 @@ template <class Law, bool kMeasure, bool kWet>
     const V3 vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
     [[maybe_unused]] const double imi = im[i];
     double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-    [[maybe_unused]] double mxi = 0, myi = 0, mzi = 0;
     for (std::uint32_t q = first[i]; q < first[i + 1]; ++q) {
       const std::uint32_t pk = packed[q];
       const std::uint32_t j = pk & PairList::kIndexMask;
@@ -201,22 +200,25 @@ template <class Law, bool kMeasure, bool kWet>
         if (capillary(i, j, ri, rj, dist, rs, d, true, menisc[q], bcache[q], fc)) ftot = f + fc;
       }
       fxi += ftot.x; fyi += ftot.y; fzi += ftot.z;
-      txi += nft.x; tyi += nft.y; tzi += nft.z;
-      [[maybe_unused]] V3 mj{0.0, 0.0, 0.0};  // torque on j beyond r_j n x ft: the rolling moment
+      // With rolling, the torques on i and j themselves, r_i n x ft + M and r_j n x ft - M (the
+      // lanes form the same, pair_lanes.inc); without, n x ft, scaled by r_i once per row.
+      [[maybe_unused]] V3 tj{0.0, 0.0, 0.0};
       if constexpr (kRolling) {
-        mxi += pf.rolling_on_1.x; myi += pf.rolling_on_1.y; mzi += pf.rolling_on_1.z;
-        mj = V3{-pf.rolling_on_1.x, -pf.rolling_on_1.y, -pf.rolling_on_1.z};
+        const V3 m = v3(pf.rolling_on_1);
+        txi += ri * nft.x + m.x; tyi += ri * nft.y + m.y; tzi += ri * nft.z + m.z;
+        tj = V3{rj * nft.x - m.x, rj * nft.y - m.y, rj * nft.z - m.z};
+      } else {
+        txi += nft.x; tyi += nft.y; tzi += nft.z;
       }
       if (j < own_hi) {  // rows and partners are spatially sorted: nearly always true
         fx[j] -= ftot.x; fy[j] -= ftot.y; fz[j] -= ftot.z;
         if constexpr (kRolling) {
-          tx[j] += rj * nft.x + mj.x; ty[j] += rj * nft.y + mj.y; tz[j] += rj * nft.z + mj.z;
+          tx[j] += tj.x; ty[j] += tj.y; tz[j] += tj.z;
         } else {
           tx[j] += rj * nft.x; ty[j] += rj * nft.y; tz[j] += rj * nft.z;
         }
       } else if constexpr (kRolling) {
-        store_slot(in.slots, in.slot_of[q], -ftot.x, -ftot.y, -ftot.z, rj * nft.x + mj.x, rj * nft.y + mj.y,
-                   rj * nft.z + mj.z);
+        store_slot(in.slots, in.slot_of[q], -ftot.x, -ftot.y, -ftot.z, tj.x, tj.y, tj.z);
       } else {
         store_slot(in.slots, in.slot_of[q], -ftot.x, -ftot.y, -ftot.z, rj * nft.x, rj * nft.y, rj * nft.z);
       }
@@ -237,7 +239,7 @@ template <class Law, bool kMeasure, bool kWet>
     }
     fx[i] += fxi; fy[i] += fyi; fz[i] += fzi;
     if constexpr (kRolling) {
-      tx[i] += ri * txi + mxi; ty[i] += ri * tyi + myi; tz[i] += ri * tzi + mzi;
+      tx[i] += txi; ty[i] += tyi; tz[i] += tzi;
     } else {
       tx[i] += ri * txi; ty[i] += ri * tyi; tz[i] += ri * tzi;
     }
@@ -326,9 +328,9 @@ template <bool kWet>
 template <bool kRolling>
 [[gnu::noinline, gnu::cold]] void push_slot(const PairBuffer& b, std::uint32_t k, std::uint32_t q, double rj,
                                              const ForceInputs& in) {
-  if constexpr (kRolling) {
-    store_slot(in.slots, in.slot_of[q], -b.fx[k], -b.fy[k], -b.fz[k], rj * b.tx[k] - b.mx[k], rj * b.ty[k] - b.my[k],
-               rj * b.tz[k] - b.mz[k]);
+  if constexpr (kRolling) {  // b.m*: the torque on j (pair_lanes.inc)
+    (void)rj;
+    store_slot(in.slots, in.slot_of[q], -b.fx[k], -b.fy[k], -b.fz[k], b.mx[k], b.my[k], b.mz[k]);
   } else {
     store_slot(in.slots, in.slot_of[q], -b.fx[k], -b.fy[k], -b.fz[k], rj * b.tx[k], rj * b.ty[k], rj * b.tz[k]);
   }
@@ -351,33 +353,34 @@ template <bool kRolling>
   double* __restrict tz = out.tz;
   for (; i < iend; ++i) {
     double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-    [[maybe_unused]] double mxi = 0, myi = 0, mzi = 0;
     for (std::uint32_t q = first[i]; q < first[i + 1]; ++q) {
       const std::uint32_t k = q - q0;
       const std::uint32_t j = packed[q] & PairList::kIndexMask;
-      const double rj = rad[j];
       const double gx = b.fx[k], gy = b.fy[k], gz = b.fz[k], ux = b.tx[k], uy = b.ty[k], uz = b.tz[k];
       fxi += gx; fyi += gy; fzi += gz;
       txi += ux; tyi += uy; tzi += uz;
-      if constexpr (kRolling) {
-        mxi += b.mx[k]; myi += b.my[k]; mzi += b.mz[k];
-      }
-      if (j < own_hi) [[likely]] {
-        fx[j] -= gx; fy[j] -= gy; fz[j] -= gz;
-        if constexpr (kRolling) {
-          tx[j] += rj * ux + -b.mx[k]; ty[j] += rj * uy + -b.my[k]; tz[j] += rj * uz + -b.mz[k];
+      if constexpr (kRolling) {  // b.t*, b.m*: the torques on i and on j themselves (pair_lanes.inc)
+        if (j < own_hi) [[likely]] {
+          fx[j] -= gx; fy[j] -= gy; fz[j] -= gz;
+          tx[j] += b.mx[k]; ty[j] += b.my[k]; tz[j] += b.mz[k];
         } else {
-          tx[j] += rj * ux; ty[j] += rj * uy; tz[j] += rj * uz;
+          push_slot<kRolling>(b, k, q, 0.0, in);
         }
       } else {
-        push_slot<kRolling>(b, k, q, rj, in);
+        const double rj = rad[j];
+        if (j < own_hi) [[likely]] {
+          fx[j] -= gx; fy[j] -= gy; fz[j] -= gz;
+          tx[j] += rj * ux; ty[j] += rj * uy; tz[j] += rj * uz;
+        } else {
+          push_slot<kRolling>(b, k, q, rj, in);
+        }
       }
     }
-    const double ri = rad[i];
     fx[i] += fxi; fy[i] += fyi; fz[i] += fzi;
     if constexpr (kRolling) {
-      tx[i] += ri * txi + mxi; ty[i] += ri * tyi + myi; tz[i] += ri * tzi + mzi;
+      tx[i] += txi; ty[i] += tyi; tz[i] += tzi;
     } else {
+      const double ri = rad[i];
       tx[i] += ri * txi; ty[i] += ri * tyi; tz[i] += ri * tzi;
     }
   }

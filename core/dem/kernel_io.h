@@ -89,8 +89,9 @@ struct RowSums {
   std::uint32_t error_i = 0, error_j = 0;  // particle indices
 };
 
-// Per-pair results of one block of the blocked kernel (force_kernel.cpp): force on the first
-// particle, n x f_t and the rolling moment on the first particle, zero for a pair apart. Wet: the
+// Per-pair results of one block of the blocked kernel (force_kernel.cpp), zero for a pair apart:
+// the force on the first particle; without rolling, n x f_t (t*; pass 2 scales it by each radius);
+// with rolling, the torques on the first and the second particle themselves (t*, m*). Wet: the
 // pairs pass 1 left to the capillary pass.
 inline constexpr std::uint32_t kBlock = 256;
 struct PairBuffer {
@@ -102,7 +103,7 @@ struct PairBuffer {
   alignas(64) double tx[kBlock];
   alignas(64) double ty[kBlock];
   alignas(64) double tz[kBlock];
-  alignas(64) double mx[kBlock];  // rolling laws only
+  alignas(64) double mx[kBlock];  // rolling laws only: the torque on the second particle
   alignas(64) double my[kBlock];
   alignas(64) double mz[kBlock];
   // A measuring step's per-pair terms (MeasureTerms), or nullptr on an unmeasured step.

@@ -24,7 +24,7 @@ namespace pendular::experiments {
 // the compaction servo, the stabilisation, the engine's step, the defaults of paper_scene_settings):
 // samples stored under the old value are then never found. The serialized scene's own format
 // (dem::kSceneStateFormat) is part of the key too.
-inline constexpr std::uint32_t kPreparationVersion = 1;
+inline constexpr std::uint32_t kPreparationVersion = 2;  // 2: the rolling torques summed per pair (docs/dem.md)
 
 struct PreparedSampleKey {
   // The canonical bytes: preparation version and scene-state format, the sample (count, seed, size

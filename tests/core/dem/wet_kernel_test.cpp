@@ -159,7 +159,9 @@ void expect_normal_stresses_are_the_full_diagonal(capillary::MeniscusMode mode, 
     contacts = std::max<int>(contacts, static_cast<int>(ma.contacts));
   }
   EXPECT_GT(contacts, 10);  // the compaction has made contacts: the moments were not all zero
-  if (mode != capillary::MeniscusMode::dry) EXPECT_GT(a.last_measure().menisci, 0);
+  if (mode != capillary::MeniscusMode::dry) {
+    EXPECT_GT(a.last_measure().menisci, 0);
+  }
   EXPECT_EQ(a.particles().x, b.particles().x);
   EXPECT_EQ(a.particles().vy, b.particles().vy);
   EXPECT_EQ(a.particles().wz, b.particles().wz);
