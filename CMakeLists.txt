@@ -33,6 +33,19 @@ execute_process(COMMAND git rev-parse --short=12 HEAD
 if(NOT PENDULAR_GIT_REVISION)
   set(PENDULAR_GIT_REVISION "unknown")
 endif()
+# Configure again when HEAD moves (a commit, a checkout), so that an incremental build does not
+# report the revision it was first configured at.
+execute_process(COMMAND git rev-parse --absolute-git-dir
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE _pendular_git_dir OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git rev-parse --path-format=absolute --git-common-dir
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE _pendular_git_common OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git rev-parse --symbolic-full-name HEAD
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE _pendular_git_ref OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+foreach(_f "${_pendular_git_dir}/HEAD" "${_pendular_git_common}/${_pendular_git_ref}" "${_pendular_git_common}/packed-refs")
+  if(_pendular_git_dir AND EXISTS "${_f}" AND NOT IS_DIRECTORY "${_f}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_f}")
+  endif()
+endforeach()
 
 add_subdirectory(core)
 add_subdirectory(client/units)

@@ -50,11 +50,11 @@ struct Law {
   // The force and moments for a pair in contact (g.overlap > 0; lanes apart are computed too and
   // discarded by the caller). fs: the shear spring, fr: the rolling spring (Rolling::kActive).
   // Always inlined: with rolling, GCC's size heuristic kept it out of line, so the lanes' Contact,
-  // springs and result went through memory at every call (1.57x the linear step with AVX-512,
-  // docs/dem.md); -ffp-contract=off keeps the bits the same either way.
+  // springs and result went through memory at every call (docs/dem.md, "Rolling: the law
+  // inlined"); the kernel units' -ffp-contract=off keeps the bits the same either way.
   template <class T>
-  [[gnu::always_inline]] static PairOut<T> apply(const LawParams& p, const Contact<T>& g, PairConsts<T> c, double dt_s, V3T<T>& fs,
-                          V3T<T>& fr) {
+  [[gnu::always_inline]] static PairOut<T> apply(const LawParams& p, const Contact<T>& g, PairConsts<T> c,
+                                                 double dt_s, V3T<T>& fs, V3T<T>& fr) {
     const NormalState<T> n = Normal::eval(p, g.r1, g.r2, c.reduced_radius, g.overlap);
     const T vn = g.normal_velocity;
     const V3T<T> vt = g.relative_velocity - vn * g.normal;
