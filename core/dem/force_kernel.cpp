@@ -326,12 +326,12 @@ template <bool kWet>
 // The rare partner in a later chunk (pass 2): pair q's share of buffered pair k, to its halo slot.
 // Out of line, so that the hot loop keeps no copies of the pair's values for it.
 template <bool kRolling>
-[[gnu::noinline, gnu::cold]] void push_slot(const PairBuffer& b, std::uint32_t k, std::uint32_t q, double rj,
+[[gnu::noinline, gnu::cold]] void push_slot(const PairBuffer& b, std::uint32_t k, std::uint32_t q,
                                              const ForceInputs& in) {
   if constexpr (kRolling) {  // b.m*: the torque on j (pair_lanes.inc)
-    (void)rj;
     store_slot(in.slots, in.slot_of[q], -b.fx[k], -b.fy[k], -b.fz[k], b.mx[k], b.my[k], b.mz[k]);
   } else {
+    const double rj = in.radius[in.packed[q] & PairList::kIndexMask];
     store_slot(in.slots, in.slot_of[q], -b.fx[k], -b.fy[k], -b.fz[k], rj * b.tx[k], rj * b.ty[k], rj * b.tz[k]);
   }
 }
@@ -359,21 +359,16 @@ template <bool kRolling>
       const double gx = b.fx[k], gy = b.fy[k], gz = b.fz[k], ux = b.tx[k], uy = b.ty[k], uz = b.tz[k];
       fxi += gx; fyi += gy; fzi += gz;
       txi += ux; tyi += uy; tzi += uz;
-      if constexpr (kRolling) {  // b.t*, b.m*: the torques on i and on j themselves (pair_lanes.inc)
-        if (j < own_hi) [[likely]] {
-          fx[j] -= gx; fy[j] -= gy; fz[j] -= gz;
+      if (j < own_hi) [[likely]] {
+        fx[j] -= gx; fy[j] -= gy; fz[j] -= gz;
+        if constexpr (kRolling) {  // b.t*, b.m*: the torques on i and on j themselves (pair_lanes.inc)
           tx[j] += b.mx[k]; ty[j] += b.my[k]; tz[j] += b.mz[k];
         } else {
-          push_slot<kRolling>(b, k, q, 0.0, in);
+          const double rj = rad[j];
+          tx[j] += rj * ux; ty[j] += rj * uy; tz[j] += rj * uz;
         }
       } else {
-        const double rj = rad[j];
-        if (j < own_hi) [[likely]] {
-          fx[j] -= gx; fy[j] -= gy; fz[j] -= gz;
-          tx[j] += rj * ux; ty[j] += rj * uy; tz[j] += rj * uz;
-        } else {
-          push_slot<kRolling>(b, k, q, rj, in);
-        }
+        push_slot<kRolling>(b, k, q, in);
       }
     }
     fx[i] += fxi; fy[i] += fyi; fz[i] += fzi;

@@ -263,29 +263,29 @@ template <class Law, class T, bool kWet = false, bool kKin = false, bool kMeasur
   // Without rolling, b.t* holds n x f_t (pass 2 scales it by each radius). With rolling, b.t* and
   // b.m* hold the torques on i and on j themselves, r_i n x f_t + M and r_j n x f_t - M (the scalar
   // rows' expressions): formed here over the lanes, so that pass 2 adds them without a multiply.
-  // A pair apart gets +0 in both (to and mo are +0).
-  V3T<T> t1 = to;
-  [[maybe_unused]] V3T<T> mo = zero;
+  // A pair apart gets +0 in both (to and m are +0).
+  V3T<T> ti = to;
+  [[maybe_unused]] V3T<T> tj = zero;
   if constexpr (kRolling) {
     store_springs<T>(rst + 3 * q, select<T>(contact, fr, zero));
     const V3T<T> m = select<T>(contact, po.rolling_on_1, zero);
-    t1 = ri * to + m;
-    mo = rj * to - m;
+    ti = ri * to + m;
+    tj = rj * to - m;
   }
   if constexpr (W == 1) {
     b.fx[k] = fo.x; b.fy[k] = fo.y; b.fz[k] = fo.z;
-    b.tx[k] = t1.x; b.ty[k] = t1.y; b.tz[k] = t1.z;
+    b.tx[k] = ti.x; b.ty[k] = ti.y; b.tz[k] = ti.z;
     if constexpr (kRolling) {
-      b.mx[k] = mo.x; b.my[k] = mo.y; b.mz[k] = mo.z;
+      b.mx[k] = tj.x; b.my[k] = tj.y; b.mz[k] = tj.z;
     }
   }
   if constexpr (W > 1) {
     std::memcpy(b.fx + k, &fo.x, sizeof(T)); std::memcpy(b.fy + k, &fo.y, sizeof(T));
-    std::memcpy(b.fz + k, &fo.z, sizeof(T)); std::memcpy(b.tx + k, &t1.x, sizeof(T));
-    std::memcpy(b.ty + k, &t1.y, sizeof(T)); std::memcpy(b.tz + k, &t1.z, sizeof(T));
+    std::memcpy(b.fz + k, &fo.z, sizeof(T)); std::memcpy(b.tx + k, &ti.x, sizeof(T));
+    std::memcpy(b.ty + k, &ti.y, sizeof(T)); std::memcpy(b.tz + k, &ti.z, sizeof(T));
     if constexpr (kRolling) {
-      std::memcpy(b.mx + k, &mo.x, sizeof(T)); std::memcpy(b.my + k, &mo.y, sizeof(T));
-      std::memcpy(b.mz + k, &mo.z, sizeof(T));
+      std::memcpy(b.mx + k, &tj.x, sizeof(T)); std::memcpy(b.my + k, &tj.y, sizeof(T));
+      std::memcpy(b.mz + k, &tj.z, sizeof(T));
     }
   }
 }
