@@ -134,7 +134,8 @@ inline void store_lane(double* p, T v) {
 // rows' expressions, selected to zero for a pair apart).
 // kKin: the particles come from the kinematics records (in.kin; the AVX-512 lanes), else from
 // the arrays, one scalar load per lane and field (the AVX2 and SSE2 lanes, where the records did
-// not pay for their upkeep: measured, docs/dem.md).
+// not pay for their upkeep: measured, docs/dem.md); with kKin the pair constants are computed
+// from the records too, else read from the pair list's caches.
 template <class Law, class T, bool kWet = false, bool kKin = false, bool kMeasure = false>
 [[gnu::always_inline]] inline void pair_lanes(const ForceInputs& in, std::uint32_t q, std::uint32_t k, PairBuffer& b) {
   using L = Lanes<T>;
@@ -197,9 +198,18 @@ template <class Law, class T, bool kWet = false, bool kKin = false, bool kMeasur
     return v;
   };
   PairConsts<T> c{L::zero(), L::zero(), L::zero()};
-  if constexpr (Law::kNeedsMass) c.meff = in.reduced_mass != nullptr ? pair_const(in.reduced_mass) : 1.0 / (imi + imj);
-  if constexpr (Law::kNeedsReducedRadius) c.reduced_radius = pair_const(in.reduced_radius);
-  if constexpr (Law::kCachesRollingDamping) c.rolling_damping = pair_const(in.rolling_damping);
+  if constexpr (kKin) {
+    // The records hold both radii and inverse masses: the constants are computed here instead of
+    // read (the same expressions as the caches', so the same bits), which takes up to two streams
+    // of pair arrays off the step (law.h's PairConsts; measured in docs/dem.md).
+    if constexpr (Law::kNeedsMass || Law::kCachesRollingDamping) c.meff = 1.0 / (imi + imj);
+    if constexpr (Law::kNeedsReducedRadius) c.reduced_radius = reduced_radius(ri, rj);
+    if constexpr (Law::kCachesRollingDamping) c.rolling_damping = Law::cached_rolling_damping(in.params, ri, rj, c);
+  } else {
+    if constexpr (Law::kNeedsMass) c.meff = in.reduced_mass != nullptr ? pair_const(in.reduced_mass) : 1.0 / (imi + imj);
+    if constexpr (Law::kNeedsReducedRadius) c.reduced_radius = pair_const(in.reduced_radius);
+    if constexpr (Law::kCachesRollingDamping) c.rolling_damping = pair_const(in.rolling_damping);
+  }
   double* st = &in.state[0].shear_force_n.x;  // PairState is exactly one V3
   V3T<T> fs = load_springs<T>(st + 3 * q);
   V3T<T> fr = zero3<T>();

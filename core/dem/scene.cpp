@@ -138,15 +138,17 @@ void Scene::refresh_pair_constants() {
   detail::with_law(settings_.law, settings_.rolling, [&]<class Law, int>() {
     const std::size_t np = pairs_.pairs.size();
     const bool radius = Law::kNeedsReducedRadius, damping = Law::kCachesRollingDamping;
+    const bool mass = pairs_.reduced_mass.size() == np;  // filled by the list build (a mass may change since)
     pairs_.reduced_radius.resize(radius ? np : 0);
     pairs_.rolling_damping.resize(damping ? np : 0);
-    if (!radius && !damping) return;
+    if (!radius && !damping && !mass) return;
     const Particles& p = particles_;
     for (std::size_t q = 0; q < np; ++q) {
       const std::uint32_t i = pairs_.pairs[q].i, j = pairs_.pairs[q].j;
       const auto c = Law::pair_constants(settings_.params, p.radius[i], p.radius[j], p.inv_mass[i], p.inv_mass[j]);
       if (radius) pairs_.reduced_radius[q] = c.reduced_radius;
       if (damping) pairs_.rolling_damping[q] = c.rolling_damping;
+      if (mass) pairs_.reduced_mass[q] = c.meff;
     }
   });
   pair_constants_for_ = key;

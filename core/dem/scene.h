@@ -97,10 +97,12 @@ class Scene {
   void step(bool measure = false) { step(measure ? Measure::full : Measure::none); }
   void run(std::int64_t steps);
 
-  // The mutable view marks the kernel's kinematics copy stale (it is rebuilt at the next step):
+  // The mutable view marks the kernel's kinematics copy and the pair list's law constants stale
+  // (both are rebuilt at the next step, so a changed radius or mass reaches every kernel alike):
   // change particles through a fresh call, not through a reference kept across steps.
   Particles& particles() {
     kin_valid_ = false;
+    pair_constants_for_ = {};
     return particles_;
   }
   const Particles& particles() const { return particles_; }
@@ -139,8 +141,9 @@ class Scene {
 
  private:
   void apply_capillary(std::optional<capillary::CapillaryParams> params);
-  // Fills the pair list's per-pair law constants (PairList::reduced_radius, ::rolling_damping)
-  // when the list, the law or its parameters changed since they were filled.
+  // Fills the pair list's per-pair law constants (PairList::reduced_radius, ::rolling_damping,
+  // and ::reduced_mass when the list holds it) when the list, the law, its parameters or the
+  // particles changed since they were filled.
   void refresh_pair_constants();
 
   Particles particles_;

@@ -22,10 +22,12 @@ struct PairOut {
   V3T<T> rolling_on_1;  // rolling moment on sphere 1, N m (sphere 2: the opposite); zero without rolling
 };
 
-// The per-pair constants a law reads (those its flags ask for; the others stay unset). The kernels
-// load them from the pair list's caches, which the scene fills at each list build with these same
-// expressions (Law::pair_constants), so a cached and a computed value have the same bits: the
-// caches only take divisions and square roots off the step.
+// The per-pair constants a law reads (those its flags ask for; the others stay unset). The scalar
+// rows and the SSE2 and AVX2 lanes load them from the pair list's caches, which the scene fills at
+// each list build (and after a change to the particles) with these same expressions
+// (Law::pair_constants); the AVX-512 lanes compute them from the kinematics records, which hold
+// both radii and inverse masses, because there two divisions and a square root cost less than the
+// streams. A cached and a computed value have the same bits.
 template <class T>
 struct PairConsts {
   T meff;             // reduced mass 1 / (1/m1 + 1/m2), kg (kNeedsMass)
@@ -78,9 +80,13 @@ struct Law {
   // them (the same expressions in the same order): what Scene stores at each list build.
   static PairConsts<double> pair_constants(const LawParams& p, double r1, double r2, double im1, double im2) {
     PairConsts<double> c{1.0 / (im1 + im2), reduced_radius(r1, r2), 0.0};
-    if constexpr (kCachesRollingDamping)
-      c.rolling_damping = Rolling::dashpot(p, Normal::eval(p, r1, r2, c.reduced_radius, 0.0).kn, c.meff);
+    if constexpr (kCachesRollingDamping) c.rolling_damping = cached_rolling_damping(p, r1, r2, c);
     return c;
+  }
+  // The rolling dashpot of pair (r1, r2) from its c.meff and c.reduced_radius (kCachesRollingDamping).
+  template <class T>
+  static T cached_rolling_damping(const LawParams& p, T r1, T r2, const PairConsts<T>& c) {
+    return Rolling::dashpot(p, Normal::eval(p, r1, r2, c.reduced_radius, Lanes<T>::zero()).kn, c.meff);
   }
 
   // Measuring-step quantities of a contact: the normal tangent stiffness (the stress servo's

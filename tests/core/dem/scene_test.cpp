@@ -174,6 +174,66 @@ TEST_P(SceneLanes, ParticleChangesBetweenStepsReachTheBlockedKernel) {
   EXPECT_EQ(a.particles().wz, b.particles().wz);
 }
 
+// A radius and a mass changed between steps (through the mutable particles()) reach the pair
+// constants of every kernel at the next step. The AVX-512 lanes form R*, m* and the rolling
+// dashpot from the particles themselves; the other kernels read the pair list's caches, so a cache
+// kept from the list build would both split the kernels and run the old radius.
+TEST_P(SceneLanes, RadiusAndMassChangesReachThePairConstants) {
+  const std::pair<ContactLaw, RollingModel> laws[] = {{ContactLaw::linear, RollingModel::sds},
+                                                      {ContactLaw::hertz_mindlin, RollingModel::sds},
+                                                      {ContactLaw::peer_linear, RollingModel::none}};
+  for (const auto& [law, rolling] : laws) {
+    SCOPED_TRACE(to_string(law));
+    const auto make = [&, law = law, rolling = rolling](PairKernel kernel) {
+      Scene s = compressed_cloud(1, 5, GetParam());
+      s.settings().law = law;
+      s.settings().rolling = rolling;
+      s.settings().params.rolling_friction = 0.1;
+      if (law == ContactLaw::peer_linear) {
+        s.settings().params.kn_n_per_m = 1450.0;
+        s.settings().params.gamma_n_per_s = 2e6;
+      }
+      s.settings().pair_kernel = kernel;
+      return s;
+    };
+    Scene a = make(PairKernel::blocked), b = make(PairKernel::scalar);
+    for (int k = 0; k < 2500; ++k) {  // into contact
+      a.step(false);
+      b.step(false);
+    }
+    for (Scene* s : {&a, &b}) {
+      Particles& p = s->particles();
+      for (std::size_t i = 0; i < p.size(); i += 5) {
+        p.radius[i] *= 1.005;
+        p.inv_mass[i] /= 1.005 * 1.005 * 1.005;
+      }
+    }
+    a.step(false);
+    b.step(false);
+    const PairList& pl = b.pair_list();
+    const Particles& p = b.particles();
+    const std::size_t np = pl.pairs.size();
+    ASSERT_GT(np, 0u);
+    for (std::size_t q = 0; q < np; ++q) {
+      const std::uint32_t i = pl.pairs[q].i, j = pl.pairs[q].j;
+      if (pl.reduced_radius.size() == np) {
+        ASSERT_EQ(pl.reduced_radius[q], p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j])) << "pair " << q;
+      }
+      if (pl.reduced_mass.size() == np) {
+        ASSERT_EQ(pl.reduced_mass[q], 1.0 / (p.inv_mass[i] + p.inv_mass[j])) << "pair " << q;
+      }
+    }
+    EXPECT_EQ(pl.reduced_radius.size(), rolling != RollingModel::none || law == ContactLaw::hertz_mindlin ? np : 0u);
+    for (int k = 0; k < 300; ++k) {
+      a.step(false);
+      b.step(false);
+    }
+    ASSERT_GT(b.pair_list().pairs.size(), 0u);
+    EXPECT_EQ(a.particles().x, b.particles().x);
+    EXPECT_EQ(a.particles().wz, b.particles().wz);
+  }
+}
+
 // A row longer than a block (kBlock pairs) runs the scalar rows inside the blocked kernel: its
 // measuring sums continue the block's chain in pair order, so a measured blocked step still gives
 // the scalar rows' sums bit for bit. A wide Verlet skin makes rows that long.
