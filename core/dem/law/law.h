@@ -26,7 +26,7 @@ struct PairOut {
 // rows and the SSE2 and AVX2 lanes load them from the pair list's caches, which the scene fills at
 // each list build (and after a change to the particles) with these same expressions
 // (Law::pair_constants); the AVX-512 lanes compute them from the kinematics records, which hold
-// both radii and inverse masses, because there two divisions and a square root cost less than the
+// both radii and inverse masses, because there three divisions and a square root cost less than the
 // streams. A cached and a computed value have the same bits.
 template <class T>
 struct PairConsts {
