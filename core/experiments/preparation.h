@@ -2,10 +2,10 @@
 // is a loose cloud compacted isotropically to the protocol's stress with a contact friction lower
 // than the loading one (the lower, the denser; experiments/isotropic.h), then re-balanced at the
 // loading friction. The presets fix that compaction friction:
-//   paper   the default: the value at which the dry sample, at the paper's Table 1 parameters,
-//           reaches the paper's friction angle (30.1 deg, Mohr-Coulomb over sigma3 = 10 and
-//           20 kPa); calibrated at 2,000 particles, procedure and measured curve in
-//           docs/calibration.md
+//   paper   the default: the value at which the dry sample, at the paper's Table 1 parameters and
+//           20,000 particles, reaches the paper's friction angle (30.1 deg, the Mohr-Coulomb fit
+//           of phi and c over the peaks at sigma3 = 10 and 20 kPa, as the paper fits its wet
+//           samples); procedure and measured curve in docs/calibration.md
 //   dense   frictionless compaction, the densest sample this protocol makes
 //   loose   compaction at the loading friction (30 deg): the loosest
 //   custom  the compaction friction a spec gives (IsotropicSpec::preset, compaction_friction_deg)
@@ -21,7 +21,7 @@ enum class Preparation { paper, dense, loose, custom };
 inline constexpr Preparation kDefaultPreparation = Preparation::paper;
 
 // docs/calibration.md: bench/calibration/preparation_scan.py measures the curve this is read from.
-inline constexpr double kPaperCompactionFrictionDeg = 0.5;
+inline constexpr double kPaperCompactionFrictionDeg = 1.75;
 inline constexpr double kDenseCompactionFrictionDeg = 0.0;
 inline constexpr double kLooseCompactionFrictionDeg = 30.0;
 
