@@ -157,7 +157,9 @@ struct SpecFlags {
     c->add_flag("--as-prepared", as_prepared,
                 "With --packing: no compaction, the packing must already be at the protocol's stress")
         ->needs("--packing");
-    c->add_option("--key", key, "Idempotency key: a resubmit with the same key returns the same job");
+    c->add_option("--key", key,
+                  "Idempotency key: a resubmit with the same key and the same spec returns the same job (or "
+                  "campaign); another spec, or this one under changed daemon defaults, makes a new one");
     c->add_option("--priority", priority, "Higher runs first; FIFO within a priority")->capture_default_str();
   }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iterator>
 #include <map>
 #include <random>
@@ -12,6 +13,7 @@
 #include "format.h"
 #include "spec_packing.h"
 #include "store_status.h"
+#include "tables/fnv.h"
 
 namespace pendular::server {
 
@@ -87,6 +89,19 @@ std::optional<grpc::Status> check_key(const std::string& key) {
   return std::nullopt;
 }
 
+// The key a submission is stored under: the client's key scoped by what this daemon will run, the
+// spec with its defaults applied. A retry (same key, same spec) finds its job; but after a default
+// changes (a preset recalibrated, say), the same request resolves to another experiment, and a
+// resubmit must run that, not hand back a job run under the old defaults (`pendular reproduce`
+// resubmits everything on a rerun).
+std::string scoped_key(const std::string& key, const std::string& resolved) {
+  if (key.empty()) return key;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx",
+                static_cast<unsigned long long>(pendular::tables::detail::fnv1a64(resolved.data(), resolved.size())));
+  return key + "@" + hex;
+}
+
 // The number of jobs a campaign expands to, or nullopt past `limit` (checked
 // factor by factor, so no product can overflow before the check).
 std::optional<std::uint64_t> grid_size(const std::vector<std::size_t>& axes, std::uint64_t limit) {
@@ -136,7 +151,7 @@ grpc::Status ExperimentServiceImpl::submit_experiment(const Caller& who, const v
   row.kind = kind_of(spec);
   row.spec = spec.SerializeAsString();
   row.priority = req->priority();
-  row.idempotency_key = req->idempotency_key();
+  row.idempotency_key = scoped_key(req->idempotency_key(), row.spec);
   row.theta_deg = spec.fluid().theta_deg();
   row.suction_pa = spec.fluid().suction_pa();
   row.confining_pa = spec.has_triaxial() ? spec.triaxial().confining_pa() : 0;
@@ -258,7 +273,10 @@ grpc::Status ExperimentServiceImpl::submit_campaign(const Caller& who, const v1:
   std::string id;
   std::vector<std::string> ids;
   int queued = 0;
-  const InsertOutcome outcome = store_.insert_campaign(campaign_id, c.SerializeAsString(), req->idempotency_key(),
+  std::string resolved;  // every job's spec as it will run, in order
+  for (const auto& j : jobs) resolved += j.spec;
+  const InsertOutcome outcome = store_.insert_campaign(campaign_id, c.SerializeAsString(),
+                                                       scoped_key(req->idempotency_key(), resolved),
                                                        jobs, limits_.max_queued_jobs, &id, &ids, &queued,
                                                        who.owner());
   if (outcome == InsertOutcome::queue_full) return queue_full(queued, jobs.size(), limits_);

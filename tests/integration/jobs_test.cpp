@@ -136,6 +136,34 @@ TEST(Jobs, IdempotencyKeyNeverMakesASecondJob) {
   EXPECT_NE(a, c);
 }
 
+// The key is scoped by the spec as the daemon resolves it: another experiment under an old key (a
+// client's rerun after the spec, or a default, changed) is run, not answered with the old job.
+TEST(Jobs, IdempotencyKeyWithAnotherSpecMakesAnotherJob) {
+  Daemon d;
+  const auto a = submit(d, small_triaxial(200, 0.02), "rerun");
+  EXPECT_EQ(submit(d, small_triaxial(200, 0.02), "rerun"), a);
+  const auto b = submit(d, small_triaxial(200, 0.03), "rerun");
+  EXPECT_NE(b, a);
+  EXPECT_EQ(submit(d, small_triaxial(200, 0.03), "rerun"), b);
+
+  auto campaign = [&](double theta) {
+    v1::SubmitCampaignRequest req;
+    *req.mutable_campaign()->mutable_base() = small_triaxial();
+    req.mutable_campaign()->add_theta_deg(theta);
+    req.mutable_campaign()->add_suctions_pa(20e3);
+    req.mutable_campaign()->add_confining_pa(10e3);
+    req.set_idempotency_key("campaign-rerun");
+    v1::SubmitCampaignResponse resp;
+    auto c = ctx();
+    auto st = stub(d)->SubmitCampaign(c.get(), req, &resp);
+    EXPECT_TRUE(st.ok()) << st.error_message();
+    return resp.campaign_id();
+  };
+  const auto c0 = campaign(0);
+  EXPECT_EQ(campaign(0), c0);
+  EXPECT_NE(campaign(40), c0);
+}
+
 TEST(Jobs, CancelAQueuedJobAndARunningOne) {
   Daemon d({"--workers", "1"});
   const auto running = submit(d, small_triaxial(400, 0.2));
