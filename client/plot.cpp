@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <stdexcept>
 
@@ -134,17 +135,21 @@ void plot_campaign(const pendular::v1::CampaignSummary& summary, const std::stri
       first = false;
       char label[64];
       std::snprintf(label, sizeof label, suction == 0 ? "dry" : "u_c = %g kPa", suction / 1e3);
-      p += quote(data) + " index " + std::to_string(index) + " using " + using_cols + " with " + style + " lc " +
-           std::to_string(index + 1) + " title " + quote(label);  // one colour per suction in every panel
+      // One colour and one point shape per suction, the same in every panel: gnuplot cycles 8
+      // colours, and a campaign has up to 10 series (the dry one and the paper's 9 suctions).
+      static constexpr int kShapes[] = {7, 5, 9, 11, 13, 6, 4, 8, 10, 12};
+      p += quote(data) + " index " + std::to_string(index) + " using " + using_cols + " with " + style + " pt " +
+           std::to_string(kShapes[index % std::size(kShapes)]) + " lc " + std::to_string(index + 1) + " title " +
+           quote(label);
     }
     return p + "\n";
   };
-  s += "set ylabel 'apparent cohesion c (kPa), free fit'\n" + plot_column("1:2", "linespoints lw 2 pt 7", false);
-  s += "set ylabel 'friction angle {/Symbol f} (deg), free fit'\n" + plot_column("1:3", "linespoints lw 2 pt 7", false);
+  s += "set ylabel 'apparent cohesion c (kPa), free fit'\n" + plot_column("1:2", "linespoints lw 2", false);
+  s += "set ylabel 'friction angle {/Symbol f} (deg), free fit'\n" + plot_column("1:3", "linespoints lw 2", false);
   if (at_dry_phi) {
     char yl[128];
     std::snprintf(yl, sizeof yl, "c at the dry {/Symbol f} = %.2f deg (kPa, +- standard error)", summary.dry_friction_deg());
-    s += "set ylabel " + quote(yl) + "\n" + plot_column("1:4:5", "yerrorlines lw 2 pt 7", true);
+    s += "set ylabel " + quote(yl) + "\n" + plot_column("1:4:5", "yerrorlines lw 2", true);
   }
   s += "unset multiplot\n";
   gnuplot::run(s, tmp.path);
