@@ -646,8 +646,8 @@ int run_reproduce(Context& ctx, const Options& o) {
     md << "## Dry friction angle\n\nMohr–Coulomb fit of the dry peaks over σ3 = 10 and 20 kPa: φ = "
        << fmt("%.2f", phi) << "° (c = " << fmt("%.0f", c) << " Pa); the paper: " << kPaperDryPhiDeg
        << " ± 0.3°; difference " << fmt("%+.2f", phi - kPaperDryPhiDeg) << "°.\n\n"
-       << "The same peaks with c = 0 (σ1 = Kp σ3 through the origin, the calibration's reading of a dry sample, "
-          "docs/calibration.md): φ = "
+       << "The same peaks with c = 0 (σ1 = Kp σ3 through the origin; the `paper` preparation is calibrated on the "
+          "free fit above, docs/calibration.md): φ = "
        << fmt("%.2f", phi0) << "°; difference " << fmt("%+.2f", phi0 - kPaperDryPhiDeg) << "°.\n\n";
   }
   if (items.count("table2")) {

@@ -76,7 +76,7 @@ def mean_se(xs):
 def print_table(flag, values, seeds_of, results, max_strain, wet):
     print("%-10s %5s %8s %6s %7s %7s %8s %14s %8s %16s %8s" %
           (flag.lstrip("-"), "seeds", "porosity", "Z", "phi10", "phi20", "eps_pk20", "phiMC(c=0)+-se", "pooled",
-           "free fit phi, c", "Sr/3.76"))
+           "free fit phi(+-se), c", "Sr/3.76"))
     for v in values:
         seeds = seeds_of(v)
         por, z, p10, p20, pc0, pmc, cmc, epk, sr = [], [], [], [], [], [], [], [], []
@@ -103,13 +103,16 @@ def print_table(flag, values, seeds_of, results, max_strain, wet):
         m = lambda xs: mean_se(xs)[0]
         c0_m, c0_se = mean_se(pc0)
         se = ("+-%.2f" % c0_se) if c0_se == c0_se else "      "
-        print("%-10s %5d %8.4f %6.3f %7.2f %7.2f %8.4f %8.2f%6s %8.2f %7.2f, %5.0f Pa %8s%s" %
-              (v, len(seeds), m(por), m(z), m(p10), m(p20), m(epk), c0_m, se, mohr_coulomb_c0(allpts), m(pmc),
-               m(cmc), ("%.3f" % m(sr)) if sr else "-", "  (%d peak(s) at the last record)" % last if last else ""))
+        free_m, free_se = mean_se(pmc)
+        print("%-10s %5d %8.4f %6.3f %7.2f %7.2f %8.4f %8.2f%6s %8.2f %7.2f%s, %5.0f Pa %8s%s" %
+              (v, len(seeds), m(por), m(z), m(p10), m(p20), m(epk), c0_m, se, mohr_coulomb_c0(allpts), free_m,
+               ("+-%.2f" % free_se) if free_se == free_se else "", m(cmc), ("%.3f" % m(sr)) if sr else "-",
+               "  (%d peak(s) at the last record)" % last if last else ""))
         if len(seeds) > 1:
-            print("%-10s   per seed %s: phi20 %s; phiMC(c=0) %s; Sr/3.76 %s" %
+            print("%-10s   per seed %s: phi20 %s; phiMC(c=0) %s; free fit phi %s; Sr/3.76 %s" %
                   ("", ",".join(str(x) for x in seeds), " ".join("%.2f" % x for x in p20),
-                   " ".join("%.2f" % x for x in pc0), " ".join("%.3f" % x for x in sr)))
+                   " ".join("%.2f" % x for x in pc0), " ".join("%.2f" % x for x in pmc),
+                   " ".join("%.3f" % x for x in sr)))
     print("(paper: phi = %.1f deg dry; S_r = %.2f %% at theta 0, u_c 20 kPa, Table 2)" % (PAPER_PHI_DEG,
                                                                                           PAPER_SR_0DEG_20KPA))
 

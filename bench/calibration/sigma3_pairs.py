@@ -59,8 +59,10 @@ def spec(a, seed, sigma3_pa, packing_text=None, wet=False):
 
 
 def print_table(rows, meta):
-    print("sigma3_pairs: %s particles, dry to %s axial strain, I = %g, Y = %g Pa, common sample at %g Pa" %
-          (meta["particles"], meta["max_strain"], meta["inertial_number"], meta["young"], meta["prep_pressure"]))
+    cf = meta.get("compaction_friction_deg")
+    print("sigma3_pairs: %s particles, dry to %s axial strain, I = %g, Y = %g Pa, common sample at %g Pa, %s" %
+          (meta["particles"], meta["max_strain"], meta["inertial_number"], meta["young"], meta["prep_pressure"],
+           "compaction friction %g deg" % cf if cf is not None else "the paper preset"))
     print("%-7s %4s %7s %7s %6s %8s %8s %6s %6s %8s" %
           ("variant", "seed", "phi10", "phi20", "dphi", "n10", "n20", "Z10", "Z20", "Sr/3.76"))
     for variant in meta["variants"]:
