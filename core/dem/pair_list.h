@@ -80,7 +80,7 @@ class PairList {
   std::vector<std::uint32_t> owner;
   // With NeighborSettings::reduced_mass, parallel to pairs: 1 / (1/m_i + 1/m_j), kg, computed at
   // the build exactly as the kernel would (so either gives the same bits); empty otherwise.
-  // Masses must not change between rebuilds (call Scene::rebuild_neighbors after changing them).
+  // A Scene refills it after a change through Scene::particles().
   std::vector<double> reduced_mass;
   // Parallel to pairs when the scene's law reads them (filled by the scene after each build or
   // restore with the law's own expressions: law/law.h's PairConsts), empty otherwise: R*, m, and

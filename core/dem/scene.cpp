@@ -129,6 +129,7 @@ void Scene::rebuild_neighbors() {
   settings_.neighbor.rolling = settings_.rolling != RollingModel::none;
   pairs_.rebuild(particles_, cell_, settings_.neighbor, settings_.threads);
   kin_valid_ = false;  // wrapped and sorted
+  masses_stale_ = false;
 }
 
 void Scene::refresh_pair_constants() {
@@ -138,7 +139,7 @@ void Scene::refresh_pair_constants() {
   detail::with_law(settings_.law, settings_.rolling, [&]<class Law, int>() {
     const std::size_t np = pairs_.pairs.size();
     const bool radius = Law::kNeedsReducedRadius, damping = Law::kCachesRollingDamping;
-    const bool mass = pairs_.reduced_mass.size() == np;  // filled by the list build (a mass may change since)
+    const bool mass = masses_stale_ && pairs_.reduced_mass.size() == np;
     pairs_.reduced_radius.resize(radius ? np : 0);
     pairs_.rolling_damping.resize(damping ? np : 0);
     if (!radius && !damping && !mass) return;
@@ -152,6 +153,7 @@ void Scene::refresh_pair_constants() {
     }
   });
   pair_constants_for_ = key;
+  masses_stale_ = false;
 }
 
 std::size_t chunk_count(std::size_t particles, std::size_t particles_per_chunk) {

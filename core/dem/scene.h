@@ -103,6 +103,7 @@ class Scene {
   Particles& particles() {
     kin_valid_ = false;
     pair_constants_for_ = {};
+    masses_stale_ = true;
     return particles_;
   }
   const Particles& particles() const { return particles_; }
@@ -141,9 +142,9 @@ class Scene {
 
  private:
   void apply_capillary(std::optional<capillary::CapillaryParams> params);
-  // Fills the pair list's per-pair law constants (PairList::reduced_radius, ::rolling_damping,
-  // and ::reduced_mass when the list holds it) when the list, the law, its parameters or the
-  // particles changed since they were filled.
+  // Fills the pair list's per-pair law constants (PairList::reduced_radius, ::rolling_damping)
+  // when the list, the law, its parameters or the particles changed since they were filled, and
+  // ::reduced_mass, when the list holds it, after a change to the particles.
   void refresh_pair_constants();
 
   Particles particles_;
@@ -158,6 +159,9 @@ class Scene {
     LawParams params;
     bool operator==(const PairConstantsKey&) const = default;
   } pair_constants_for_;
+  // A particle may have changed (particles()) since the list build filled PairList::reduced_mass:
+  // refresh_pair_constants refills it then, and only then (a build has just computed it).
+  bool masses_stale_ = false;
   StepMeasure measure_;
   double dt_ = 0.0;
   double time_ = 0.0;
